@@ -1,0 +1,96 @@
+// ClearanceMap: the scenario's static obstacles in an OctoMap OcTree, answering the directional
+// clearance queries of the observation (distance to the nearest obstacle surface or airspace
+// boundary along a ray, capped at the LiDAR range). Definitions, error bound and the measured
+// cost of the query method are in docs/clearance-and-routes.md.
+#pragma once
+
+#include <octomap/OcTree.h>
+
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "utm/geometry.h"
+
+namespace utm {
+
+/// Immutable occupancy map of the obstacles plus the airspace box.
+///
+/// Obstacles are voxelised conservatively: every voxel (cube of edge `resolution`, on OctoMap's
+/// grid, faces at integer multiples of the resolution) whose open interior overlaps the open
+/// interior of a declared box/cylinder, or of an occupied leaf of the optional .bt file, is an
+/// occupied leaf. Free space is left unknown; ray casting ignores unknown cells. Only voxels that
+/// overlap the airspace (grown by one voxel) are stored: rays never leave the airspace.
+///
+/// Clearance error bound (obstacles; the boundary part is exact): with `true` the exact distance
+/// along the ray to the first declared obstacle surface and `reported` the value returned,
+///   * reported <= true (never optimistic; up to float rounding ~1e-5 m of OctoMap's float
+///     coordinates), and
+///   * the point p + reported * dir lies on a voxel that touches the obstacle, so it is within
+///     sqrt(3) * resolution of the obstacle surface; for a ray perpendicular to a box face,
+///     true - reported < resolution, and = 0 when the face lies on the voxel grid.
+///
+/// Thread safety: all const methods may be called concurrently (OctoMap's castRay/search are
+/// const and use no mutable caches).
+class ClearanceMap {
+ public:
+  /// Builds the map.
+  /// @param airspace   flyable volume [m]; requires lo < hi on every axis and the box must fit
+  ///                   OctoMap's key range (|coordinate| < 32768 * resolution_m).
+  /// @param obstacles  declared obstacles [m]; may be empty (then no tree is queried at all).
+  /// @param resolution_m  voxel edge [m], > 0 (typical 0.1 .. 1).
+  /// @param octomap_bt_file  optional OctoMap binary (.bt) file whose occupied leaves are merged
+  ///                   (resampled onto this map's grid, any source resolution); "" for none.
+  /// @throws std::invalid_argument naming the value or the file on resolution <= 0 / not finite,
+  ///         an invalid airspace, or an unreadable / invalid .bt file.
+  ClearanceMap(const Aabb& airspace, const std::vector<Obstacle>& obstacles, double resolution_m,
+               const std::string& octomap_bt_file = "");
+
+  /// Distance [m] from p along unit_dir to the nearest occupied voxel face or the airspace
+  /// boundary, whichever is nearer, capped at max_range_m. The boundary distance is exact
+  /// (analytic ray/box exit); the obstacle distance is quantised as documented above.
+  /// Returns 0 when p is inside an occupied voxel (inside an obstacle), outside the airspace,
+  /// when max_range_m <= 0, or on non-finite input / zero direction. unit_dir is normalised
+  /// internally. Never throws; safe for concurrent calls.
+  double clearance(const Vec3& p, const Vec3& unit_dir, double max_range_m) const noexcept;
+
+  /// The six sector clearances [m] at p, each the clearance() of the sector's centre ray, in
+  /// this fixed order: forward (= heading), back (= -heading), left (= z x heading), right
+  /// (= -left), up (+z), down (-z). heading_unit_horizontal is projected onto the horizontal
+  /// plane and normalised; if its horizontal part is zero, forward = +x.
+  std::array<double, 6> sectors(const Vec3& p, const Vec3& heading_unit_horizontal,
+                                double max_range_m) const noexcept;
+
+  /// Indices into the array returned by sectors().
+  enum Sector : int { kForward = 0, kBack = 1, kLeft = 2, kRight = 3, kUp = 4, kDown = 5 };
+
+  /// True when p lies in an occupied voxel (inside an obstacle, up to the voxelisation).
+  bool occupied(const Vec3& p) const noexcept;
+
+  /// The occupancy tree (occupied leaves only; free space unknown).
+  const octomap::OcTree& tree() const { return *tree_; }
+
+  /// Voxel edge [m].
+  double resolution() const { return resolution_; }
+
+  /// The airspace box the map was built for [m].
+  const Aabb& airspace() const { return airspace_; }
+
+  /// True when the map holds at least one occupied voxel.
+  bool hasObstacles() const { return has_occupied_; }
+
+ private:
+  void insertBox(const Aabb& box);
+  void insertCylinder(const Obstacle& cyl);
+  void mergeBtFile(const std::string& path);
+  double boundaryDistance(const Vec3& p, const Vec3& d) const noexcept;
+  double obstacleDistance(const Vec3& p, const Vec3& d, double range) const noexcept;
+
+  Aabb airspace_;
+  double resolution_;
+  std::unique_ptr<octomap::OcTree> tree_;
+  bool has_occupied_ = false;
+};
+
+}  // namespace utm
