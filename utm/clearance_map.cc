@@ -1,0 +1,233 @@
+#include "utm/clearance_map.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+namespace utm {
+namespace {
+
+// OctoMap keys are 16 bit with the origin at key 32768: coordinates must lie in
+// [-32768, 32767] voxels.
+constexpr double kKeyHalfRange = 32768.0;
+// Snapping tolerance (in voxels) so that faces lying on the grid are voxelised exactly.
+constexpr double kSnap = 1e-9;
+
+octomap::point3d toPoint(const Vec3& v) {
+  return octomap::point3d(static_cast<float>(v.x()), static_cast<float>(v.y()),
+                          static_cast<float>(v.z()));
+}
+
+std::string vecText(const Vec3& v) {
+  std::ostringstream s;
+  s << "(" << v.x() << ", " << v.y() << ", " << v.z() << ")";
+  return s.str();
+}
+
+// Voxel index range [first, last] of voxels [i*res, (i+1)*res] whose open interior overlaps the
+// open interval (lo, hi).
+void voxelRange(double lo, double hi, double res, long& first, long& last) {
+  first = static_cast<long>(std::floor(lo / res + kSnap));
+  last = static_cast<long>(std::ceil(hi / res - kSnap)) - 1;
+}
+
+}  // namespace
+
+ClearanceMap::ClearanceMap(const Aabb& airspace, const std::vector<Obstacle>& obstacles,
+                           double resolution_m, const std::string& octomap_bt_file)
+    : airspace_(airspace), resolution_(resolution_m) {
+  if (!std::isfinite(resolution_m) || resolution_m <= 0.0) {
+    throw std::invalid_argument("ClearanceMap: resolution must be > 0 m, got " +
+                                std::to_string(resolution_m));
+  }
+  if (!airspace.lo.allFinite() || !airspace.hi.allFinite() ||
+      !(airspace.lo.array() < airspace.hi.array()).all()) {
+    throw std::invalid_argument("ClearanceMap: airspace must have lo < hi on every axis, got lo " +
+                                vecText(airspace.lo) + " hi " + vecText(airspace.hi));
+  }
+  const double key_limit = (kKeyHalfRange - 2.0) * resolution_m;
+  if ((airspace.lo.array().abs() >= key_limit).any() ||
+      (airspace.hi.array().abs() >= key_limit).any()) {
+    throw std::invalid_argument("ClearanceMap: airspace lo " + vecText(airspace.lo) + " hi " +
+                                vecText(airspace.hi) + " exceeds the OctoMap key range +-" +
+                                std::to_string(key_limit) + " m at resolution " +
+                                std::to_string(resolution_m) + " m");
+  }
+  tree_ = std::make_unique<octomap::OcTree>(resolution_m);
+  for (const Obstacle& ob : obstacles) {
+    if (ob.shape == Obstacle::Shape::kBox) {
+      insertBox(ob.box);
+    } else {
+      insertCylinder(ob);
+    }
+  }
+  if (!octomap_bt_file.empty()) mergeBtFile(octomap_bt_file);
+  if (has_occupied_) {
+    tree_->updateInnerOccupancy();
+    tree_->prune();
+  }
+}
+
+void ClearanceMap::insertBox(const Aabb& box) {
+  const double res = resolution_;
+  long x0, x1, y0, y1, z0, z1;
+  voxelRange(box.lo.x(), box.hi.x(), res, x0, x1);
+  voxelRange(box.lo.y(), box.hi.y(), res, y0, y1);
+  voxelRange(box.lo.z(), box.hi.z(), res, z0, z1);
+  // Clip to the airspace grown by one voxel: rays never leave the airspace.
+  long ax0, ax1, ay0, ay1, az0, az1;
+  voxelRange(airspace_.lo.x(), airspace_.hi.x(), res, ax0, ax1);
+  voxelRange(airspace_.lo.y(), airspace_.hi.y(), res, ay0, ay1);
+  voxelRange(airspace_.lo.z(), airspace_.hi.z(), res, az0, az1);
+  x0 = std::max(x0, ax0 - 1), x1 = std::min(x1, ax1 + 1);
+  y0 = std::max(y0, ay0 - 1), y1 = std::min(y1, ay1 + 1);
+  z0 = std::max(z0, az0 - 1), z1 = std::min(z1, az1 + 1);
+  const float occ = tree_->getClampingThresMaxLog();
+  for (long ix = x0; ix <= x1; ++ix) {
+    for (long iy = y0; iy <= y1; ++iy) {
+      for (long iz = z0; iz <= z1; ++iz) {
+        const octomap::OcTreeKey key =
+            tree_->coordToKey((ix + 0.5) * res, (iy + 0.5) * res, (iz + 0.5) * res);
+        tree_->updateNode(key, occ, /*lazy_eval=*/true);
+        has_occupied_ = true;
+      }
+    }
+  }
+}
+
+void ClearanceMap::insertCylinder(const Obstacle& cyl) {
+  const double res = resolution_;
+  const Aabb b = cyl.bounds();
+  long x0, x1, y0, y1, z0, z1;
+  voxelRange(b.lo.x(), b.hi.x(), res, x0, x1);
+  voxelRange(b.lo.y(), b.hi.y(), res, y0, y1);
+  voxelRange(b.lo.z(), b.hi.z(), res, z0, z1);
+  long ax0, ax1, ay0, ay1, az0, az1;
+  voxelRange(airspace_.lo.x(), airspace_.hi.x(), res, ax0, ax1);
+  voxelRange(airspace_.lo.y(), airspace_.hi.y(), res, ay0, ay1);
+  voxelRange(airspace_.lo.z(), airspace_.hi.z(), res, az0, az1);
+  x0 = std::max(x0, ax0 - 1), x1 = std::min(x1, ax1 + 1);
+  y0 = std::max(y0, ay0 - 1), y1 = std::min(y1, ay1 + 1);
+  z0 = std::max(z0, az0 - 1), z1 = std::min(z1, az1 + 1);
+  const double r2 = cyl.radius * cyl.radius;
+  const float occ = tree_->getClampingThresMaxLog();
+  for (long ix = x0; ix <= x1; ++ix) {
+    // Nearest point of the voxel's square footprint to the axis; the open square overlaps the
+    // open disc iff that distance is < radius.
+    const double nx = std::clamp(cyl.base.x(), ix * res, (ix + 1) * res) - cyl.base.x();
+    for (long iy = y0; iy <= y1; ++iy) {
+      const double ny = std::clamp(cyl.base.y(), iy * res, (iy + 1) * res) - cyl.base.y();
+      if (nx * nx + ny * ny >= r2) continue;
+      for (long iz = z0; iz <= z1; ++iz) {
+        const octomap::OcTreeKey key =
+            tree_->coordToKey((ix + 0.5) * res, (iy + 0.5) * res, (iz + 0.5) * res);
+        tree_->updateNode(key, occ, /*lazy_eval=*/true);
+        has_occupied_ = true;
+      }
+    }
+  }
+}
+
+void ClearanceMap::mergeBtFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    throw std::invalid_argument("ClearanceMap: cannot open OctoMap file '" + path + "'");
+  }
+  // Check the header line ourselves so that a wrong file type gives a clear message (OctoMap
+  // would only print to stderr).
+  std::string first_line;
+  std::getline(in, first_line);
+  if (first_line.rfind("# Octomap OcTree binary file", 0) != 0) {
+    throw std::invalid_argument("ClearanceMap: '" + path +
+                                "' is not an OctoMap binary (.bt) file (bad header)");
+  }
+  in.seekg(0);
+  octomap::OcTree src(0.1);
+  if (!src.readBinary(in) || in.bad()) {
+    throw std::invalid_argument("ClearanceMap: cannot read OctoMap binary file '" + path + "'");
+  }
+  // readBinaryData does not detect truncation: a short stream leaves failbit/eofbit set.
+  if (in.fail()) {
+    throw std::invalid_argument("ClearanceMap: OctoMap binary file '" + path + "' is truncated");
+  }
+  for (auto it = src.begin_leafs(), end = src.end_leafs(); it != end; ++it) {
+    if (!src.isNodeOccupied(*it)) continue;
+    const octomap::point3d c = it.getCoordinate();
+    const double h = 0.5 * it.getSize();
+    const Vec3 centre(c.x(), c.y(), c.z());
+    insertBox(Aabb{centre - Vec3::Constant(h), centre + Vec3::Constant(h)});
+  }
+}
+
+double ClearanceMap::boundaryDistance(const Vec3& p, const Vec3& d) const noexcept {
+  double t = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < 3; ++i) {
+    if (d[i] > 0.0) {
+      t = std::min(t, (airspace_.hi[i] - p[i]) / d[i]);
+    } else if (d[i] < 0.0) {
+      t = std::min(t, (airspace_.lo[i] - p[i]) / d[i]);
+    }
+  }
+  return std::max(0.0, t);
+}
+
+double ClearanceMap::obstacleDistance(const Vec3& p, const Vec3& d, double range) const noexcept {
+  const double res = resolution_;
+  octomap::point3d end;
+  // castRay's range test uses voxel centres; a voxel entered before `range` has its centre
+  // within range + sqrt(3)/2 res of p, so this limit never misses one.
+  const bool hit = tree_->castRay(toPoint(p), toPoint(d), end, /*ignoreUnknownCells=*/true,
+                                  range + std::sqrt(3.0) * res);
+  if (!hit) return range;
+  // Distance at which the ray enters the hit voxel (slab test on its cube).
+  const Vec3 c(end.x(), end.y(), end.z());
+  double t_entry = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    if (d[i] == 0.0) continue;
+    const double t_a = (c[i] - 0.5 * res - p[i]) / d[i];
+    const double t_b = (c[i] + 0.5 * res - p[i]) / d[i];
+    t_entry = std::max(t_entry, std::min(t_a, t_b));
+  }
+  return std::min(range, t_entry);
+}
+
+double ClearanceMap::clearance(const Vec3& p, const Vec3& unit_dir,
+                               double max_range_m) const noexcept {
+  if (!(max_range_m > 0.0) || !p.allFinite() || !unit_dir.allFinite()) return 0.0;
+  const double n = unit_dir.norm();
+  if (!(n > 0.0)) return 0.0;
+  const Vec3 d = unit_dir / n;
+  if (!airspace_.contains(p)) return 0.0;
+  const double cap = std::min(max_range_m, boundaryDistance(p, d));
+  if (!has_occupied_) return cap;
+  return obstacleDistance(p, d, cap);
+}
+
+std::array<double, 6> ClearanceMap::sectors(const Vec3& p, const Vec3& heading_unit_horizontal,
+                                            double max_range_m) const noexcept {
+  Vec3 fwd(heading_unit_horizontal.x(), heading_unit_horizontal.y(), 0.0);
+  const double n = fwd.norm();
+  if (n > 0.0 && std::isfinite(n)) {
+    fwd /= n;
+  } else {
+    fwd = Vec3::UnitX();
+  }
+  const Vec3 left(-fwd.y(), fwd.x(), 0.0);  // z x forward
+  return {clearance(p, fwd, max_range_m),           clearance(p, -fwd, max_range_m),
+          clearance(p, left, max_range_m),          clearance(p, -left, max_range_m),
+          clearance(p, Vec3::UnitZ(), max_range_m), clearance(p, -Vec3::UnitZ(), max_range_m)};
+}
+
+bool ClearanceMap::occupied(const Vec3& p) const noexcept {
+  if (!has_occupied_ || !p.allFinite()) return false;
+  octomap::OcTreeKey key;
+  if (!tree_->coordToKeyChecked(toPoint(p), key)) return false;
+  const octomap::OcTreeNode* node = tree_->search(key);
+  return node != nullptr && tree_->isNodeOccupied(node);
+}
+
+}  // namespace utm
