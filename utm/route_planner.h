@@ -1,0 +1,70 @@
+// Nominal route planning (paper: takeoff - cruise - landing) with OMPL around the scenario's
+// obstacles. Definitions and measured figures are in docs/clearance-and-routes.md.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "utm/geometry.h"
+
+namespace utm {
+
+/// What to plan. All coordinates in the world frame [m].
+struct RouteRequest {
+  Vec3 start = Vec3::Zero();        ///< takeoff point, inside `airspace`
+  Vec3 goal = Vec3::Zero();         ///< landing point, inside `airspace`
+  double cruise_altitude_m = 10.5;  ///< cruise z [m], inside the airspace z range
+  Aabb airspace;                    ///< flyable volume [m], lo < hi on every axis
+  /// Obstacles to avoid (not owned, must outlive the call); nullptr means none.
+  const std::vector<Obstacle>* obstacles = nullptr;
+  /// Minimum distance [m] between the final route polyline and every obstacle surface, > 0.
+  /// The planner's discrete motion-check step is a quarter of it (see planNominalRoute).
+  double clearance_margin_m = 1.5;
+  /// Wall-clock safety net for the sampling planner [s], > 0. Planning normally ends on a
+  /// deterministic iteration budget long before this; only a run that hits this limit (and then
+  /// reports kNoPath) can depend on machine speed.
+  double time_limit_s = 5.0;
+  std::uint64_t seed = 1;  ///< planner seed: same request and seed -> identical waypoints
+};
+
+/// Outcome of planNominalRoute.
+struct RouteResult {
+  enum class Status {
+    kOk,            ///< waypoints hold the route
+    kStartBlocked,  ///< the vertical takeoff column start -> (start.x, start.y, cruise) is
+                    ///< closer than the margin to an obstacle
+    kGoalBlocked,   ///< the vertical landing column (goal.x, goal.y, cruise) -> goal is blocked
+    kNoPath,        ///< no collision-free cruise found within the budget
+  };
+  Status status = Status::kNoPath;
+  /// Route points after the start: takeoff top (start.x, start.y, cruise), intermediate cruise
+  /// waypoints, cruise end (goal.x, goal.y, cruise), goal [m]. Empty unless kOk.
+  std::vector<Vec3> waypoints;
+  std::string message;  ///< human-readable reason (empty for kOk on the straight route)
+};
+
+/// Plans the takeoff-cruise-landing route.
+///
+/// The straight cruise segment (start.x, start.y, cruise) -> (goal.x, goal.y, cruise) is used
+/// when it keeps the margin (exact segment/obstacle distance); the result is then exactly
+/// [(sx, sy, cruise), (gx, gy, cruise), goal]. Otherwise OMPL RRTConnect plans the cruise, first
+/// in the horizontal plane at the cruise altitude and, only if that layer is walled off, in 3D
+/// (the cruise may then climb over or dip under obstacles), inside the airspace shrunk by the
+/// margin, against obstacles inflated by margin + motion-check step. The path is shortcut
+/// greedily and every final segment is verified analytically to keep >= margin.
+///
+/// Deterministic: the planner's sampler is seeded from `seed` on every call (independent of
+/// OMPL's process-global RNG) and planning stops on an iteration budget, not on time. Calls are
+/// serialised by a process-wide mutex (OMPL has global state); OMPL console output is silenced.
+///
+/// @throws std::invalid_argument (with the offending value) for a non-positive or non-finite
+///         margin or time limit, an invalid airspace, non-finite points, a start, goal or cruise
+///         altitude outside the airspace.
+RouteResult planNominalRoute(const RouteRequest& request);
+
+/// Exact Euclidean distance [m] between segment [a, b] and the obstacle surface (0 when they
+/// intersect). Used to verify routes; exposed for tests and other checks.
+double segmentObstacleDistance(const Vec3& a, const Vec3& b, const Obstacle& obstacle);
+
+}  // namespace utm
