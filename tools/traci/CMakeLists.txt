@@ -1,0 +1,33 @@
+# TraCI server library (owned by the traci helper): SUMO's wire protocol over an abstract
+# Backend. Linked into the `utm` executable at integration, not here.
+find_package(Threads REQUIRED)
+utm_library(utm_traci tools/traci)
+target_link_libraries(utm_traci PUBLIC utm_core Threads::Threads)
+
+if(UTM_BUILD_TESTS)
+  set(UTM_TRACI_TEST_DIR ${PROJECT_SOURCE_DIR}/tests/tools/traci CACHE INTERNAL "")
+
+  # Server over the LinearBackend test double, for client tests and benchmarks.
+  add_executable(utm_traci_testserver ${UTM_TRACI_TEST_DIR}/testserver_main.cc)
+  target_link_libraries(utm_traci_testserver PRIVATE utm_traci)
+
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_Interpreter_FOUND AND EXISTS /usr/share/sumo/tools/traci/__init__.py)
+    set(UTM_TRACI_PYTHON ${Python3_EXECUTABLE} CACHE INTERNAL "")
+  else()
+    set(UTM_TRACI_PYTHON "" CACHE INTERNAL "")
+  endif()
+
+  # The top level calls enable_testing() after add_subdirectory(tools), and tools/ does not
+  # list this folder for ctest, so the client tests are registered at the top level.
+  function(utm_traci_register_tests)
+    set(env "SUMO_HOME=/usr/share/sumo;PYTHONPATH=/usr/share/sumo/tools")
+    if(UTM_TRACI_PYTHON)
+      add_test(NAME traci_python_client
+        COMMAND ${UTM_TRACI_PYTHON} ${UTM_TRACI_TEST_DIR}/python_client_test.py
+                $<TARGET_FILE:utm_traci_testserver>)
+      set_tests_properties(traci_python_client PROPERTIES ENVIRONMENT "${env}" TIMEOUT 120)
+    endif()
+  endfunction()
+  cmake_language(DEFER DIRECTORY ${PROJECT_SOURCE_DIR} CALL utm_traci_register_tests)
+endif()
