@@ -1,0 +1,392 @@
+#include "policy/checkpoint.h"
+
+#include <fcntl.h>
+#include <google/protobuf/io/coded_stream.h>
+#include <google/protobuf/io/zero_copy_stream_impl_lite.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "policy/checkpoint.pb.h"
+
+namespace utm::policy {
+namespace {
+
+constexpr const char* kMagic = "utm.policy.checkpoint";
+constexpr std::uint32_t kFormatVersion = 1;
+
+[[noreturn]] void invalid(const std::string& origin, const std::string& what) {
+  throw std::invalid_argument(origin + ": invalid checkpoint: " + what);
+}
+[[noreturn]] void corrupt(const std::string& origin, const std::string& what) {
+  throw std::runtime_error(origin + ": " + what);
+}
+
+bool allFinite(std::span<const float> v) {
+  for (float x : v) {
+    if (!std::isfinite(x)) return false;
+  }
+  return true;
+}
+
+void toProto(const Mlp<float>& net, std::span<const float> buffer, Network* out) {
+  out->set_hidden_activation("tanh");
+  for (int l = 0; l < net.numLayers(); ++l) {
+    Layer* layer = out->add_layers();
+    const auto w = net.constWeightIn(buffer.data(), l);
+    const auto b = net.constBiasIn(buffer.data(), l);
+    layer->set_rows(static_cast<std::uint32_t>(w.rows()));
+    layer->set_cols(static_cast<std::uint32_t>(w.cols()));
+    layer->mutable_weights()->Add(w.data(), w.data() + w.size());
+    layer->mutable_biases()->Add(b.data(), b.data() + b.size());
+  }
+}
+
+// Shapes of a Network message as layer sizes, after checking every layer is self-consistent.
+std::vector<int> shapeOf(const Network& net, const std::string& origin, const std::string& name) {
+  if (net.layers_size() == 0) invalid(origin, name + " has no layers");
+  if (!net.hidden_activation().empty() && net.hidden_activation() != "tanh") {
+    invalid(origin, name + " hidden activation '" + net.hidden_activation() +
+                        "' is not supported (only tanh)");
+  }
+  std::vector<int> sizes;
+  for (int l = 0; l < net.layers_size(); ++l) {
+    const Layer& layer = net.layers(l);
+    const std::string where = name + " layer " + std::to_string(l);
+    if (layer.rows() == 0 || layer.cols() == 0 || layer.rows() > 100000 || layer.cols() > 100000) {
+      invalid(origin, where + " has shape " + std::to_string(layer.rows()) + "x" +
+                          std::to_string(layer.cols()));
+    }
+    const std::uint64_t expect = std::uint64_t{layer.rows()} * layer.cols();
+    if (static_cast<std::uint64_t>(layer.weights_size()) != expect) {
+      invalid(origin, where + " is " + std::to_string(layer.rows()) + "x" +
+                          std::to_string(layer.cols()) + " (" + std::to_string(expect) +
+                          " weights) but holds " + std::to_string(layer.weights_size()) +
+                          " weights");
+    }
+    if (static_cast<std::uint32_t>(layer.biases_size()) != layer.rows()) {
+      invalid(origin, where + " has " + std::to_string(layer.rows()) + " rows but " +
+                          std::to_string(layer.biases_size()) + " biases");
+    }
+    if (l == 0) {
+      sizes.push_back(static_cast<int>(layer.cols()));
+    } else if (static_cast<int>(layer.cols()) != sizes.back()) {
+      invalid(origin, where + " takes " + std::to_string(layer.cols()) +
+                          " inputs but the previous layer outputs " + std::to_string(sizes.back()));
+    }
+    if (!allFinite({layer.weights().data(), static_cast<std::size_t>(layer.weights_size())}) ||
+        !allFinite({layer.biases().data(), static_cast<std::size_t>(layer.biases_size())})) {
+      invalid(origin, where + " contains a non-finite number");
+    }
+    sizes.push_back(static_cast<int>(layer.rows()));
+  }
+  return sizes;
+}
+
+// Copies a validated Network message with the given sizes into a buffer of net's layout.
+void fromProto(const Network& msg, const Mlp<float>& net, float* buffer) {
+  for (int l = 0; l < net.numLayers(); ++l) {
+    const Layer& layer = msg.layers(l);
+    auto w = net.weightIn(buffer, l);
+    auto b = net.biasIn(buffer, l);
+    std::copy(layer.weights().begin(), layer.weights().end(), w.data());
+    std::copy(layer.biases().begin(), layer.biases().end(), b.data());
+  }
+}
+
+Mlp<float> netFromProto(const Network& msg, const std::string& origin, const std::string& name) {
+  Mlp<float> net(shapeOf(msg, origin, name));
+  fromProto(msg, net, net.params().data());
+  return net;
+}
+
+void adamToProto(const Mlp<float>& net, const AdamMoments& adam, AdamState* out) {
+  out->set_step(adam.step);
+  toProto(net, adam.m, out->mutable_first_moment());
+  toProto(net, adam.v, out->mutable_second_moment());
+}
+
+AdamMoments adamFromProto(const AdamState& msg, const Mlp<float>& net, const std::string& origin,
+                          const std::string& name) {
+  AdamMoments adam;
+  adam.step = msg.step();
+  for (int k = 0; k < 2; ++k) {
+    const Network& moment = k == 0 ? msg.first_moment() : msg.second_moment();
+    const std::string mname = name + (k == 0 ? " first moment" : " second moment");
+    if (shapeOf(moment, origin, mname) != net.sizes()) {
+      invalid(origin, mname + " does not match the network's shape");
+    }
+    std::vector<float>& dst = k == 0 ? adam.m : adam.v;
+    dst.assign(net.numParams(), 0.0f);
+    fromProto(moment, net, dst.data());
+  }
+  return adam;
+}
+
+std::string nowUtc() {
+  const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+std::string errnoText() { return std::strerror(errno); }
+
+}  // namespace
+
+std::uint64_t fnv1a64(std::span<const char> bytes) {
+  std::uint64_t h = 14695981039346656037ull;
+  for (char c : bytes) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+void validateCheckpoint(const Checkpoint& ckpt) {
+  const std::string origin = "checkpoint";
+  if (ckpt.policy.numLayers() == 0) invalid(origin, "policy network is empty");
+  if (ckpt.value.numLayers() == 0) invalid(origin, "value network is empty");
+  if (ckpt.value.inputDim() != ckpt.obsDim()) {
+    invalid(origin, "value network input " + std::to_string(ckpt.value.inputDim()) +
+                        " != policy input " + std::to_string(ckpt.obsDim()));
+  }
+  if (ckpt.value.outputDim() != 1) {
+    invalid(origin, "value network outputs " + std::to_string(ckpt.value.outputDim()) +
+                        " values, expected 1");
+  }
+  if (ckpt.normalizer.dim() != ckpt.obsDim()) {
+    invalid(origin, "normalizer has " + std::to_string(ckpt.normalizer.dim()) +
+                        " features, obs_dim is " + std::to_string(ckpt.obsDim()));
+  }
+  if (!ckpt.features.empty() && static_cast<int>(ckpt.features.size()) != ckpt.obsDim()) {
+    invalid(origin, "feature schema has " + std::to_string(ckpt.features.size()) +
+                        " entries, obs_dim is " + std::to_string(ckpt.obsDim()));
+  }
+  if (!allFinite(ckpt.policy.params())) invalid(origin, "policy contains a non-finite number");
+  if (!allFinite(ckpt.value.params())) invalid(origin, "value contains a non-finite number");
+  if (ckpt.resume) {
+    const auto check = [&](const AdamMoments& a, const Mlp<float>& net, const char* name) {
+      if (a.m.size() != net.numParams() || a.v.size() != net.numParams()) {
+        invalid(origin, std::string(name) + " Adam moments have " + std::to_string(a.m.size()) +
+                            "/" + std::to_string(a.v.size()) + " values, network has " +
+                            std::to_string(net.numParams()));
+      }
+    };
+    check(ckpt.resume->policy_adam, ckpt.policy, "policy");
+    check(ckpt.resume->value_adam, ckpt.value, "value");
+  }
+}
+
+std::string serializeCheckpoint(const Checkpoint& ckpt) {
+  validateCheckpoint(ckpt);
+  Payload payload;
+  payload.set_role(ckpt.role == PolicyRole::kHero ? ROLE_HERO : ROLE_ADVERSARY);
+  payload.set_obs_dim(static_cast<std::uint32_t>(ckpt.obsDim()));
+  payload.set_act_dim(static_cast<std::uint32_t>(ckpt.actDim()));
+  toProto(ckpt.policy, ckpt.policy.params(), payload.mutable_policy());
+  toProto(ckpt.value, ckpt.value.params(), payload.mutable_value());
+  auto* norm = payload.mutable_normalizer();
+  norm->set_count(ckpt.normalizer.count());
+  norm->mutable_mean()->Add(ckpt.normalizer.mean().begin(), ckpt.normalizer.mean().end());
+  norm->mutable_m2()->Add(ckpt.normalizer.m2().begin(), ckpt.normalizer.m2().end());
+  norm->set_clip(ckpt.normalizer.clip());
+  norm->set_eps(ckpt.normalizer.eps());
+  norm->set_frozen(ckpt.normalizer.frozen());
+  for (const FeatureInfo& f : ckpt.features) {
+    Feature* out = payload.add_features();
+    out->set_name(f.name);
+    out->set_group(f.group);
+    out->set_unit(f.unit);
+    out->set_lo(f.lo);
+    out->set_hi(f.hi);
+  }
+  auto* prov = payload.mutable_provenance();
+  prov->set_command_line(ckpt.provenance.command_line);
+  prov->set_seed(ckpt.provenance.seed);
+  prov->set_git_commit(ckpt.provenance.git_commit);
+  prov->set_episodes_trained(ckpt.provenance.episodes_trained);
+  for (const auto& [k, v] : ckpt.provenance.final_metrics) (*prov->mutable_final_metrics())[k] = v;
+  prov->set_phase(ckpt.provenance.phase);
+  prov->set_created_utc(ckpt.provenance.created_utc.empty() ? nowUtc()
+                                                            : ckpt.provenance.created_utc);
+  if (ckpt.resume) {
+    auto* r = payload.mutable_resume();
+    adamToProto(ckpt.policy, ckpt.resume->policy_adam, r->mutable_policy_adam());
+    adamToProto(ckpt.value, ckpt.resume->value_adam, r->mutable_value_adam());
+    r->set_rng_state(ckpt.resume->rng_state);
+    r->set_updates(ckpt.resume->updates);
+  }
+  CheckpointFile file;
+  file.set_magic(kMagic);
+  file.set_format_version(kFormatVersion);
+  {
+    // Deterministic (sorted map keys): the same checkpoint always gives the same bytes.
+    google::protobuf::io::StringOutputStream raw(file.mutable_payload());
+    google::protobuf::io::CodedOutputStream coded(&raw);
+    coded.SetSerializationDeterministic(true);
+    if (!payload.SerializeToCodedStream(&coded)) {
+      throw std::runtime_error("checkpoint: payload serialization failed");
+    }
+  }
+  file.set_checksum(fnv1a64(file.payload()));
+  std::string out;
+  if (!file.SerializeToString(&out)) throw std::runtime_error("checkpoint: serialization failed");
+  return out;
+}
+
+Checkpoint parseCheckpoint(const std::string& bytes, const std::string& origin) {
+  if (bytes.empty()) corrupt(origin, "checkpoint file is empty");
+  CheckpointFile file;
+  if (!file.ParseFromString(bytes)) {
+    corrupt(origin,
+            "not a readable checkpoint (protobuf parse failed: file truncated or not a "
+            "checkpoint)");
+  }
+  if (file.magic() != kMagic) {
+    corrupt(origin, "not a checkpoint (magic '" + file.magic() + "', expected '" + kMagic + "')");
+  }
+  if (file.format_version() != kFormatVersion) {
+    corrupt(origin, "unsupported checkpoint format version " +
+                        std::to_string(file.format_version()) + " (this build reads " +
+                        std::to_string(kFormatVersion) + ")");
+  }
+  if (file.payload().empty()) corrupt(origin, "checkpoint has no payload (file truncated?)");
+  const std::uint64_t sum = fnv1a64(file.payload());
+  if (sum != file.checksum()) {
+    std::ostringstream msg;
+    msg << "checksum mismatch (stored " << std::hex << file.checksum() << ", computed " << sum
+        << "): file is corrupted";
+    corrupt(origin, msg.str());
+  }
+  Payload payload;
+  if (!payload.ParseFromString(file.payload())) corrupt(origin, "payload does not parse");
+
+  Checkpoint ckpt;
+  switch (payload.role()) {
+    case ROLE_HERO:
+      ckpt.role = PolicyRole::kHero;
+      break;
+    case ROLE_ADVERSARY:
+      ckpt.role = PolicyRole::kAdversary;
+      break;
+    default:
+      invalid(origin, "role is unspecified or unknown (" + std::to_string(payload.role()) + ")");
+  }
+  ckpt.policy = netFromProto(payload.policy(), origin, "policy network");
+  ckpt.value = netFromProto(payload.value(), origin, "value network");
+  if (ckpt.policy.inputDim() != static_cast<int>(payload.obs_dim())) {
+    invalid(origin, "policy input " + std::to_string(ckpt.policy.inputDim()) + " != obs_dim " +
+                        std::to_string(payload.obs_dim()));
+  }
+  if (ckpt.policy.outputDim() != static_cast<int>(payload.act_dim())) {
+    invalid(origin, "policy output " + std::to_string(ckpt.policy.outputDim()) + " != act_dim " +
+                        std::to_string(payload.act_dim()));
+  }
+  const auto& nm = payload.normalizer();
+  if (nm.mean_size() != static_cast<int>(payload.obs_dim()) || nm.m2_size() != nm.mean_size()) {
+    invalid(origin, "normalizer has " + std::to_string(nm.mean_size()) + " means and " +
+                        std::to_string(nm.m2_size()) + " m2 values, obs_dim is " +
+                        std::to_string(payload.obs_dim()));
+  }
+  try {
+    ckpt.normalizer = Normalizer(static_cast<int>(payload.obs_dim()));
+    ckpt.normalizer.setState(nm.count(), {nm.mean().begin(), nm.mean().end()},
+                             {nm.m2().begin(), nm.m2().end()}, nm.clip(), nm.eps(), nm.frozen());
+  } catch (const std::invalid_argument& e) {
+    invalid(origin, e.what());
+  }
+  for (const Feature& f : payload.features()) {
+    ckpt.features.push_back({f.name(), f.group(), f.unit(), f.lo(), f.hi()});
+  }
+  const auto& prov = payload.provenance();
+  ckpt.provenance.command_line = prov.command_line();
+  ckpt.provenance.seed = prov.seed();
+  ckpt.provenance.git_commit = prov.git_commit();
+  ckpt.provenance.episodes_trained = prov.episodes_trained();
+  for (const auto& [k, v] : prov.final_metrics()) ckpt.provenance.final_metrics[k] = v;
+  ckpt.provenance.phase = prov.phase();
+  ckpt.provenance.created_utc = prov.created_utc();
+  if (payload.has_resume()) {
+    ResumeState r;
+    r.policy_adam =
+        adamFromProto(payload.resume().policy_adam(), ckpt.policy, origin, "policy Adam");
+    r.value_adam = adamFromProto(payload.resume().value_adam(), ckpt.value, origin, "value Adam");
+    r.rng_state = payload.resume().rng_state();
+    r.updates = payload.resume().updates();
+    ckpt.resume = std::move(r);
+  }
+  try {
+    validateCheckpoint(ckpt);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(origin + ": " + e.what());
+  }
+  return ckpt;
+}
+
+void saveCheckpoint(const std::string& path, const Checkpoint& ckpt) {
+  const std::string bytes = serializeCheckpoint(ckpt);
+  namespace fs = std::filesystem;
+  const fs::path target(path);
+  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  std::string tmpl = (dir / ("." + target.filename().string() + ".tmp.XXXXXX")).string();
+  const int fd = mkstemp(tmpl.data());
+  if (fd < 0) {
+    throw std::runtime_error(path + ": cannot create temporary file in " + dir.string() + ": " +
+                             errnoText());
+  }
+  const auto fail = [&](const std::string& what) {
+    const std::string err = errnoText();
+    ::close(fd);
+    ::unlink(tmpl.c_str());
+    throw std::runtime_error(path + ": " + what + ": " + err);
+  };
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      fail("write failed");
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  if (::fchmod(fd, 0644) != 0) fail("chmod failed");
+  if (::fsync(fd) != 0) fail("fsync failed");
+  if (::close(fd) != 0) {
+    const std::string err = errnoText();
+    ::unlink(tmpl.c_str());
+    throw std::runtime_error(path + ": close failed: " + err);
+  }
+  if (std::rename(tmpl.c_str(), path.c_str()) != 0) {
+    const std::string err = errnoText();
+    ::unlink(tmpl.c_str());
+    throw std::runtime_error(path + ": rename failed: " + err);
+  }
+  const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY);
+  if (dfd >= 0) {
+    ::fsync(dfd);
+    ::close(dfd);
+  }
+}
+
+Checkpoint loadCheckpoint(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path + ": cannot open checkpoint: " + errnoText());
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  if (in.bad()) throw std::runtime_error(path + ": read error");
+  return parseCheckpoint(ss.str(), path);
+}
+
+}  // namespace utm::policy

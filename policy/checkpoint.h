@@ -1,0 +1,93 @@
+// Policy checkpoints: the in-memory form (Checkpoint) and binary protobuf files
+// (policy/checkpoint.proto). Files are written atomically (temporary file in the same directory,
+// fsync, rename, fsync of the directory) and verified on load (magic, version, FNV-1a 64
+// checksum of the payload, layer shapes, dimension chain, finite numbers).
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "policy/mlp.h"
+#include "policy/normalizer.h"
+
+namespace utm::policy {
+
+/// Which agent a policy flies.
+enum class PolicyRole : std::uint8_t { kHero, kAdversary };
+
+/// One observation feature (order = network input order).
+struct FeatureInfo {
+  std::string name;   ///< e.g. "adv_rel_x"
+  std::string group;  ///< e.g. "adversary"
+  std::string unit;   ///< e.g. "m"
+  double lo = 0.0;    ///< nominal lower bound [unit]
+  double hi = 0.0;    ///< nominal upper bound [unit], >= lo
+};
+
+/// Where a policy came from.
+struct Provenance {
+  std::string command_line;
+  std::uint64_t seed = 0;
+  std::string git_commit;
+  std::uint64_t episodes_trained = 0;
+  std::map<std::string, double> final_metrics;
+  std::string phase;        ///< "1", "2", "s1", "s2", ...
+  std::string created_utc;  ///< ISO 8601; filled by saveCheckpoint() when empty
+};
+
+/// Adam state of one network, moments in the network's params() layout.
+struct AdamMoments {
+  std::uint64_t step = 0;
+  std::vector<float> m;
+  std::vector<float> v;
+};
+
+/// Optional state to resume training bit-for-bit.
+struct ResumeState {
+  AdamMoments policy_adam;
+  AdamMoments value_adam;
+  std::string rng_state;  ///< textual std::mt19937_64 state
+  std::uint64_t updates = 0;
+};
+
+/// Everything a trained policy needs to act, be explained, and be trained further.
+struct Checkpoint {
+  PolicyRole role = PolicyRole::kHero;
+  Mlp<float> policy;                  ///< obs_dim -> ... -> act_dim logits
+  Mlp<float> value;                   ///< obs_dim -> ... -> 1
+  Normalizer normalizer;              ///< dim == obs_dim
+  std::vector<FeatureInfo> features;  ///< empty or obs_dim entries
+  Provenance provenance;
+  std::optional<ResumeState> resume;
+
+  int obsDim() const { return policy.inputDim(); }
+  int actDim() const { return policy.outputDim(); }
+};
+
+/// Checks internal consistency (dims chain, value output 1, normaliser/feature sizes, Adam
+/// moment sizes, finite weights). Throws std::invalid_argument naming the problem.
+void validateCheckpoint(const Checkpoint& ckpt);
+
+/// Serialises (validating first) to the file format's bytes.
+std::string serializeCheckpoint(const Checkpoint& ckpt);
+/// Parses and validates file bytes; `origin` names the source in error messages.
+/// Throws std::runtime_error for format/checksum problems, std::invalid_argument for invalid
+/// content.
+Checkpoint parseCheckpoint(const std::string& bytes, const std::string& origin = "<memory>");
+
+/// Writes atomically to `path` (temp file in the same directory + fsync + rename). Throws
+/// std::runtime_error on I/O failure (the previous file, if any, is left untouched).
+void saveCheckpoint(const std::string& path, const Checkpoint& ckpt);
+/// Reads and validates `path`. Throws std::runtime_error (missing/unreadable, not a
+/// checkpoint, truncated, checksum mismatch) or std::invalid_argument (shapes, non-finite
+/// values), each message starting with the path.
+Checkpoint loadCheckpoint(const std::string& path);
+
+/// FNV-1a 64-bit hash of `bytes`.
+std::uint64_t fnv1a64(std::span<const char> bytes);
+
+}  // namespace utm::policy
