@@ -311,6 +311,7 @@ class Validator {
     checkAdversaryRules();
     checkPhase();
     checkOctomapFile();
+    checkOutputs();
     throwFirst();
   }
 
@@ -648,7 +649,32 @@ class Validator {
       if (a.has_controller()) checkController(a, at("controller"));
       if (a.role() == ADVERSARY) has_adversary_ = true;
     }
-    if (hero < 0) complain(agents, "no agent has role HERO (a scenario needs exactly one)");
+    if (hero < 0) {
+      complain(agents, "no agent has role HERO (a scenario needs exactly one)");
+    } else {
+      checkStartSeparation(hero);
+    }
+  }
+
+  // Reports an agent that starts within the collision radius of the Hero (Hero-Friend and
+  // Hero-Adversary contacts are collisions, so the episode would begin in one).
+  void checkStartSeparation(int hero) {
+    const Agent& h = s_.agent(hero);
+    const double radius = s_.simulation().collision_radius_m();
+    if (!h.has_start() || !(radius > 0.0)) return;
+    const utm::Vec3 hero_start = toVec3(h.start());
+    for (int i = 0; i < s_.agent_size(); ++i) {
+      const Agent& a = s_.agent(i);
+      if (i == hero || !a.has_start()) continue;
+      const utm::Vec3 v = toVec3(a.start());
+      const double d = (v - hero_start).norm();
+      if (d < radius) {
+        fail(root()("agent", i)("start"), formatPoint(v),
+             formatDouble(d) + " m from the HERO's start agent[" + std::to_string(hero) +
+                 "].start, closer than simulation.collision_radius_m = " + formatDouble(radius) +
+                 " (the episode would begin in a collision)");
+      }
+    }
   }
 
   void checkController(Agent& a, const FieldPath& at) {
@@ -722,6 +748,23 @@ class Validator {
     if (!s_.has_octomap_file()) return;
     if (const auto path = checkFile(s_.octomap_file(), root()("octomap_file"), "octomap file")) {
       s_.set_octomap_file(path->string());
+    }
+  }
+
+  // Output paths must be non-empty when given and must not name the same file.
+  void checkOutputs() {
+    const FieldPath at = root()("outputs");
+    const Outputs& out = s_.outputs();
+    if (out.has_fcd_output() && out.fcd_output().empty()) {
+      fail(at("fcd_output"), quote(""), "empty output path (omit the field for no FCD output)");
+    }
+    if (out.has_summary_json() && out.summary_json().empty()) {
+      fail(at("summary_json"), quote(""), "empty output path (omit the field for no summary)");
+    }
+    if (!out.fcd_output().empty() && fs::path(out.fcd_output()).lexically_normal() ==
+                                         fs::path(out.summary_json()).lexically_normal()) {
+      fail(at("summary_json"), quote(out.summary_json()),
+           "same file as outputs.fcd_output (one would overwrite the other)");
     }
   }
 

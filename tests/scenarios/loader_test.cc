@@ -198,6 +198,14 @@ const BadCase kBadCases[] = {
     {"octomap_file_not_found", 6, 1, "octomap_file",
      "octomap_file = \"maps/no_such_city.bt\": octomap file not found: "},
     {"phase_unspecified", 12, 1, "phase", "phase = PHASE_UNSPECIFIED: must be"},
+    {"start_in_collision", 15, 3, "agent[1].start",
+     "agent[1].start = (0, 1, 0): 1 m from the HERO's start agent[0].start, closer than "
+     "simulation.collision_radius_m = 1.5"},
+    // Outputs.
+    {"outputs_same_file", 14, 3, "outputs.summary_json",
+     "outputs.summary_json = \"./out/run.xml\": same file as outputs.fcd_output"},
+    {"outputs_empty_path", 13, 3, "outputs.fcd_output",
+     "outputs.fcd_output = \"\": empty output path"},
 };
 
 class BadScenarioTest : public testing::TestWithParam<BadCase> {};
@@ -550,7 +558,7 @@ TEST(Robustness, OneMegabyteLines) {
   // A 1 MB id is valid but is echoed truncated in messages.
   {
     std::string text = kValid;
-    text += "agent { id: \"" + big + "\" role: FRIEND start { x: 1 y: 1 z: 0 } }\n";
+    text += "agent { id: \"" + big + "\" role: FRIEND start { x: 3 y: 0 z: 0 } }\n";
     text += "agent { id: \"" + big + "\" role: ADVERSARY start { x: 1 y: 2 z: 0 } }\n";
     const ScenarioError e = parseError(text);
     EXPECT_EQ(e.field_path(), "agent[1].goal");  // the Friend has no goal (earliest error)
