@@ -1,8 +1,9 @@
 #include "tools/traci/command_processor.h"
 
+#include <libsumo/TraCIConstants.h>
+
 #include <algorithm>
 #include <cmath>
-#include <libsumo/TraCIConstants.h>
 #include <utility>
 
 #include "tools/traci/framing.h"
@@ -358,8 +359,8 @@ bool CommandProcessor::WriteSubscriptionResult(const Subscription& s, Writer* ou
     Reader arg(s.args[i]);
     Writer value;
     std::string var_error;
-    const VarStatus status = WriteVariable(s.command, s.variables[i], s.object_id, arg, value,
-                                           &var_error);
+    const VarStatus status =
+        WriteVariable(s.command, s.variables[i], s.object_id, arg, value, &var_error);
     content.UByte(s.variables[i]);
     if (status == VarStatus::kOk) {
       content.UByte(libsumo::RTYPE_OK);
@@ -391,8 +392,9 @@ void CommandProcessor::Subscribe(ClientSession& session, int command,
     if (VariableHasParameter(var)) {
       const std::size_t start = r.position();
       r.TypedString();
-      if (r.ok()) arg.assign(content.begin() + static_cast<std::ptrdiff_t>(start),
-                             content.begin() + static_cast<std::ptrdiff_t>(r.position()));
+      if (r.ok())
+        arg.assign(content.begin() + static_cast<std::ptrdiff_t>(start),
+                   content.begin() + static_cast<std::ptrdiff_t>(r.position()));
     }
     s.variables.push_back(var);
     s.args.push_back(std::move(arg));
@@ -420,14 +422,14 @@ void CommandProcessor::Subscribe(ClientSession& session, int command,
     Reader arg(s.args[i]);
     Writer ignored;
     std::string error;
-    const VarStatus status = WriteVariable(command, s.variables[i], s.object_id, arg, ignored,
-                                           &error);
+    const VarStatus status =
+        WriteVariable(command, s.variables[i], s.object_id, arg, ignored, &error);
     if (status != VarStatus::kOk) {
-      AppendStatus(*out, command, libsumo::RTYPE_ERR,
-                   "Subscription to " + DomainName(command) + " '" + s.object_id + "' failed: " +
-                       (status == VarStatus::kUnsupported
-                            ? "unsupported variable " + Hex(s.variables[i])
-                            : error));
+      AppendStatus(
+          *out, command, libsumo::RTYPE_ERR,
+          "Subscription to " + DomainName(command) + " '" + s.object_id + "' failed: " +
+              (status == VarStatus::kUnsupported ? "unsupported variable " + Hex(s.variables[i])
+                                                 : error));
       return;
     }
   }

@@ -18,11 +18,11 @@ namespace utm::traci {
 
 /// One variable subscription of a client (vehicle 0xd4 or simulation 0xdb).
 struct Subscription {
-  int command = 0;        ///< CMD_SUBSCRIBE_VEHICLE_VARIABLE or CMD_SUBSCRIBE_SIM_VARIABLE
-  std::string object_id;  ///< vehicle id (any string, usually "", for the simulation domain)
-  double begin = 0.0;     ///< first time [s] results are sent; INVALID_DOUBLE_VALUE = at once
-  double end = 0.0;       ///< last time [s] results are sent; INVALID_DOUBLE_VALUE = forever
-  std::vector<int> variables;                   ///< variable ids, in request order
+  int command = 0;             ///< CMD_SUBSCRIBE_VEHICLE_VARIABLE or CMD_SUBSCRIBE_SIM_VARIABLE
+  std::string object_id;       ///< vehicle id (any string, usually "", for the simulation domain)
+  double begin = 0.0;          ///< first time [s] results are sent; INVALID_DOUBLE_VALUE = at once
+  double end = 0.0;            ///< last time [s] results are sent; INVALID_DOUBLE_VALUE = forever
+  std::vector<int> variables;  ///< variable ids, in request order
   std::vector<std::vector<std::uint8_t>> args;  ///< per variable: raw parameter bytes (or empty)
 };
 

@@ -61,7 +61,8 @@ bool Incomplete(const MessageAssembler& a) { return a.partial() && !a.first_comp
 }  // namespace
 
 struct Server::Impl {
-  Impl(Backend& b, ServerOptions o) : backend(b), options(std::move(o)), processor(b, options.version) {}
+  Impl(Backend& b, ServerOptions o)
+      : backend(b), options(std::move(o)), processor(b, options.version) {}
 
   Backend& backend;
   ServerOptions options;
@@ -147,9 +148,8 @@ struct Server::Impl {
 
   bool GateOpen() const {
     if (!initial_complete) return false;
-    return std::none_of(clients.begin(), clients.end(), [](const auto& c) {
-      return !c->dead && c->participant && !c->ordered;
-    });
+    return std::none_of(clients.begin(), clients.end(),
+                        [](const auto& c) { return !c->dead && c->participant && !c->ordered; });
   }
 
   /// The ordered participant whose commands are served now (lowest order that is not waiting).
@@ -315,8 +315,7 @@ struct Server::Impl {
       if (c->timing_partial && now - c->partial_since > message_timeout) {
         Drop(*c, dropped_timeout);
       } else if (options.idle_timeout_s > 0 && someone_waits && c->participant && !c->waiting &&
-                 now - c->last_activity >
-                     std::chrono::duration<double>(options.idle_timeout_s)) {
+                 now - c->last_activity > std::chrono::duration<double>(options.idle_timeout_s)) {
         Drop(*c, dropped_timeout);
       }
     }
@@ -380,8 +379,8 @@ Server::Server(Backend& backend, ServerOptions options)
   const int one = 1;
   ::setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
   if (::bind(fd, reinterpret_cast<const sockaddr*>(&addr), sizeof addr) != 0) {
-    throw std::runtime_error(Errno("TraCI bind to " + o.bind_address + ":" +
-                                   std::to_string(o.port)));
+    throw std::runtime_error(
+        Errno("TraCI bind to " + o.bind_address + ":" + std::to_string(o.port)));
   }
   if (::listen(fd, 64) != 0) throw std::runtime_error(Errno("listen"));
   socklen_t len = sizeof addr;
@@ -410,8 +409,12 @@ void Server::Stop() {
 
 ServerStats Server::stats() const {
   const Impl& i = *impl_;
-  return {i.accepted.load(),           i.closed_by_client.load(), i.dropped_bad_length.load(),
-          i.dropped_timeout.load(),    i.dropped_socket_error.load(), i.messages.load(),
+  return {i.accepted.load(),
+          i.closed_by_client.load(),
+          i.dropped_bad_length.load(),
+          i.dropped_timeout.load(),
+          i.dropped_socket_error.load(),
+          i.messages.load(),
           i.steps.load()};
 }
 

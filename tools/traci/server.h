@@ -42,13 +42,13 @@ struct ServerOptions {
 
 /// Counters for monitoring and tests (monotonic, readable from any thread).
 struct ServerStats {
-  std::uint64_t accepted = 0;             ///< connections accepted
-  std::uint64_t closed_by_client = 0;     ///< close command or orderly socket shutdown
-  std::uint64_t dropped_bad_length = 0;   ///< message length field out of range
-  std::uint64_t dropped_timeout = 0;      ///< partial message or idle timeout
-  std::uint64_t dropped_socket_error = 0; ///< reset or other socket error
-  std::uint64_t messages = 0;             ///< messages processed
-  std::uint64_t steps = 0;                ///< Backend::Step() calls
+  std::uint64_t accepted = 0;              ///< connections accepted
+  std::uint64_t closed_by_client = 0;      ///< close command or orderly socket shutdown
+  std::uint64_t dropped_bad_length = 0;    ///< message length field out of range
+  std::uint64_t dropped_timeout = 0;       ///< partial message or idle timeout
+  std::uint64_t dropped_socket_error = 0;  ///< reset or other socket error
+  std::uint64_t messages = 0;              ///< messages processed
+  std::uint64_t steps = 0;                 ///< Backend::Step() calls
 };
 
 class Server {

@@ -1,8 +1,9 @@
 #include "tools/traci/storage.h"
 
+#include <libsumo/TraCIConstants.h>
+
 #include <bit>
 #include <cstring>
-#include <libsumo/TraCIConstants.h>
 
 namespace utm::traci {
 namespace {
@@ -114,7 +115,8 @@ std::string Reader::String() {
     Fail();
     return {};
   }
-  std::string s(reinterpret_cast<const char*>(data_.data() + pos_), static_cast<std::size_t>(length));
+  std::string s(reinterpret_cast<const char*>(data_.data() + pos_),
+                static_cast<std::size_t>(length));
   pos_ += static_cast<std::size_t>(length);
   return s;
 }

@@ -1,7 +1,8 @@
 #include "tools/traci/variables.h"
 
-#include <cmath>
 #include <libsumo/TraCIConstants.h>
+
+#include <cmath>
 
 namespace utm::traci {
 

@@ -2,10 +2,11 @@
 // (unmodified): 100 steps with position3D checked against the LinearBackend trajectory,
 // moveToXY, the utm.external switch, vehicle and simulation subscriptions, an error reply, close.
 // usage: traci_libtraci_client PATH/TO/utm_traci_testserver     (exit status 0 = pass)
-#include <csignal>
-#include <cmath>
-#include <cstdio>
 #include <libsumo/libtraci.h>
+
+#include <cmath>
+#include <csignal>
+#include <cstdio>
 #include <memory>
 #include <string>
 

@@ -73,8 +73,7 @@ class LinearBackend : public Backend {
     VehicleState s;
     s.position = PositionOf(*d);
     s.speed = d->external ? 0.0 : d->velocity.norm();
-    const double heading =
-        std::atan2(d->velocity.x(), d->velocity.y()) * 180.0 / std::numbers::pi;
+    const double heading = std::atan2(d->velocity.x(), d->velocity.y()) * 180.0 / std::numbers::pi;
     s.angle = d->angle ? *d->angle : std::fmod(heading + 360.0, 360.0);
     s.type_id = "quadcopter";
     s.route_id = "route_" + d->id;
