@@ -1,0 +1,51 @@
+// Sanity check: model-parameter randomisation (Adebayo et al. style).
+//
+// The XAI library has no access to weights, so the caller supplies the randomised model(s):
+// one fully re-initialised network, or a cascade (output layer re-initialised, then the next
+// layer down, ...), each as a PolicyModel. For each randomised model R and the trained model T,
+// saliency is computed on the same decisions with the same target and action, and reported:
+//   spearman          Spearman of the per-feature mean |saliency| vectors of T and R (primary;
+//                     a meaningful explanation gives |rho| well below 1, ideally near 0)
+//   kendall           Kendall tau-b of the same vectors
+//   mean_per_decision mean over decisions of the Spearman of the per-decision |saliency| rows
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "xai/attribution.h"
+#include "xai/decision.h"
+#include "xai/policy_model.h"
+
+namespace utm::xai {
+
+/// A model with a label, e.g. "full" or "cascade:output".
+struct NamedModel {
+  std::string name;
+  const PolicyModel* model = nullptr;  ///< not owned; same shape as the trained model
+};
+
+struct RandomisationStage {
+  std::string name;
+  double spearman = 0.0;
+  double kendall = 0.0;
+  double mean_per_decision = 0.0;  ///< NaN if no decision row had non-constant saliency
+  std::vector<double> mean_abs;    ///< mean |saliency| of the randomised model per feature
+};
+
+struct RandomisationCheck {
+  int decisions = 0;
+  std::vector<RandomisationStage> stages;  ///< in the order given
+};
+
+/// Compares saliency of `trained` with each randomised model over a sample of `decisions`
+/// (max_decisions >= 1, sampled with `seed`). Throws std::invalid_argument on a null or
+/// mis-shaped model.
+RandomisationCheck randomisationCheck(const PolicyModel& trained,
+                                      std::span<const NamedModel> randomised,
+                                      std::span<const Decision> decisions, AttributionTarget target,
+                                      int max_decisions = 1000, std::uint64_t seed = 19);
+
+}  // namespace utm::xai
