@@ -1,0 +1,62 @@
+cmake_minimum_required(VERSION 3.25)
+project(utm_sim VERSION 0.1.0 LANGUAGES CXX)
+
+# UTM corridor simulator: one build, one library per top-level folder.
+# Dependency order (one way): utm <- scenarios <- policy <- training, xai <- tools.
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(UTM_NATIVE "Compile with -march=native (binaries become machine-specific)" OFF)
+option(UTM_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(UTM_BUILD_TESTS "Build unit/integration tests and benchmarks" ON)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+# GCC 12 reports false -Wrestrict positives inside std::string at -O2 (GCC PR 105651).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  add_compile_options(-Wno-restrict)
+endif()
+if(UTM_NATIVE)
+  add_compile_options(-march=native)
+endif()
+if(UTM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Protobuf REQUIRED)
+find_package(octomap REQUIRED)
+find_package(ompl REQUIRED)
+find_package(fmt REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Threads REQUIRED)
+
+# Library helper: every .cc in the folder is a source of the library.
+function(utm_library name dir)
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc
+       ${CMAKE_CURRENT_SOURCE_DIR}/*.proto)
+  add_library(${name} STATIC ${srcs} ${PROJECT_SOURCE_DIR}/utm/geometry.h)
+  set_target_properties(${name} PROPERTIES LINKER_LANGUAGE CXX)
+  target_include_directories(${name} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+    $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}>)
+endfunction()
+
+add_subdirectory(utm)
+add_subdirectory(scenarios)
+add_subdirectory(policy)
+add_subdirectory(training)
+add_subdirectory(xai)
+add_subdirectory(tools)
+
+if(UTM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

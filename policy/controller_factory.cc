@@ -1,0 +1,52 @@
+#include "policy/controller_factory.h"
+
+#include <fmt/format.h>
+
+#include <map>
+#include <stdexcept>
+
+#include "policy/checkpoint.h"
+#include "policy/policy_controller.h"
+#include "policy/scripted_controllers.h"
+
+namespace utm::policy {
+
+std::vector<std::unique_ptr<Controller>> makeControllers(const scenario::Scenario& scenario,
+                                                         const World& world) {
+  std::map<std::string, Checkpoint> cache;
+  std::vector<std::unique_ptr<Controller>> out;
+  for (int i = 0; i < scenario.agent_size(); ++i) {
+    const scenario::Controller& c = scenario.agent(i).controller();
+    const bool adversary = world.agents[i].role == Role::kAdversary;
+    if (c.has_policy()) {
+      const std::string& path = c.policy().checkpoint();
+      auto it = cache.find(path);
+      if (it == cache.end()) it = cache.emplace(path, loadCheckpoint(path)).first;
+      const PolicyRole want = adversary ? PolicyRole::kAdversary : PolicyRole::kHero;
+      if (it->second.role != want) {
+        throw std::runtime_error(fmt::format("{}: a {} policy cannot fly agent '{}'", path,
+                                             adversary ? "hero" : "adversary",
+                                             world.agents[i].id));
+      }
+      try {
+        out.push_back(std::make_unique<PolicyController>(it->second, c.policy().greedy()));
+      } catch (const std::invalid_argument& e) {
+        throw std::runtime_error(fmt::format("{}: {}", path, e.what()));
+      }
+    } else if (c.has_pursuit() || (adversary && !c.has_route_follower())) {
+      out.push_back(std::make_unique<PursuitInterceptor>(c.pursuit().lead_time_s()));
+    } else {
+      out.push_back(std::make_unique<RouteFollower>());
+    }
+  }
+  return out;
+}
+
+std::vector<Controller*> rawPointers(const std::vector<std::unique_ptr<Controller>>& owned) {
+  std::vector<Controller*> out;
+  out.reserve(owned.size());
+  for (const auto& c : owned) out.push_back(c.get());
+  return out;
+}
+
+}  // namespace utm::policy

@@ -1,0 +1,43 @@
+#include "policy/policy_controller.h"
+
+#include <fmt/format.h>
+
+#include <stdexcept>
+
+#include "utm/actions.h"
+#include "utm/feature_schema.h"
+#include "utm/observation.h"
+
+namespace utm::policy {
+
+PolicyController::PolicyController(const Checkpoint& checkpoint, bool greedy)
+    : actor_(checkpoint.policy, checkpoint.normalizer), role_(checkpoint.role), greedy_(greedy) {
+  const int want = role_ == PolicyRole::kHero ? static_cast<int>(kHeroObsDim)
+                                               : static_cast<int>(kAdversaryObsDim);
+  if (checkpoint.obsDim() != want || checkpoint.actDim() != kNumActions) {
+    throw std::invalid_argument(fmt::format(
+        "policy checkpoint has {} inputs and {} actions; a {} policy needs {} and {}",
+        checkpoint.obsDim(), checkpoint.actDim(),
+        role_ == PolicyRole::kHero ? "hero" : "adversary", want, kNumActions));
+  }
+  obs_.resize(want);
+}
+
+void PolicyController::observe(const World& world, const SimState& state, int self,
+                               std::vector<float>& obs) const {
+  if (role_ == PolicyRole::kAdversary) {
+    obs.resize(kAdversaryObsDim);
+    buildAdversaryObservation(world, state, self, world.hero, obs);
+    return;
+  }
+  obs.resize(kHeroObsDim);
+  const int partner = self == world.hero ? world.friend_ : world.hero;
+  buildHeroObservation(world, state, self, world.adversary, partner, obs);
+}
+
+int PolicyController::act(const World& world, const SimState& state, int self, Rng& rng) {
+  observe(world, state, self, obs_);
+  return greedy_ ? actor_.greedy(obs_) : actor_.sample(obs_, rng);
+}
+
+}  // namespace utm::policy

@@ -1,0 +1,37 @@
+// A trained policy (checkpoint) flying one drone: builds the drone's observation (36-D for
+// Hero/Friend, 18-D for the Adversary), normalises it and picks the greedy or sampled action.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "policy/actor.h"
+#include "policy/checkpoint.h"
+#include "policy/controller.h"
+
+namespace utm::policy {
+
+class PolicyController final : public Controller {
+ public:
+  /// Takes the loaded checkpoint; `greedy` = argmax action, else sampled from pi.
+  /// Throws std::invalid_argument when the checkpoint's input size does not match the
+  /// observation of its role (36 Hero, 18 Adversary) or it has not 6 actions.
+  PolicyController(const Checkpoint& checkpoint, bool greedy);
+
+  /// Hero/Friend drones use the Hero observation (intruder = World::adversary, partner = the
+  /// other of Hero/Friend); adversaries use the Adversary observation with target World::hero.
+  int act(const World& world, const SimState& state, int self, Rng& rng) override;
+
+  /// Fills `obs` for drone `self` as act() does.
+  void observe(const World& world, const SimState& state, int self, std::vector<float>& obs) const;
+
+  Actor& actor() { return actor_; }
+
+ private:
+  Actor actor_;
+  PolicyRole role_;
+  bool greedy_;
+  std::vector<float> obs_;
+};
+
+}  // namespace utm::policy

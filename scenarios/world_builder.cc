@@ -1,0 +1,126 @@
+#include "scenarios/world_builder.h"
+
+#include <fmt/format.h>
+
+#include <stdexcept>
+
+#include "scenarios/obstacles.h"
+#include "scenarios/scenario_error.h"
+#include "utm/rng.h"
+#include "utm/route_planner.h"
+
+namespace utm::scenario {
+
+namespace {
+
+AdversaryMode toMode(AdversaryRules::Mode mode) {
+  switch (mode) {
+    case AdversaryRules::SINGLE_ATTACK:
+      return AdversaryMode::kSingleAttack;
+    case AdversaryRules::PERSISTENT:
+      return AdversaryMode::kPersistent;
+    default:
+      return AdversaryMode::kUnlimited;
+  }
+}
+
+double polylineLength(const utm::Vec3& start, const std::vector<utm::Vec3>& route) {
+  double length = 0.0;
+  utm::Vec3 prev = start;
+  for (const utm::Vec3& w : route) {
+    length += (w - prev).norm();
+    prev = w;
+  }
+  return length;
+}
+
+}  // namespace
+
+utm::Role toRole(scenario::Role role) {
+  switch (role) {
+    case FRIEND:
+      return utm::Role::kFriend;
+    case ADVERSARY:
+      return utm::Role::kAdversary;
+    default:
+      return utm::Role::kHero;
+  }
+}
+
+World buildWorld(const Scenario& s, const std::string& display_name) {
+  World w;
+  w.name = s.name();
+  w.airspace = Aabb{toVec3(s.airspace().min()), toVec3(s.airspace().max())};
+  w.obstacles = toObstacles(s);
+
+  const Simulation& sim = s.simulation();
+  w.sim.dt = sim.dt_s();
+  w.sim.move_delta = sim.move_delta_m();
+  w.sim.collision_radius = sim.collision_radius_m();
+  w.sim.max_steps = sim.max_steps();
+  w.sim.evasion_range = sim.evasion_range_m();
+  w.sim.goal_radius = sim.goal_radius_m();
+  w.sim.separation_shaping = sim.separation_shaping_m();
+  w.sim.cruise_altitude = sim.cruise_altitude_m();
+
+  const Sensors& sensors = s.sensors();
+  w.sensors.camera_range = sensors.camera_range_m();
+  w.sensors.lidar_range = sensors.lidar_range_m();
+  w.sensors.gps_sigma = sensors.gps_noise_sigma_m();
+  w.sensors.v2v = sensors.v2v();
+  w.sensors.ttc_cap = sensors.ttc_cap_s();
+
+  const AdversaryRules& rules = s.adversary();
+  w.rules.mode = toMode(rules.mode());
+  w.rules.max_passes = rules.max_passes();
+  w.rules.pass_radius = rules.pass_radius_m();
+  w.rules.reposition_fraction = rules.reposition_fraction();
+  if (rules.has_target_zone()) w.rules.target_zone = toVec3(rules.target_zone());
+
+  w.start_jitter = s.randomization().start_jitter_m();
+  w.seed = s.seed();
+
+  try {
+    w.clearance = std::make_shared<const ClearanceMap>(
+        w.airspace, w.obstacles, s.planning().octree_resolution_m(), s.octomap_file());
+  } catch (const std::invalid_argument& e) {
+    throw ScenarioError(display_name, 0, 0, "octomap_file", e.what());
+  }
+  w.octomap_obstacles = !s.octomap_file().empty();
+
+  for (int i = 0; i < s.agent_size(); ++i) {
+    const Agent& a = s.agent(i);
+    AgentSpec spec;
+    spec.id = a.id();
+    spec.role = toRole(a.role());
+    spec.start = toVec3(a.start());
+    spec.goal = toVec3(a.goal());
+    if (spec.role != utm::Role::kAdversary) {
+      RouteRequest req;
+      req.start = spec.start;
+      req.goal = spec.goal;
+      req.cruise_altitude_m = w.sim.cruise_altitude;
+      req.airspace = w.airspace;
+      req.obstacles = &w.obstacles;
+      req.clearance_margin_m = s.planning().clearance_margin_m();
+      req.time_limit_s = s.planning().time_limit_s();
+      req.seed = deriveSeed(w.seed, static_cast<std::uint64_t>(i));
+      RouteResult route = planNominalRoute(req);
+      if (route.status != RouteResult::Status::kOk) {
+        throw ScenarioError(display_name, 0, 0, fmt::format("agent[{}]", i),
+                            fmt::format("agent '{}': no nominal route: {}", spec.id,
+                                        route.message));
+      }
+      spec.route = std::move(route.waypoints);
+      spec.nominal_length = polylineLength(spec.start, spec.route);
+    }
+    const int index = static_cast<int>(w.agents.size());
+    if (spec.role == utm::Role::kHero && w.hero < 0) w.hero = index;
+    if (spec.role == utm::Role::kFriend && w.friend_ < 0) w.friend_ = index;
+    if (spec.role == utm::Role::kAdversary && w.adversary < 0) w.adversary = index;
+    w.agents.push_back(std::move(spec));
+  }
+  return w;
+}
+
+}  // namespace utm::scenario

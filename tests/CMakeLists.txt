@@ -1,0 +1,35 @@
+find_package(GTest REQUIRED)
+find_package(benchmark REQUIRED)
+include(GoogleTest)
+
+# One test binary per library; tests mirror the source tree (utm/x.cc -> tests/utm/x_test.cc).
+function(utm_test_suite name dir)
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*_test.cc)
+  if(NOT srcs)
+    return()
+  endif()
+  add_executable(${name} ${srcs})
+  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest_main GTest::gmock)
+  target_compile_definitions(${name} PRIVATE
+    UTM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" UTM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+utm_test_suite(utm_core_tests utm utm_core)
+utm_test_suite(utm_scenarios_tests scenarios utm_scenarios)
+utm_test_suite(utm_policy_tests policy utm_policy)
+utm_test_suite(utm_training_tests training utm_training)
+utm_test_suite(utm_xai_tests xai utm_xai)
+utm_test_suite(utm_tools_tests tools utm_training utm_xai nlohmann_json::nlohmann_json)
+
+# Google Benchmark programs: one per file under tests/bench.
+file(GLOB bench_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*_bench.cc)
+foreach(src ${bench_srcs})
+  get_filename_component(bn ${src} NAME_WE)
+  add_executable(${bn} ${src})
+  target_link_libraries(${bn} PRIVATE utm_training utm_xai benchmark::benchmark)
+  target_compile_definitions(${bn} PRIVATE UTM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endforeach()
+if(TARGET utm_traci)
+  utm_test_suite(utm_traci_tests tools/traci utm_traci)
+endif()

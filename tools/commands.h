@@ -1,0 +1,19 @@
+// Sub-commands of the `utm` program. Each registers its options on the CLI11 app and returns
+// the callback's exit code through the shared `exit_code`.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace utm::tools {
+
+/// Exit codes shared by every sub-command.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitFailure = 1;     ///< runtime failure (I/O, missing checkpoint...)
+inline constexpr int kExitBadInput = 2;    ///< invalid scenario/config: nothing was written
+
+/// `utm validate FILE...`
+void addValidateCommand(CLI::App& app, int& exit_code);
+/// `utm run FILE [--seed N] [--episodes N] [--fcd-output F] [--json]`
+void addRunCommand(CLI::App& app, int& exit_code);
+
+}  // namespace utm::tools

@@ -1,0 +1,24 @@
+// `utm`: the UTM corridor simulator's command-line program.
+#include <CLI/CLI.hpp>
+
+#include <iostream>
+
+#include "tools/commands.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "utm - UAS traffic management corridor simulator with learned, explainable collision "
+      "avoidance (SUMO-style)"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "utm 0.1.0");
+  int exit_code = utm::tools::kExitOk;
+  utm::tools::addValidateCommand(app, exit_code);
+  utm::tools::addRunCommand(app, exit_code);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : utm::tools::kExitBadInput;
+  }
+  return exit_code;
+}

@@ -1,0 +1,168 @@
+#include <fmt/format.h>
+
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+
+#include "policy/controller_factory.h"
+#include "policy/episode_runner.h"
+#include "policy/episode_stats.h"
+#include "scenarios/loader.h"
+#include "scenarios/world_builder.h"
+#include "tools/commands.h"
+#include "tools/progress.h"
+#include "utm/fcd_writer.h"
+
+namespace utm::tools {
+
+namespace {
+
+struct RunOptions {
+  std::string file;
+  std::optional<std::uint64_t> seed;
+  int episodes = 1;
+  std::string fcd_output;
+  std::string summary_json;
+  bool json = false;
+};
+
+/// JSON number, or null for infinities (no drone of that kind was present).
+nlohmann::ordered_json distanceOrNull(double d) {
+  return std::isfinite(d) ? nlohmann::ordered_json(d) : nlohmann::ordered_json(nullptr);
+}
+
+nlohmann::ordered_json summaryJson(const World& world, std::uint64_t seed,
+                                   const policy::EpisodeStats& st) {
+  nlohmann::ordered_json j;
+  j["scenario"] = world.name;
+  j["seed"] = seed;
+  j["episodes"] = st.episodes;
+  j["goals"] = st.goals;
+  j["collisions"] = st.collisions;
+  j["timeouts"] = st.timeouts;
+  j["goal_rate"] = st.goalRate();
+  j["collision_rate"] = st.collisionRate();
+  j["timeout_rate"] = st.timeoutRate();
+  j["collisions_adversary"] = st.adversary_collisions;
+  j["collisions_friend"] = st.friend_collisions;
+  j["collisions_obstacle"] = st.obstacle_collisions;
+  j["evasion_rate"] = st.evasionRate();
+  j["min_separation_m"] = distanceOrNull(st.minSeparation());
+  j["min_separation_adversary_m"] = distanceOrNull(st.min_sep_adversary);
+  j["min_separation_friend_m"] = distanceOrNull(st.min_sep_friend);
+  j["mean_steps"] = st.meanSteps();
+  j["geofence_violations"] = st.geofence_hits;
+  j["adversary_passes"] = st.passes;
+  return j;
+}
+
+void printSummary(const World& world, std::uint64_t seed, const policy::EpisodeStats& st) {
+  auto line = [&](const char* what, int n) {
+    std::cout << fmt::format("  {:<10} {:>6}  {:6.1f}%\n", what, n,
+                             100.0 * n / std::max(1, st.episodes));
+  };
+  std::cout << fmt::format("scenario {}  seed {}  episodes {}\n", world.name, seed, st.episodes);
+  line("goal", st.goals);
+  line("collision", st.collisions);
+  line("timeout", st.timeouts);
+  auto dist = [](double d) { return std::isfinite(d) ? fmt::format("{:.2f} m", d) : "n/a"; };
+  std::cout << fmt::format("  min separation: {} (adversary {}, friend {})\n",
+                           dist(st.minSeparation()), dist(st.min_sep_adversary),
+                           dist(st.min_sep_friend));
+  std::cout << fmt::format("  mean steps {:.1f}  geofence violations {}  adversary passes {}\n",
+                           st.meanSteps(), st.geofence_hits, st.passes);
+}
+
+int runScenario(const RunOptions& opt) {
+  scenario::Scenario s;
+  World world;
+  std::vector<std::unique_ptr<policy::Controller>> controllers;
+  try {
+    s = scenario::loadScenario(opt.file);
+    world = scenario::buildWorld(s, opt.file);
+    controllers = policy::makeControllers(s, world);
+  } catch (const scenario::ScenarioError& e) {
+    std::cerr << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << opt.file << ": error: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  if (opt.episodes < 1) {
+    std::cerr << "--episodes must be >= 1 (got " << opt.episodes << ")\n";
+    return kExitBadInput;
+  }
+  const std::uint64_t seed = opt.seed.value_or(world.seed);
+  const std::string fcd_path = !opt.fcd_output.empty() ? opt.fcd_output : s.outputs().fcd_output();
+  const std::string json_path =
+      !opt.summary_json.empty() ? opt.summary_json : s.outputs().summary_json();
+
+  std::ofstream fcd_file;
+  std::unique_ptr<FcdWriter> fcd;
+  if (!fcd_path.empty()) {
+    fcd_file.open(fcd_path);
+    if (!fcd_file) {
+      std::cerr << fcd_path << ": error: cannot write FCD output\n";
+      return kExitFailure;
+    }
+    fcd = std::make_unique<FcdWriter>(fcd_file);
+  }
+
+  const auto raw = policy::rawPointers(controllers);
+  policy::EpisodeStats stats;
+  ProgressBar progress(opt.episodes, "run");
+  double time_offset = 0.0;
+  for (int k = 0; k < opt.episodes; ++k) {
+    const std::string suffix = opt.episodes > 1 ? fmt::format("_e{}", k) : std::string();
+    double last_time = 0.0;
+    policy::StepCallback on_step;
+    if (fcd) {
+      on_step = [&](const SimState& st) {
+        fcd->writeStep(world, st, time_offset + st.time, suffix);
+        last_time = st.time;
+      };
+    }
+    stats.add(policy::runEpisode(world, raw, deriveSeed(seed, k), on_step));
+    time_offset += last_time + world.sim.dt;
+    progress.update(k + 1, fmt::format("goal {:.1f}%", 100.0 * stats.goalRate()));
+  }
+  if (fcd) fcd->close();
+
+  const nlohmann::ordered_json summary = summaryJson(world, seed, stats);
+  if (!json_path.empty()) {
+    std::ofstream out(json_path);
+    out << summary.dump(2) << "\n";
+    if (!out) {
+      std::cerr << json_path << ": error: cannot write summary\n";
+      return kExitFailure;
+    }
+  }
+  if (opt.json) {
+    std::cout << summary.dump(2) << "\n";
+  } else {
+    printSummary(world, seed, stats);
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+void addRunCommand(CLI::App& app, int& exit_code) {
+  auto opt = std::make_shared<RunOptions>();
+  auto* cmd = app.add_subcommand("run", "Simulate a scenario and summarise the episodes");
+  cmd->add_option("FILE", opt->file, "Scenario file (.pbtxt)")->required();
+  cmd->add_option("--seed", opt->seed, "Base seed (default: the scenario's seed)");
+  cmd->add_option("--episodes", opt->episodes, "Number of episodes")->capture_default_str();
+  cmd->add_option("--fcd-output", opt->fcd_output,
+                  "Write SUMO FCD XML trajectories here (default: the scenario's outputs)");
+  cmd->add_option("--summary-json", opt->summary_json,
+                  "Write the JSON summary to this file (default: the scenario's outputs)");
+  cmd->add_flag("--json", opt->json, "Print the summary as JSON on stdout");
+  cmd->callback([opt, &exit_code] { exit_code = runScenario(*opt); });
+}
+
+}  // namespace utm::tools

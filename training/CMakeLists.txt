@@ -1,0 +1,2 @@
+utm_library(utm_training training)
+target_link_libraries(utm_training PUBLIC utm_policy)

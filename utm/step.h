@@ -1,0 +1,32 @@
+// The one way time moves: apply one action per drone and advance the episode by dt.
+#pragma once
+
+#include <span>
+
+#include "utm/sim_state.h"
+#include "utm/world.h"
+
+namespace utm {
+
+/// Events of one step, for rewards and logging.
+struct StepEvents {
+  bool pass_completed = false;    ///< an adversary left the pass radius after a dip inside it
+  bool adversary_repositioned = false;  ///< persistent mode: moved to the Hero's path
+  bool adversary_deactivated = false;   ///< passes used up
+  int geofence_hits = 0;          ///< moves clamped at the airspace boundary this step
+};
+
+/// Reference direction of drone `i` (not normalised): toward its next waypoint (Hero/Friend) or
+/// toward the Hero (Adversary; toward the target zone when there is no flying Hero).
+Vec3 referenceDirection(const World& world, const SimState& state, int i);
+
+/// Advances `state` by one step of world.sim.dt with `actions[i]` (0..5) for every drone i;
+/// entries of drones that are not flying are ignored, out-of-range actions count as
+/// forward-level. Order within a step: move every flying drone (clamped to the airspace, each
+/// clamp a geofence hit; entering an obstacle crashes it), advance waypoints, land Friends that
+/// reach their goal, adversary pass bookkeeping (deactivation / repositioning), Hero collision
+/// checks (adversary, friend, obstacle), Hero goal check, timeout, next GPS errors.
+/// Does nothing once state.outcome != kRunning. Never throws.
+StepEvents step(const World& world, SimState& state, std::span<const int> actions) noexcept;
+
+}  // namespace utm
