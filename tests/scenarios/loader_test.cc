@@ -132,6 +132,9 @@ const BadCase kBadCases[] = {
      "adversary.mode = MODE_UNSPECIFIED: must be UNLIMITED, SINGLE_ATTACK or PERSISTENT"},
     {"target_zone_outside", 18, 3, "adversary.target_zone",
      "adversary.target_zone = (10, 10, 40): outside the airspace [(-10, -10, 0), (30, 30, 20)]"},
+    {"target_zone_default_outside", 1, 1, "adversary.target_zone",
+     "adversary.target_zone = (10, 10, 10) (default): outside the airspace [(20, -10, 0), (40, 30, "
+     "20)]"},
     {"negative_lead_time", 18, 7, "agent[1].controller.pursuit.lead_time_s",
      "agent[1].controller.pursuit.lead_time_s = -1: must be >= 0"},
     // Randomization and planning.
@@ -447,6 +450,39 @@ TEST(LoaderErrors, ObstacleSurfaceCountsAsInside) {
   EXPECT_EQ(e.field_path(), "agent[0].goal");
   EXPECT_EQ(e.line(), 9);
   EXPECT_EQ(e.column(), 3);
+}
+
+TEST(LoaderErrors, ClassesWithoutAFile) {
+  struct Case {
+    const char* extra;  // appended to kValid (line 11 on)
+    int line;
+    int column;
+    const char* path;
+    const char* detail;
+  };
+  const Case cases[] = {
+      {"obstacle {\n  id: \"m\"\n  cylinder { radius: 1 height: 2 }\n}\n", 13, 3,
+       "obstacle[0].cylinder.base", "obstacle[0].cylinder.base: missing"},
+      {"obstacle { id: \"a\\001\" cylinder { base { x: 9 } radius: 1 height: 2 } }\n", 11, 12,
+       "obstacle[0].id",
+       "obstacle[0].id = \"a\\x01\": must be valid UTF-8 without control characters"},
+      {"obstacle { id: \"\\xc3\" cylinder { base { x: 9 } radius: 1 height: 2 } }\n", 11, 12,
+       "obstacle[0].id", "obstacle[0].id = \"\\xc3\": must be valid UTF-8"},
+      {"octomap_file: \"\"\n", 11, 1, "octomap_file",
+       "octomap_file = \"\": empty octomap file path"},
+      {"octomap_file: \"fixtures\"\n", 11, 1, "octomap_file",
+       "octomap_file = \"fixtures\": octomap file is not a regular file"},
+      {"outputs { summary_json: \"\" }\n", 11, 11, "outputs.summary_json",
+       "outputs.summary_json = \"\": empty output path"},
+  };
+  for (const Case& c : cases) {
+    const ScenarioError e = expectError(
+        [&] { parseScenario(std::string(kValid) + c.extra, "inline.pbtxt", kData / "good"); });
+    EXPECT_EQ(e.field_path(), c.path) << e.what();
+    EXPECT_EQ(e.line(), c.line) << e.what();
+    EXPECT_EQ(e.column(), c.column) << e.what();
+    EXPECT_EQ(e.detail().rfind(c.detail, 0), 0u) << e.what();
+  }
 }
 
 TEST(LoaderErrors, MissingFileHasNoLocation) {
