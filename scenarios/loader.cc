@@ -736,11 +736,31 @@ class Validator {
     }
   }
 
+  // The phase must be set; the adversary phases need an ADVERSARY agent, and the two evaluation
+  // scenarios fix the adversary's pass rules (Scenario 1: one attack, Scenario 2: persistent).
   void checkPhase() {
-    if (s_.phase() == PHASE_UNSPECIFIED) {
-      fail(root()("phase"), "PHASE_UNSPECIFIED",
+    const FieldPath at = root()("phase");
+    const Phase phase = s_.phase();
+    const std::string value = Phase_Name(phase) + (s_.has_phase() ? "" : " (default)");
+    if (phase == PHASE_UNSPECIFIED) {
+      fail(at, value,
            "must be PHASE1_GOAL_SEEKING, PHASE2_ADVERSARY, SCENARIO1_SINGLE_ATTACK or "
            "SCENARIO2_PERSISTENT");
+      return;
+    }
+    if (phase == PHASE1_GOAL_SEEKING) return;
+    if (!has_adversary_ && s_.agent_size() > 0) {
+      fail(at, value, "needs an agent with role ADVERSARY");
+    }
+    const AdversaryRules::Mode mode = s_.adversary().mode();
+    const AdversaryRules::Mode needed = phase == SCENARIO1_SINGLE_ATTACK
+                                            ? AdversaryRules::SINGLE_ATTACK
+                                        : phase == SCENARIO2_PERSISTENT ? AdversaryRules::PERSISTENT
+                                                                        : mode;
+    if (mode != needed && mode != AdversaryRules::MODE_UNSPECIFIED) {
+      fail(root()("adversary")("mode"),
+           AdversaryRules::Mode_Name(mode) + (s_.adversary().has_mode() ? "" : " (default)"),
+           "phase " + Phase_Name(phase) + " needs mode " + AdversaryRules::Mode_Name(needed));
     }
   }
 

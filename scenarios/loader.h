@@ -19,9 +19,13 @@ inline constexpr std::uintmax_t kMaxScenarioBytes = 64u << 20;
 /// Reads, parses and validates the scenario file `file`.
 ///
 /// Relative paths inside the scenario (agent controller policy checkpoints, octomap_file) are
-/// resolved against the folder of `file`, checked to exist, and returned rewritten to the
-/// resolved path, so callers never need the scenario's folder. Output paths (outputs.*) are
-/// left as written (they are relative to the working directory).
+/// resolved against the folder of `file`, checked to name an existing regular file, and
+/// returned rewritten to the resolved path (folder / path, lexically normalised; absolute paths
+/// are only normalised), so callers never need the scenario's folder. Output paths (outputs.*)
+/// are left as written (they are relative to the working directory).
+///
+/// Optional message fields that are absent (simulation, sensors, ...) stay absent; read their
+/// fields through the generated accessors to get the schema defaults (the paper's values).
 ///
 /// Throws ScenarioError (never anything else for bad input) when the file cannot be read, does
 /// not parse, or fails a semantic check. Only the first error is reported: the one at the

@@ -201,6 +201,10 @@ const BadCase kBadCases[] = {
     {"octomap_file_not_found", 6, 1, "octomap_file",
      "octomap_file = \"maps/no_such_city.bt\": octomap file not found: "},
     {"phase_unspecified", 12, 1, "phase", "phase = PHASE_UNSPECIFIED: must be"},
+    {"phase_without_adversary", 12, 1, "phase",
+     "phase = PHASE2_ADVERSARY: needs an agent with role ADVERSARY"},
+    {"phase_mode_mismatch", 17, 1, "adversary.mode",
+     "adversary.mode = UNLIMITED (default): phase SCENARIO2_PERSISTENT needs mode PERSISTENT"},
     {"start_in_collision", 15, 3, "agent[1].start",
      "agent[1].start = (0, 1, 0): 1 m from the HERO's start agent[0].start, closer than "
      "simulation.collision_radius_m = 1.5"},
