@@ -16,6 +16,9 @@ if(UTM_BUILD_TESTS)
   if(TARGET SUMO::libtracicpp)
     add_executable(traci_libtraci_client ${UTM_TRACI_TEST_DIR}/libtraci_client.cc)
     target_link_libraries(traci_libtraci_client PRIVATE utm_core SUMO::libtracicpp)
+    add_executable(traci_libtraci_bench ${UTM_TRACI_TEST_DIR}/libtraci_bench.cc)
+    target_link_libraries(traci_libtraci_bench PRIVATE SUMO::libtracicpp)
+    target_include_directories(traci_libtraci_bench PRIVATE ${PROJECT_SOURCE_DIR})
     set(UTM_TRACI_LIBTRACI ON CACHE INTERNAL "")
   else()
     message(STATUS "SUMO libtraci not found: libtraci client test disabled")
@@ -38,6 +41,14 @@ if(UTM_BUILD_TESTS)
         COMMAND ${UTM_TRACI_PYTHON} ${UTM_TRACI_TEST_DIR}/python_client_test.py
                 $<TARGET_FILE:utm_traci_testserver>)
       set_tests_properties(traci_python_client PROPERTIES ENVIRONMENT "${env}" TIMEOUT 120)
+    endif()
+    if(UTM_TRACI_PYTHON AND UTM_TRACI_LIBTRACI)
+      # Short run of the client-loop benchmark so it keeps working (figures: docs/traci.md).
+      add_test(NAME traci_bench_smoke
+        COMMAND ${UTM_TRACI_PYTHON} ${UTM_TRACI_TEST_DIR}/traci_bench.py
+                --server $<TARGET_FILE:utm_traci_testserver>
+                --libtraci-bench $<TARGET_FILE:traci_libtraci_bench> --steps 100)
+      set_tests_properties(traci_bench_smoke PROPERTIES ENVIRONMENT "${env}" TIMEOUT 300)
     endif()
     if(UTM_TRACI_LIBTRACI)
       add_test(NAME traci_libtraci_client
