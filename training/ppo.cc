@@ -67,6 +67,8 @@ void PpoConfig::validate() const {
           "max_episode_steps must be >= 0, got " + std::to_string(max_episode_steps));
   require(adam_eps > 0.0, "adam_eps must be > 0, got " + str(adam_eps));
   require(num_threads >= 1, "num_threads must be >= 1, got " + std::to_string(num_threads));
+  require(update_threads == 1 || update_threads == 2,
+          "update_threads must be 1 or 2, got " + std::to_string(update_threads));
   for (int h : hidden) require(h >= 1, "hidden widths must be >= 1, got " + std::to_string(h));
 }
 
@@ -324,6 +326,17 @@ UpdateStats PpoTrainer::update(int count) {
                            config_.clip_value_loss, config_.value_clip_eps};
   const int num_mb = std::max(1, n / config_.minibatch_size);
   const auto lr = static_cast<float>(config_.learning_rate);
+  // The two nets share nothing, so their passes can run on two threads (same results).
+  const auto bothNets = [this](const auto& policy_part, const auto& value_part) {
+    if (config_.update_threads >= 2) {
+      std::thread helper(value_part);
+      policy_part();
+      helper.join();
+    } else {
+      policy_part();
+      value_part();
+    }
+  };
   b.index.resize(n);
   std::iota(b.index.begin(), b.index.end(), 0);
   b.policy_grad.assign(policy_.numParams(), 0.0f);
@@ -362,16 +375,22 @@ UpdateStats PpoTrainer::update(int count) {
         const double inv = 1.0 / (std::sqrt(var / (bs - 1)) + 1e-8);
         for (float& a : b.mb_advantages) a = static_cast<float>((a - mean) * inv);
       }
-      // Forward both nets, loss gradients at the outputs, backward.
-      const Eigen::MatrixXf& logits = policy_.forwardBatch(b.mb_obs, b.policy_cache);
-      const Eigen::MatrixXf& values = value_.forwardBatch(b.mb_obs, b.value_cache);
-      const PpoLossTerms terms =
-          ppoLoss<float>(logits, values, b.mb_actions, b.mb_log_probs, b.mb_advantages,
-                         b.mb_returns, b.mb_values, coefs, &b.grad_logits, &b.grad_values);
-      std::fill(b.policy_grad.begin(), b.policy_grad.end(), 0.0f);
-      std::fill(b.value_grad.begin(), b.value_grad.end(), 0.0f);
-      policy_.backward(b.policy_cache, b.grad_logits, b.policy_grad);
-      value_.backward(b.value_cache, b.grad_values, b.value_grad);
+      // Forward both nets (policy here, value on the helper thread if update_threads == 2),
+      // loss gradients at the outputs, backward both nets the same way.
+      bothNets([&] { policy_.forwardBatch(b.mb_obs, b.policy_cache); },
+               [&] { value_.forwardBatch(b.mb_obs, b.value_cache); });
+      const PpoLossTerms terms = ppoLoss<float>(
+          b.policy_cache.act.back(), b.value_cache.act.back(), b.mb_actions, b.mb_log_probs,
+          b.mb_advantages, b.mb_returns, b.mb_values, coefs, &b.grad_logits, &b.grad_values);
+      bothNets(
+          [&] {
+            std::fill(b.policy_grad.begin(), b.policy_grad.end(), 0.0f);
+            policy_.backward(b.policy_cache, b.grad_logits, b.policy_grad);
+          },
+          [&] {
+            std::fill(b.value_grad.begin(), b.value_grad.end(), 0.0f);
+            value_.backward(b.value_cache, b.grad_values, b.value_grad);
+          });
       // Gradient-norm clipping.
       const double pn = l2Norm(b.policy_grad);
       const double vn = l2Norm(b.value_grad);

@@ -62,7 +62,9 @@ struct PpoConfig {
   std::vector<int> hidden = {256, 128};  ///< hidden layer widths, each >= 1
   double adam_eps = 1e-5;                ///< Adam epsilon, > 0
   int num_threads = 1;                   ///< collection threads (<= number of envs), >= 1
-  std::uint64_t seed = 1;                ///< everything random derives from this
+  int update_threads = 2;  ///< 2: the policy and value passes of the update run on two threads
+                           ///< (identical results); 1: sequential
+  std::uint64_t seed = 1;  ///< everything random derives from this
 
   /// Throws std::invalid_argument naming the first out-of-range field.
   void validate() const;

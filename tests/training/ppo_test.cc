@@ -148,8 +148,9 @@ TEST(PpoTrainerTest, TrainerSideStepLimitTruncates) {
   PpoTrainer t({&endless}, c);
   std::vector<EpisodeStats> seen;
   std::vector<UpdateStats> updates;
-  t.train(25, [&](const EpisodeStats& s) { seen.push_back(s); },
-          [&](const UpdateStats& u) { updates.push_back(u); });
+  t.train(
+      25, [&](const EpisodeStats& s) { seen.push_back(s); },
+      [&](const UpdateStats& u) { updates.push_back(u); });
   ASSERT_EQ(seen.size(), 25u);
   for (std::size_t i = 0; i < seen.size(); ++i) {
     EXPECT_EQ(seen[i].episode, i);
@@ -166,12 +167,14 @@ TEST(PpoTrainerTest, TrainerSideStepLimitTruncates) {
 }
 
 // --- Determinism: same seed -> identical weights, for any env/thread count. ---
-std::vector<float> trainedWeights(int num_envs, int threads, std::uint64_t seed) {
+std::vector<float> trainedWeights(int num_envs, int threads, std::uint64_t seed,
+                                  int update_threads = 2) {
   std::vector<probes::ObsActionRewardEnv> envs(num_envs);
   std::vector<Env*> ptrs;
   for (auto& e : envs) ptrs.push_back(&e);
   PpoConfig c = probeConfig();
   c.num_threads = threads;
+  c.update_threads = update_threads;
   c.seed = seed;
   PpoTrainer t(ptrs, c);
   t.train(300);
@@ -186,8 +189,10 @@ TEST(PpoTrainerTest, DeterministicForASeed) {
   const auto b = trainedWeights(1, 1, 9);
   const auto c = trainedWeights(3, 2, 9);
   const auto d = trainedWeights(1, 1, 10);
+  const auto e = trainedWeights(1, 1, 9, 1);
   EXPECT_TRUE(a == b);
   EXPECT_TRUE(a == c);
+  EXPECT_TRUE(a == e);
   EXPECT_FALSE(a == d);
 }
 
@@ -205,10 +210,8 @@ TEST(PpoTrainerTest, ResumeFromCheckpointContinuesBitForBit) {
   const std::string bytes = policy::serializeCheckpoint(ckpt);
   const policy::Checkpoint loaded = policy::parseCheckpoint(bytes);
 
-  PpoConfig other = c;
-  other.seed = 12345;  // the resumed trainer's own init must not matter...
-  other.seed = c.seed; // ...but episode seeds derive from config.seed, so keep it
-  PpoTrainer resumed({&env}, other);
+  // Same config (episode seeds derive from config.seed); the fresh init is overwritten.
+  PpoTrainer resumed({&env}, c);
   resumed.importFrom(loaded, true);
   EXPECT_EQ(resumed.episodesDone(), 320u);
   resumed.train(320);
@@ -268,8 +271,8 @@ void checkLossGradient(bool clip_value) {
   const Eigen::MatrixXd logits = f.policy.forwardBatch(f.obs, pc);
   const Eigen::MatrixXd v = f.value.forwardBatch(f.obs, vc);
   Eigen::MatrixXd gl, gv;
-  const PpoLossTerms terms = ppoLoss<double>(logits, v, f.actions, f.old_logp, f.adv, f.ret,
-                                             f.old_v, f.coefs, &gl, &gv);
+  const PpoLossTerms terms =
+      ppoLoss<double>(logits, v, f.actions, f.old_logp, f.adv, f.ret, f.old_v, f.coefs, &gl, &gv);
   EXPECT_GT(terms.clip_fraction, 0.0);  // the fixture exercises the clipped branch
   EXPECT_LT(terms.clip_fraction, 1.0);
   std::vector<double> gp(f.policy.numParams(), 0.0), gvp(f.value.numParams(), 0.0);

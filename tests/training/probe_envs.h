@@ -6,7 +6,8 @@
 //   4 ActionReward       one obs, reward +1 for action 0, -1 else-> pi(0) -> 1
 //   5 ObsActionReward    obs +-1, reward +1 if action == (obs<0) -> pi learns the mapping
 //   TimeLimit            constant obs, reward 1 per step, cut after `limit` steps (truncated)
-//                        or ended (terminated)               -> V = 1/(1-gamma) vs sum of limit terms
+//                        or ended (terminated)               -> V = 1/(1-gamma) vs sum of limit
+//                        terms
 // Every episode is a pure function of the reset seed.
 #pragma once
 
