@@ -333,6 +333,21 @@ TEST(GoodScenario, ThreeAgentsKeepsEveryExplicitValue) {
   EXPECT_FALSE(obstacles[1].contains(utm::Vec3(16.6, 5, 17)));
 }
 
+TEST(GoodScenario, EveryStockScenarioLoads) {
+  int count = 0;
+  for (const auto& entry :
+       fs::directory_iterator(fs::path(UTM_SOURCE_DIR) / "scenarios" / "stock")) {
+    if (entry.path().extension() != ".pbtxt") continue;
+    ++count;
+    try {
+      loadScenario(entry.path());
+    } catch (const ScenarioError& e) {
+      ADD_FAILURE() << e.what();
+    }
+  }
+  EXPECT_GE(count, 1);
+}
+
 TEST(GoodScenario, RelativePathsResolveAgainstTheScenarioFolder) {
   const fs::path dir = kData / "good";
   const Scenario s = loadScenario(dir / "policy_and_octomap.pbtxt");
