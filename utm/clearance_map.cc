@@ -69,7 +69,77 @@ ClearanceMap::ClearanceMap(const Aabb& airspace, const std::vector<Obstacle>& ob
   if (has_occupied_) {
     tree_->updateInnerOccupancy();
     tree_->prune();
+    buildDistanceGrid();
   }
+}
+
+void ClearanceMap::buildDistanceGrid() {
+  const double res = resolution_;
+  // Voxel index box [lo, hi) of each occupied leaf (leaves may be pruned, i.e. larger cubes).
+  auto leafRange = [res](const octomap::OcTree::leaf_iterator& it, long lo[3], long hi[3]) {
+    const octomap::point3d c = it.getCoordinate();
+    const double h = 0.5 * it.getSize();
+    for (int i = 0; i < 3; ++i) {
+      lo[i] = std::lround((c(i) - h) / res);
+      hi[i] = std::lround((c(i) + h) / res);
+    }
+  };
+  long lo[3] = {std::numeric_limits<long>::max(), std::numeric_limits<long>::max(),
+                std::numeric_limits<long>::max()};
+  long hi[3] = {std::numeric_limits<long>::min(), std::numeric_limits<long>::min(),
+                std::numeric_limits<long>::min()};
+  for (auto it = tree_->begin_leafs(), end = tree_->end_leafs(); it != end; ++it) {
+    if (!tree_->isNodeOccupied(*it)) continue;
+    long a[3], b[3];
+    leafRange(it, a, b);
+    for (int i = 0; i < 3; ++i) lo[i] = std::min(lo[i], a[i]), hi[i] = std::max(hi[i], b[i]);
+  }
+  for (int i = 0; i < 3; ++i) {
+    grid_lo_[i] = lo[i];
+    grid_n_[i] = hi[i] - lo[i];
+    grid_box_.lo[i] = lo[i] * res;
+    grid_box_.hi[i] = hi[i] * res;
+  }
+  grid_.assign(static_cast<std::size_t>(grid_n_[0] * grid_n_[1] * grid_n_[2]), 255);
+  for (auto it = tree_->begin_leafs(), end = tree_->end_leafs(); it != end; ++it) {
+    if (!tree_->isNodeOccupied(*it)) continue;
+    long a[3], b[3];
+    leafRange(it, a, b);
+    for (long x = a[0]; x < b[0]; ++x) {
+      for (long y = a[1]; y < b[1]; ++y) {
+        for (long z = a[2]; z < b[2]; ++z) grid_[cell(x - lo[0], y - lo[1], z - lo[2])] = 0;
+      }
+    }
+  }
+  // Chessboard distance transform: two raster passes with the 26-neighbourhood (exact for the
+  // L-infinity metric), each taking the 13 neighbours already visited in its scan order.
+  const long nx = grid_n_[0], ny = grid_n_[1], nz = grid_n_[2];
+  auto pass = [&](int dir) {
+    const long x0 = dir > 0 ? 0 : nx - 1, y0 = dir > 0 ? 0 : ny - 1, z0 = dir > 0 ? 0 : nz - 1;
+    for (long x = x0; x >= 0 && x < nx; x += dir) {
+      for (long y = y0; y >= 0 && y < ny; y += dir) {
+        for (long z = z0; z >= 0 && z < nz; z += dir) {
+          std::uint8_t& v = grid_[cell(x, y, z)];
+          if (v == 0) continue;
+          int best = v;
+          // Neighbours (dx, dy, dz) lexicographically before (0, 0, 0) in scan direction.
+          for (int dx = -1; dx <= 0; ++dx) {
+            for (int dy = -1; dy <= 1; ++dy) {
+              for (int dz = -1; dz <= 1; ++dz) {
+                if (dx == 0 && (dy > 0 || (dy == 0 && dz >= 0))) continue;
+                const long xx = x + dir * dx, yy = y + dir * dy, zz = z + dir * dz;
+                if (xx < 0 || xx >= nx || yy < 0 || yy >= ny || zz < 0 || zz >= nz) continue;
+                best = std::min(best, grid_[cell(xx, yy, zz)] + 1);
+              }
+            }
+          }
+          v = static_cast<std::uint8_t>(std::min(best, 255));
+        }
+      }
+    }
+  };
+  pass(+1);
+  pass(-1);
 }
 
 void ClearanceMap::insertBox(const Aabb& box) {
@@ -177,22 +247,59 @@ double ClearanceMap::boundaryDistance(const Vec3& p, const Vec3& d) const noexce
 
 double ClearanceMap::obstacleDistance(const Vec3& p, const Vec3& d, double range) const noexcept {
   const double res = resolution_;
-  octomap::point3d end;
-  // castRay's range test uses voxel centres; a voxel entered before `range` has its centre
-  // within range + sqrt(3)/2 res of p, so this limit never misses one.
-  const bool hit = tree_->castRay(toPoint(p), toPoint(d), end, /*ignoreUnknownCells=*/true,
-                                  range + std::sqrt(3.0) * res);
-  if (!hit) return range;
-  // Distance at which the ray enters the hit voxel (slab test on its cube).
-  const Vec3 c(end.x(), end.y(), end.z());
-  double t_entry = 0.0;
+  // Clip the ray [0, range] to the grid box: outside it there is nothing to hit.
+  double t_in = 0.0, t_out = range;
   for (int i = 0; i < 3; ++i) {
-    if (d[i] == 0.0) continue;
-    const double t_a = (c[i] - 0.5 * res - p[i]) / d[i];
-    const double t_b = (c[i] + 0.5 * res - p[i]) / d[i];
-    t_entry = std::max(t_entry, std::min(t_a, t_b));
+    if (d[i] == 0.0) {
+      if (p[i] < grid_box_.lo[i] || p[i] > grid_box_.hi[i]) return range;
+      continue;
+    }
+    double ta = (grid_box_.lo[i] - p[i]) / d[i], tb = (grid_box_.hi[i] - p[i]) / d[i];
+    if (ta > tb) std::swap(ta, tb);
+    t_in = std::max(t_in, ta);
+    t_out = std::min(t_out, tb);
   }
-  return std::min(range, t_entry);
+  if (t_in >= t_out) return range;
+
+  int step[3];
+  double t_delta[3];
+  for (int i = 0; i < 3; ++i) {
+    step[i] = d[i] > 0.0 ? 1 : (d[i] < 0.0 ? -1 : 0);
+    t_delta[i] = step[i] != 0 ? res / std::abs(d[i]) : std::numeric_limits<double>::infinity();
+  }
+  double t = t_in;
+  while (t < t_out) {
+    // (Re)start the voxel walk at p + t d: voxel index and the ray parameter of its next faces.
+    long v[3];
+    double t_max[3];
+    for (int i = 0; i < 3; ++i) {
+      const double q = p[i] + t * d[i];
+      v[i] = std::clamp(static_cast<long>(std::floor(q / res)) - grid_lo_[i], 0L, grid_n_[i] - 1);
+      if (step[i] != 0) {
+        const double face = (v[i] + grid_lo_[i] + (step[i] > 0 ? 1 : 0)) * res;
+        t_max[i] = std::max(t, (face - p[i]) / d[i]);
+      } else {
+        t_max[i] = std::numeric_limits<double>::infinity();
+      }
+    }
+    while (true) {
+      const std::uint8_t dist = grid_[cell(v[0], v[1], v[2])];
+      if (dist == 0) return std::min(range, t);  // t: where the ray entered this voxel
+      if (dist >= 2) {
+        // No occupied voxel within (dist - 1) voxel lengths of any point of this voxel.
+        t += (dist - 1) * res;
+        break;
+      }
+      const int k =
+          t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
+      t = t_max[k];
+      if (t >= t_out) return range;
+      v[k] += step[k];
+      if (v[k] < 0 || v[k] >= grid_n_[k]) return range;
+      t_max[k] += t_delta[k];
+    }
+  }
+  return range;
 }
 
 double ClearanceMap::clearance(const Vec3& p, const Vec3& unit_dir,

@@ -7,6 +7,7 @@
 #include <octomap/OcTree.h>
 
 #include <array>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -31,8 +32,16 @@ namespace utm {
 ///     sqrt(3) * resolution of the obstacle surface; for a ray perpendicular to a box face,
 ///     true - reported < resolution, and = 0 when the face lies on the voxel grid.
 ///
-/// Thread safety: all const methods may be called concurrently (OctoMap's castRay/search are
-/// const and use no mutable caches).
+/// Query method (chosen by measurement, see the doc): after the OcTree is built, its occupied
+/// voxels are copied once into a precomputed byte grid over their bounding box holding, per
+/// voxel, the chessboard (L-infinity) distance in voxels to the nearest occupied voxel (0 =
+/// occupied, clamped at 255). A ray walks this grid voxel by voxel (3D DDA, the same traversal
+/// as OcTree::castRay, so the same voxels are hit) and jumps (d - 1) voxel lengths wherever the
+/// distance d >= 2, which cannot skip an occupied voxel. Memory: one byte per voxel of the
+/// obstacles' bounding box.
+///
+/// Thread safety: all const methods may be called concurrently (no mutable state; OctoMap's
+/// search is const and uses no caches).
 class ClearanceMap {
  public:
   /// Builds the map.
@@ -85,12 +94,22 @@ class ClearanceMap {
   void insertCylinder(const Obstacle& cyl);
   void mergeBtFile(const std::string& path);
   double boundaryDistance(const Vec3& p, const Vec3& d) const noexcept;
+  void buildDistanceGrid();
   double obstacleDistance(const Vec3& p, const Vec3& d, double range) const noexcept;
+  std::size_t cell(long x, long y, long z) const {
+    return static_cast<std::size_t>((x * grid_n_[1] + y) * grid_n_[2] + z);
+  }
 
   Aabb airspace_;
   double resolution_;
   std::unique_ptr<octomap::OcTree> tree_;
   bool has_occupied_ = false;
+  // Distance grid over the occupied voxels' bounding box: voxel (i, j, k) of the grid is the
+  // map voxel grid_lo_ + (i, j, k), spanning [index * res, (index + 1) * res] per axis.
+  long grid_lo_[3] = {0, 0, 0};
+  long grid_n_[3] = {0, 0, 0};
+  Aabb grid_box_;                   // world box covered by the grid [m]
+  std::vector<std::uint8_t> grid_;  // chessboard distance in voxels, 0 = occupied
 };
 
 }  // namespace utm

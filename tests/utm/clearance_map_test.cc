@@ -262,6 +262,66 @@ TEST(ClearanceMapTest, BadBtFileThrowsWithFileName) {
   for (const std::string& p : {text, good, cut}) std::remove(p.c_str());
 }
 
+// Reference: OctoMap's own castRay on the map's tree, converted to the entry distance of the hit
+// voxel and combined with the exact boundary distance like ClearanceMap::clearance.
+double castRayReference(const ClearanceMap& map, const Vec3& p, const Vec3& d, double range) {
+  const Aabb& a = map.airspace();
+  double cap = range;
+  for (int i = 0; i < 3; ++i) {
+    if (d[i] > 0) cap = std::min(cap, (a.hi[i] - p[i]) / d[i]);
+    if (d[i] < 0) cap = std::min(cap, (a.lo[i] - p[i]) / d[i]);
+  }
+  const double res = map.resolution();
+  octomap::point3d end;
+  const octomap::point3d o(p.x(), p.y(), p.z()), dir(d.x(), d.y(), d.z());
+  if (!map.tree().castRay(o, dir, end, true, cap + std::sqrt(3.0) * res)) return cap;
+  double t = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    if (d[i] == 0) continue;
+    const double ta = (end(i) - 0.5 * res - p[i]) / d[i], tb = (end(i) + 0.5 * res - p[i]) / d[i];
+    t = std::max(t, std::min(ta, tb));
+  }
+  return std::min(cap, t);
+}
+
+TEST(ClearanceMapTest, DistanceGridWalkHitsTheSameVoxelsAsCastRay) {
+  // Random rays in every direction (not only the sectors) among several shapes, also from
+  // points outside the obstacles' bounding box.
+  for (double res : {0.25, 0.4}) {
+    const ClearanceMap map(
+        templateAirspace(),
+        {box("b", Vec3(10.1, -2, 0), Vec3(14, 2.3, 15)),
+         cylinder("tower", Vec3(0, 10, 0), 2.0, 12.0), box("c", Vec3(15, 15, 3), Vec3(18, 25, 9)),
+         cylinder("thin", Vec3(20, 5, 0), 0.3, 19.5)},
+        res);
+    std::uint64_t state = 12345;
+    auto uniform = [&state](double lo, double hi) {
+      state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+      return lo + (hi - lo) * static_cast<double>(state >> 11) / 9007199254740992.0;
+    };
+    int differ = 0, hits = 0;
+    for (int k = 0; k < 20000; ++k) {
+      const Vec3 p(uniform(-10, 30), uniform(-10, 30), uniform(0, 20));
+      Vec3 d(uniform(-1, 1), uniform(-1, 1), uniform(-1, 1));
+      if (k % 3 == 0) d.z() = 0;  // many horizontal rays, as in the sectors
+      if (d.norm() < 1e-3) continue;
+      d.normalize();
+      const double range = k % 5 == 0 ? 7.0 : kFar;
+      const double got = map.clearance(p, d, range);
+      const double want = castRayReference(map, p, d, range);
+      hits += want < range && got < range;
+      // Same voxel: equal up to OctoMap's float coordinates.
+      if (std::abs(got - want) > 1e-4) {
+        ++differ;
+        ADD_FAILURE() << "res " << res << " p " << p.transpose() << " d " << d.transpose()
+                      << " got " << got << " castRay " << want;
+        if (differ > 5) return;
+      }
+    }
+    EXPECT_GT(hits, 1000);  // the scene is not trivially empty
+  }
+}
+
 TEST(ClearanceMapTest, ConcurrentQueriesMatchSerial) {
   const ClearanceMap map(
       templateAirspace(),
