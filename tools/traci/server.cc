@@ -76,6 +76,10 @@ struct Server::Impl {
   std::uint64_t next_seq = 0;
   int initial_accepted = 0;
   bool initial_complete = false;
+  /// Steps left before TryStep returns to poll() (a long step-to-time must not starve sockets).
+  static constexpr int kStepsPerRound = 256;
+  bool more_steps = false;
+  Clock::time_point accept_paused_until{};
 
   std::atomic<std::uint64_t> accepted{0}, closed_by_client{0}, dropped_bad_length{0},
       dropped_timeout{0}, dropped_socket_error{0}, messages{0}, steps{0};
@@ -220,7 +224,13 @@ struct Server::Impl {
 
   bool TryStep() {
     bool stepped = false;
+    int budget = kStepsPerRound;
+    more_steps = false;
     while (!stop.load() && initial_complete && AllParticipantsWaiting()) {
+      if (budget-- == 0) {
+        more_steps = true;  // resume after polling the sockets once
+        break;
+      }
       backend.Step();
       processor.AfterStep();
       ++steps;
@@ -264,7 +274,7 @@ struct Server::Impl {
         }
       }
       RemoveDead();
-      if (TryStep()) progress = true;
+      if (TryStep() && !more_steps) progress = true;
     }
   }
 
@@ -280,8 +290,14 @@ struct Server::Impl {
 
   void Accept() {
     while (true) {
+      if (static_cast<int>(clients.size()) >= options.max_clients) return;
       const int fd = ::accept4(listen_fd, nullptr, nullptr, SOCK_NONBLOCK | SOCK_CLOEXEC);
-      if (fd < 0) return;  // EAGAIN or a transient error: poll again
+      if (fd < 0) {
+        if (errno == EMFILE || errno == ENFILE || errno == ENOBUFS || errno == ENOMEM) {
+          accept_paused_until = Clock::now() + std::chrono::milliseconds(100);
+        }
+        return;  // EAGAIN or a transient error: poll again
+      }
       const int one = 1;
       ::setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
       auto c = std::make_unique<Client>(fd, next_seq++, options.max_message_bytes);
@@ -321,10 +337,19 @@ struct Server::Impl {
     }
   }
 
+  bool AcceptEnabled() const {
+    return listen_fd >= 0 && static_cast<int>(clients.size()) < options.max_clients &&
+           Clock::now() >= accept_paused_until;
+  }
+
   int PollTimeoutMs() const {
+    if (more_steps) return 0;
     const auto now = Clock::now();
     std::optional<double> wait;  // [s]
     auto consider = [&](double s) { wait = wait ? std::min(*wait, s) : s; };
+    if (listen_fd >= 0 && now < accept_paused_until) {
+      consider(std::chrono::duration<double>(accept_paused_until - now).count());
+    }
     for (const auto& c : clients) {
       if (c->timing_partial) {
         consider(options.message_timeout_s -
@@ -357,6 +382,10 @@ Server::Server(Backend& backend, ServerOptions options)
   if (!(o.idle_timeout_s >= 0)) {
     throw std::invalid_argument("TraCI idle_timeout_s must be >= 0, got " +
                                 std::to_string(o.idle_timeout_s));
+  }
+  if (o.max_clients < o.num_clients) {
+    throw std::invalid_argument("TraCI max_clients must be >= num_clients, got " +
+                                std::to_string(o.max_clients));
   }
   if (o.max_message_bytes < 64) {
     throw std::invalid_argument("TraCI max_message_bytes must be >= 64, got " +
@@ -425,7 +454,7 @@ void Server::Run() {
     if (s.options.exit_when_all_closed && s.initial_complete && s.clients.empty()) return;
     fds.clear();
     fds.push_back({s.wake_read, POLLIN, 0});
-    const bool listening = s.listen_fd >= 0;
+    const bool listening = s.AcceptEnabled();
     if (listening) fds.push_back({s.listen_fd, POLLIN, 0});
     const std::size_t first_client = fds.size();
     for (const auto& c : s.clients) {

@@ -31,6 +31,8 @@ struct ServerOptions {
   double idle_timeout_s = 0.0;
   /// Largest accepted message [bytes], >= 64; a longer length field drops the connection.
   std::size_t max_message_bytes = 16u << 20;
+  /// Most simultaneous connections, >= num_clients; further connects wait in the backlog.
+  int max_clients = 256;
   /// Accept connections after the first num_clients (they join the lockstep with their first
   /// simulationStep; until then their commands are served between steps).
   bool accept_late_clients = true;

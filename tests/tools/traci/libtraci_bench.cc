@@ -3,17 +3,19 @@
 // utm_traci_testserver (LinearBackend) and optionally against a real `sumo --remote-port`.
 // usage: traci_libtraci_bench --server PATH [--drones 100] [--steps 2000]
 //                             [--sumo-cfg FILE.sumocfg] [--sumo-binary sumo]
-// Prints one line per target: "libtraci <target> vehicles=<n> steps=<n> rt_per_s=<x> us_per_rt=<y>".
+// Prints one line per target: "libtraci <target> vehicles=<n> steps=<n> rt_per_s=<x>
+// us_per_rt=<y>".
+#include <libsumo/libtraci.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
 #include <chrono>
 #include <csignal>
 #include <cstdio>
-#include <libsumo/libtraci.h>
-#include <netinet/in.h>
 #include <stdexcept>
 #include <string>
-#include <sys/socket.h>
 #include <thread>
-#include <unistd.h>
 #include <vector>
 
 #include "tests/tools/traci/spawn_server.h"
@@ -80,11 +82,16 @@ int main(int argc, char** argv) {
   int drones = 100, steps = 2000;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
-    if (a == "--server") server_path = argv[i + 1];
-    else if (a == "--drones") drones = std::stoi(argv[i + 1]);
-    else if (a == "--steps") steps = std::stoi(argv[i + 1]);
-    else if (a == "--sumo-cfg") sumo_cfg = argv[i + 1];
-    else if (a == "--sumo-binary") sumo_binary = argv[i + 1];
+    if (a == "--server")
+      server_path = argv[i + 1];
+    else if (a == "--drones")
+      drones = std::stoi(argv[i + 1]);
+    else if (a == "--steps")
+      steps = std::stoi(argv[i + 1]);
+    else if (a == "--sumo-cfg")
+      sumo_cfg = argv[i + 1];
+    else if (a == "--sumo-binary")
+      sumo_binary = argv[i + 1];
     else {
       std::fprintf(stderr, "unknown argument %s\n", a.c_str());
       return 2;
