@@ -41,6 +41,10 @@ if(UTM_BUILD_TESTS)
         COMMAND ${UTM_TRACI_PYTHON} ${UTM_TRACI_TEST_DIR}/python_client_test.py
                 $<TARGET_FILE:utm_traci_testserver>)
       set_tests_properties(traci_python_client PROPERTIES ENVIRONMENT "${env}" TIMEOUT 120)
+      add_test(NAME traci_python_multiclient
+        COMMAND ${UTM_TRACI_PYTHON} ${UTM_TRACI_TEST_DIR}/python_multiclient_test.py
+                $<TARGET_FILE:utm_traci_testserver>)
+      set_tests_properties(traci_python_multiclient PROPERTIES ENVIRONMENT "${env}" TIMEOUT 120)
     endif()
     if(UTM_TRACI_PYTHON AND UTM_TRACI_LIBTRACI)
       # Short run of the client-loop benchmark so it keeps working (figures: docs/traci.md).
