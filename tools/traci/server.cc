@@ -326,11 +326,13 @@ struct Server::Impl {
     const bool someone_waits = std::any_of(clients.begin(), clients.end(), [](const auto& c) {
       return !c->dead && c->participant && c->waiting;
     });
+    const Client* current = Current();  // the client the lockstep waits for, if any
     for (auto& c : clients) {
       if (c->dead) continue;
       if (c->timing_partial && now - c->partial_since > message_timeout) {
         Drop(*c, dropped_timeout);
       } else if (options.idle_timeout_s > 0 && someone_waits && c->participant && !c->waiting &&
+                 (c.get() == current || !c->ordered) && !c->assembler.first_complete() &&
                  now - c->last_activity > std::chrono::duration<double>(options.idle_timeout_s)) {
         Drop(*c, dropped_timeout);
       }
