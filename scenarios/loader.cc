@@ -432,6 +432,10 @@ class Validator {
       fail(p, quote(value), std::string("empty ") + kind + " path");
       return std::nullopt;
     }
+    if (value.find('\0') != std::string::npos) {
+      fail(p, quote(value), std::string(kind) + " path contains a NUL byte");
+      return std::nullopt;
+    }
     const fs::path resolved = resolve(value);
     std::error_code ec;
     const fs::file_status st = fs::status(resolved, ec);
@@ -780,6 +784,13 @@ class Validator {
     }
     if (out.has_summary_json() && out.summary_json().empty()) {
       fail(at("summary_json"), quote(""), "empty output path (omit the field for no summary)");
+    }
+    for (const char* name : {"fcd_output", "summary_json"}) {
+      const FieldPath p = at(name);
+      const std::string& value = out.GetReflection()->GetStringReference(out, p.field(), nullptr);
+      if (value.find('\0') != std::string::npos) {
+        fail(p, quote(value), "output path contains a NUL byte");
+      }
     }
     if (!out.fcd_output().empty() && fs::path(out.fcd_output()).lexically_normal() ==
                                          fs::path(out.summary_json()).lexically_normal()) {

@@ -493,6 +493,11 @@ TEST(LoaderErrors, ClassesWithoutAFile) {
        "octomap_file = \"fixtures\": octomap file is not a regular file"},
       {"outputs { summary_json: \"\" }\n", 11, 11, "outputs.summary_json",
        "outputs.summary_json = \"\": empty output path"},
+      {"octomap_file: \"fixtures/placeholder_map.bt\\000.txt\"\n", 11, 1, "octomap_file",
+       "octomap_file = \"fixtures/placeholder_map.bt\\x00.txt\": octomap file path contains a "
+       "NUL byte"},
+      {"outputs { fcd_output: \"a\\000b\" }\n", 11, 11, "outputs.fcd_output",
+       "outputs.fcd_output = \"a\\x00b\": output path contains a NUL byte"},
   };
   for (const Case& c : cases) {
     const ScenarioError e = expectError(
