@@ -73,8 +73,7 @@ CommandProcessor::CommandProcessor(Backend& backend, std::string version)
     : backend_(backend), version_(std::move(version)) {}
 
 double CommandProcessor::StepTarget(double requested) const {
-  const double next = backend_.Time() + backend_.DeltaT();
-  return requested <= backend_.Time() + kTimeEpsilon ? next : std::max(requested, next);
+  return requested == 0.0 ? backend_.Time() + backend_.DeltaT() : requested;
 }
 
 bool CommandProcessor::Reached(double target) const {

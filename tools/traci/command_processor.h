@@ -63,8 +63,8 @@ class CommandProcessor {
   /// Housekeeping after every Backend::Step(): forgets parameters of vehicles that left.
   void AfterStep();
 
-  /// Simulation time [s] a simulationStep(requested) aims at: one step when requested <= now
-  /// (SUMO performs one step then too), else `requested`.
+  /// Simulation time [s] a simulationStep(requested) aims at: one step for 0, else `requested`
+  /// (a time already reached means no step, as in SUMO: see Reached()).
   double StepTarget(double requested) const;
   /// True when the backend's time has reached `target` [s] (within a microsecond).
   bool Reached(double target) const;

@@ -195,6 +195,15 @@ struct Server::Impl {
         Send(c, out);
         break;
       case CommandProcessor::Action::kStep:
+        c.participant = true;
+        c.ordered = true;
+        if (processor.Reached(outcome.target_time)) {
+          // A target time already reached: answer at once without stepping, as SUMO does.
+          Writer reply = std::move(out);
+          const CommandProcessor::Outcome next = processor.ResumeAfterStep(c.session, &reply);
+          Apply(c, next, reply);
+          break;
+        }
         c.waiting = true;
         c.target = outcome.target_time;
         c.pending = std::move(out);

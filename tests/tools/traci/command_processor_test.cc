@@ -113,8 +113,9 @@ TEST_F(CommandProcessorTest, UnknownCommandDoesNotStopTheMessage) {
 TEST_F(CommandProcessorTest, SimulationStepTargets) {
   Run(libsumo::CMD_SIMSTEP, SimStepContent(0.0), Action::kStep);
   EXPECT_DOUBLE_EQ(last_.target_time, 1.0);
-  Run(libsumo::CMD_SIMSTEP, SimStepContent(0.2), Action::kStep);  // in the past: one step
-  EXPECT_DOUBLE_EQ(last_.target_time, 1.0);
+  Run(libsumo::CMD_SIMSTEP, SimStepContent(0.2), Action::kStep);  // in the past: no step
+  EXPECT_TRUE(processor_.Reached(last_.target_time));
+  EXPECT_FALSE(processor_.Reached(1.0));
   Run(libsumo::CMD_SIMSTEP, SimStepContent(7.0), Action::kStep);
   EXPECT_DOUBLE_EQ(last_.target_time, 7.0);
   // Truncated double: error, no step.

@@ -176,6 +176,19 @@ TEST(ServerTest, StepToTimeAdvancesSeveralSteps) {
   ASSERT_TRUE(c.Receive());
   EXPECT_NEAR(TimeOf(c), 1.0, 1e-9);
   EXPECT_EQ(h.server().stats().steps, 10u);
+  // A time already reached is answered without a step (SUMO 1.15 does the same).
+  Writer past;
+  AppendCommand(past, libsumo::CMD_SIMSTEP, SimStepContent(0.5).bytes());
+  ASSERT_TRUE(c.Send(past));
+  ASSERT_TRUE(c.Receive());
+  EXPECT_NEAR(TimeOf(c), 1.0, 1e-9);
+  EXPECT_EQ(h.server().stats().steps, 10u);
+  // Step until time >= target: 1.25 -> 1.3.
+  Writer ahead;
+  AppendCommand(ahead, libsumo::CMD_SIMSTEP, SimStepContent(1.25).bytes());
+  ASSERT_TRUE(c.Send(ahead));
+  ASSERT_TRUE(c.Receive());
+  EXPECT_NEAR(TimeOf(c), 1.3, 1e-9);
 }
 
 TEST(ServerTest, TwoClientsLockstepInSetOrder) {
