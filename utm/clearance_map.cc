@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -207,23 +208,82 @@ void ClearanceMap::mergeBtFile(const std::string& path) {
   if (!in) {
     throw std::invalid_argument("ClearanceMap: cannot open OctoMap file '" + path + "'");
   }
-  // Check the header line ourselves so that a wrong file type gives a clear message (OctoMap
-  // would only print to stderr).
-  std::string first_line;
-  std::getline(in, first_line);
-  if (first_line.rfind("# Octomap OcTree binary file", 0) != 0) {
-    throw std::invalid_argument("ClearanceMap: '" + path +
-                                "' is not an OctoMap binary (.bt) file (bad header)");
+  auto bad = [&path](const std::string& why) {
+    return std::invalid_argument("ClearanceMap: invalid OctoMap binary (.bt) file '" + path +
+                                 "': " + why);
+  };
+  // The header is parsed here rather than by OcTree::readBinary, which only prints errors to
+  // stderr and does not detect truncated or corrupt data.
+  std::string line;
+  std::getline(in, line);
+  if (line.rfind("# Octomap OcTree binary file", 0) != 0) {
+    throw bad("first line is not '# Octomap OcTree binary file'");
   }
-  in.seekg(0);
-  octomap::OcTree src(0.1);
-  if (!src.readBinary(in) || in.bad()) {
-    throw std::invalid_argument("ClearanceMap: cannot read OctoMap binary file '" + path + "'");
+  std::string id;
+  double res = 0.0;
+  long long size = -1;
+  bool data = false;
+  std::string token;
+  while (!data && in >> token) {
+    if (token[0] == '#') {
+      std::getline(in, line);
+    } else if (token == "id") {
+      in >> id;
+    } else if (token == "size") {
+      in >> size;
+    } else if (token == "res") {
+      in >> res;
+    } else if (token == "data") {
+      std::getline(in, line);  // rest of the "data" line
+      data = true;
+    } else {
+      throw bad("unexpected header token '" + token + "'");
+    }
   }
-  // readBinaryData does not detect truncation: a short stream leaves failbit/eofbit set.
-  if (in.fail()) {
-    throw std::invalid_argument("ClearanceMap: OctoMap binary file '" + path + "' is truncated");
+  if (!data) throw bad("no 'data' line in the header");
+  if (id != "OcTree") throw bad("tree type '" + id + "' is not OcTree");
+  if (!std::isfinite(res) || res <= 0.0) throw bad("resolution " + std::to_string(res));
+  if (size < 0) throw bad("missing or negative node count");
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+
+  // Validate the node stream (2 bytes per inner node, 2 bits per child: 01 occupied leaf,
+  // 10 free leaf, 11 inner node, 00 unknown; depth <= 16) before OctoMap reads it.
+  std::size_t pos = 0;
+  long long nodes = 0;
+  bool ok = true;
+  auto walk = [&](auto&& self, int depth) -> void {
+    if (!ok) return;
+    if (pos + 2 > bytes.size()) {
+      ok = false;
+      return;
+    }
+    ++nodes;
+    const unsigned bits = static_cast<unsigned char>(bytes[pos]) |
+                          (static_cast<unsigned>(static_cast<unsigned char>(bytes[pos + 1])) << 8);
+    pos += 2;
+    for (int c = 0; c < 8 && ok; ++c) {
+      const unsigned code = (bits >> (2 * c)) & 3u;
+      if (code != 0) ++nodes;
+      if (code == 3) {
+        if (depth + 1 >= 16) {
+          ok = false;
+          return;
+        }
+        --nodes;  // counted by the child's own call
+        self(self, depth + 1);
+      }
+    }
+  };
+  if (size > 0) walk(walk, 0);
+  if (!ok) throw bad("node data truncated or corrupt");
+  if (pos != bytes.size()) throw bad("unexpected bytes after the node data");
+  if (nodes != size) {
+    throw bad("header says " + std::to_string(size) + " nodes, data has " + std::to_string(nodes));
   }
+  if (size == 0) return;
+  octomap::OcTree src(res);
+  std::istringstream data_stream(bytes);
+  src.readBinaryData(data_stream);
   for (auto it = src.begin_leafs(), end = src.end_leafs(); it != end; ++it) {
     if (!src.isNodeOccupied(*it)) continue;
     const octomap::point3d c = it.getCoordinate();

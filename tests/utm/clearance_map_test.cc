@@ -259,7 +259,27 @@ TEST(ClearanceMapTest, BadBtFileThrowsWithFileName) {
   std::ofstream(cut, std::ios::binary) << bytes.substr(0, bytes.size() - 5);
   expectBtError(cut, "truncated file");
   EXPECT_NO_THROW(ClearanceMap(templateAirspace(), {}, kRes, good));
-  for (const std::string& p : {text, good, cut}) std::remove(p.c_str());
+
+  // Header edits of the valid file.
+  auto edited = [&](const std::string& name, const std::string& from, const std::string& to) {
+    std::string b = bytes;
+    const std::size_t at = b.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    if (at != std::string::npos) b.replace(at, from.size(), to);
+    const std::string path = tempPath(name);
+    std::ofstream(path, std::ios::binary) << b;
+    return path;
+  };
+  const std::string color = edited("color.bt", "id OcTree", "id ColorOcTree");
+  const std::string res = edited("res.bt", "res 0.5", "res -0.5");
+  const std::string count = edited("count.bt", "size ", "size 9");
+  expectBtError(color, "other tree type");
+  expectBtError(res, "bad resolution");
+  expectBtError(count, "node count mismatch");
+  const std::string extra = tempPath("extra.bt");
+  std::ofstream(extra, std::ios::binary) << bytes << "xyz";
+  expectBtError(extra, "trailing bytes");
+  for (const std::string& p : {text, good, cut, color, res, count, extra}) std::remove(p.c_str());
 }
 
 // Reference: OctoMap's own castRay on the map's tree, converted to the entry distance of the hit
