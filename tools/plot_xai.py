@@ -3,6 +3,7 @@
 
 Usage:
   plot_xai.py --dir OUT [--training-log FILE ...] [--trajectory FILE] [--top N]
+  plot_xai.py --compare DIR_A DIR_B [--labels A B] --out OUT [--top N]
 
 Every figure is drawn only when its CSV exists in OUT (or is given explicitly), so the script
 works on partial outputs. PNGs are written into OUT. Formats: docs/xai.md.
@@ -19,6 +20,7 @@ Figures:
   trajectory_ep<N>.png    3D Hero / Friend / Adversary paths (paper Figs. 2-4 style)
   training_curves.png     goal rate, collision + evasion rate, mean reward (last 100),
                           closest approach with the 1.5 m collision radius (paper Fig. 1)
+  saliency_compare.png    (--compare) top features of two reports side by side (Fig. 5)
 """
 
 import argparse
@@ -146,6 +148,7 @@ def plot_entropy(d, written):
     ax2 = ax.twinx()
     ax2.plot(steps, count, color="grey", lw=0.8, ls=":", label="episodes at step")
     ax2.set_ylabel("episodes still flying")
+    ax2.set_ylim(0, max(count) * 1.05 if count else 1)
     lines = ax.get_legend_handles_labels()
     lines2 = ax2.get_legend_handles_labels()
     ax.legend(lines[0] + lines2[0], lines[1] + lines2[1], fontsize=8, loc="upper right")
@@ -364,15 +367,48 @@ def plot_training(paths, out_dir, written, window=100):
     save(fig, out_dir, "training_curves.png", written)
 
 
+def plot_compare(dirs, labels, out_dir, top, written):
+    tables = []
+    for d in dirs:
+        t = read_csv(os.path.join(d, "saliency.csv"))
+        if not t or not t[1]:
+            print("plot_xai: no saliency.csv in %s" % d, file=sys.stderr)
+            return
+        tables.append({r["feature"]: num(r["mean_abs_saliency"]) for r in t[1]})
+    fig, axes = plt.subplots(1, len(tables), figsize=(6 * len(tables), 0.35 * top + 1.8))
+    colours = SCENARIO_COLOURS
+    for k, (tab, label) in enumerate(zip(tables, labels)):
+        ax = axes[k] if len(tables) > 1 else axes
+        rows = sorted(tab.items(), key=lambda kv: -kv[1])[:top]
+        rows.reverse()
+        ax.barh([f for f, _ in rows], [v for _, v in rows], color=colours[k % len(colours)])
+        ax.set_title("%s: top %d gradient-saliency features" % (label, len(rows)), fontsize=10)
+        ax.set_xlabel("mean saliency")
+    save(fig, out_dir, "saliency_compare.png", written)
+
+
 def main(argv):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--dir", required=True, help="directory with the XAI CSVs; PNGs go here")
+    ap.add_argument("--dir", help="directory with the XAI CSVs; PNGs go here")
+    ap.add_argument("--compare", nargs=2, metavar="DIR", help="two report directories")
+    ap.add_argument("--labels", nargs=2, default=["Scenario 1", "Scenario 2"])
+    ap.add_argument("--out", help="output directory for --compare")
     ap.add_argument("--training-log", action="append", default=[],
                     help="training-log CSV (repeatable; default DIR/training_log.csv)")
     ap.add_argument("--trajectory", help="trajectory CSV (default DIR/trajectory.csv)")
     ap.add_argument("--top", type=int, default=15, help="features in the top-saliency bars")
     ap.add_argument("--window", type=int, default=100, help="training moving-average window")
     args = ap.parse_args(argv)
+    if args.compare:
+        out = args.out or args.compare[0]
+        os.makedirs(out, exist_ok=True)
+        written = []
+        plot_compare(args.compare, args.labels, out, args.top, written)
+        for p in written:
+            print(p)
+        return 0 if written else 1
+    if not args.dir:
+        ap.error("--dir or --compare is required")
     d = args.dir
     if not os.path.isdir(d):
         print("plot_xai: no such directory: %s" % d, file=sys.stderr)

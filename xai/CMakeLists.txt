@@ -1,5 +1,5 @@
 # Explainability library: attribution methods, policy statistics, metrics, report writer.
-# It works against the abstract xai::PolicyModel, so it needs no other project library; the
-# adapter from policy::Mlp lives with its user (tools/) or is added here at integration.
+# The methods work against the abstract xai::PolicyModel; mlp_policy_model.cc adapts the
+# production network (utm_policy) to it.
 utm_library(utm_xai xai)
-target_link_libraries(utm_xai PUBLIC nlohmann_json::nlohmann_json)
+target_link_libraries(utm_xai PUBLIC utm_policy nlohmann_json::nlohmann_json)

@@ -60,7 +60,15 @@ ExplainReport explain(const ExplainInput& input, const ExplainOptions& options_i
   r.outcomes = input.outcomes;
 
   // (1), (2) saliency and groups.
-  const AttributionMatrix sal = saliencyMatrix(model, decisions, options.target);
+  AttributionMatrix sal = saliencyMatrix(model, decisions, options.target);
+  r.saliency_scale = options.saliency_scale;
+  r.raw_mean_abs = sal.columnMeans();
+  r.feature_std = featureStd(decisions, model.obsDim());
+  std::vector<double> scale;  // empty = raw
+  if (options.saliency_scale == AttributionScale::kFeatureStd) {
+    scale = r.feature_std;
+    scaleColumns(sal, scale);
+  }
   r.saliency = summariseSaliency(sal);
   r.groups = groupSaliency(r.features, r.saliency.mean_abs);
   // (3) action vs distance.
@@ -101,7 +109,7 @@ ExplainReport explain(const ExplainInput& input, const ExplainOptions& options_i
   // Sanity checks.
   r.ig = integratedGradientsSummary(model, decisions, r.saliency.mean_abs, options.ig);
   if (!input.randomised.empty()) {
-    r.randomisation = randomisationCheck(model, input.randomised, decisions, options.target,
+    r.randomisation = randomisationCheck(model, input.randomised, decisions, options.target, scale,
                                          options.randomisation_max_decisions, rand_seed);
   }
   const std::vector<float> deletion_baseline = meanObservation(decisions, model.obsDim());

@@ -32,8 +32,11 @@ namespace utm::xai {
 /// Every tunable of the pipeline; the defaults are the documented ones (docs/xai.md).
 struct ExplainOptions {
   AttributionTarget target = AttributionTarget::kChosenLogit;  ///< saliency / IG target
-  int num_splits = 5;                                          ///< consistency episode splits
-  double confidence_threshold = kDefaultConfidenceThreshold;   ///< Table III confident ratio
+  /// Saliency scaling used by every saliency-based result (ranking, groups, consistency,
+  /// deletion order, randomisation, agreement statistics); see saliency.h.
+  AttributionScale saliency_scale = AttributionScale::kFeatureStd;
+  int num_splits = 5;                                         ///< consistency episode splits
+  double confidence_threshold = kDefaultConfidenceThreshold;  ///< Table III confident ratio
   std::vector<double> confidence_thresholds = defaultConfidenceThresholds();
   std::vector<double> distance_edges = defaultDistanceEdges();  ///< m
   PartialDependenceOptions partial_dependence;
@@ -74,11 +77,14 @@ struct ExplainReport {
   std::vector<FeatureInfo> features;
   std::vector<std::string> action_names;
   AttributionTarget target = AttributionTarget::kChosenLogit;
+  AttributionScale saliency_scale = AttributionScale::kFeatureStd;
   int episodes = 0;
   int decisions = 0;
   std::map<std::string, int> outcomes;
   // (1), (2) saliency.
-  SaliencySummary saliency;
+  SaliencySummary saliency;          ///< with saliency_scale applied (the reported ranking)
+  std::vector<double> raw_mean_abs;  ///< mean |gradient| without scaling, per feature
+  std::vector<double> feature_std;   ///< sigma_j of the evaluation observations
   std::vector<GroupSaliency> groups;
   // (3) action vs distance.
   ActionDistance action_distance;

@@ -13,15 +13,22 @@ namespace utm::xai {
 RandomisationCheck randomisationCheck(const PolicyModel& trained,
                                       std::span<const NamedModel> randomised,
                                       std::span<const Decision> decisions, AttributionTarget target,
-                                      int max_decisions, std::uint64_t seed) {
+                                      std::span<const double> feature_scale, int max_decisions,
+                                      std::uint64_t seed) {
   if (max_decisions < 1) throw std::invalid_argument("randomisationCheck: max_decisions < 1");
+  const bool scaled = !feature_scale.empty();
+  if (scaled && static_cast<int>(feature_scale.size()) != trained.obsDim()) {
+    throw std::invalid_argument("randomisationCheck: feature scale has " +
+                                std::to_string(feature_scale.size()) + " values");
+  }
   const auto idx = sampleIndices(static_cast<int>(decisions.size()), max_decisions, seed);
   std::vector<Decision> sample;
   sample.reserve(idx.size());
   for (int i : idx) sample.push_back(decisions[i]);
   RandomisationCheck r;
   r.decisions = static_cast<int>(sample.size());
-  const AttributionMatrix st = saliencyMatrix(trained, sample, target);
+  AttributionMatrix st = saliencyMatrix(trained, sample, target);
+  if (scaled) scaleColumns(st, feature_scale);
   const auto mt = st.columnMeans();
   for (const auto& nm : randomised) {
     if (nm.model == nullptr)
@@ -29,7 +36,8 @@ RandomisationCheck randomisationCheck(const PolicyModel& trained,
     if (nm.model->obsDim() != trained.obsDim() || nm.model->numActions() != trained.numActions()) {
       throw std::invalid_argument("randomisationCheck: model '" + nm.name + "' has another shape");
     }
-    const AttributionMatrix sr = saliencyMatrix(*nm.model, sample, target);
+    AttributionMatrix sr = saliencyMatrix(*nm.model, sample, target);
+    if (scaled) scaleColumns(sr, feature_scale);
     RandomisationStage s;
     s.name = nm.name;
     s.mean_abs = sr.columnMeans();

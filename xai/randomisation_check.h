@@ -41,11 +41,13 @@ struct RandomisationCheck {
 };
 
 /// Compares saliency of `trained` with each randomised model over a sample of `decisions`
-/// (max_decisions >= 1, sampled with `seed`). Throws std::invalid_argument on a null or
-/// mis-shaped model.
+/// (max_decisions >= 1, sampled with `seed`). `feature_scale` (obsDim() values, or empty for
+/// raw gradients) multiplies both saliency maps per feature, as in saliency.h. Throws
+/// std::invalid_argument on a null or mis-shaped model or a mis-sized scale.
 RandomisationCheck randomisationCheck(const PolicyModel& trained,
                                       std::span<const NamedModel> randomised,
                                       std::span<const Decision> decisions, AttributionTarget target,
+                                      std::span<const double> feature_scale = {},
                                       int max_decisions = 1000, std::uint64_t seed = 19);
 
 }  // namespace utm::xai

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -32,12 +33,12 @@ double finalIgError(const ExplainReport& r) {
                              : r.ig.errors.back().pooled_error;
 }
 
-// Spearman of the first randomisation stage, or NaN.
+// Spearman of the last randomisation stage (the fully randomised network), or NaN.
 double randomisationSpearman(const ExplainReport& r) {
   if (!r.randomisation || r.randomisation->stages.empty()) {
     return std::numeric_limits<double>::quiet_NaN();
   }
-  return r.randomisation->stages.front().spearman;
+  return r.randomisation->stages.back().spearman;
 }
 
 nlohmann::json numberOrNull(double v) {
@@ -61,12 +62,15 @@ nlohmann::json reportJson(const ExplainReport& r) {
   j["decisions"] = r.decisions;
   j["outcomes"] = r.outcomes;
   j["attribution_target"] = targetName(r.target);
+  j["saliency_scale"] = scaleName(r.saliency_scale);
   json feats = json::array();
   for (std::size_t f = 0; f < r.features.size(); ++f) {
     feats.push_back({{"name", r.features[f].name},
                      {"group", r.features[f].group},
                      {"mean_abs_saliency", numberOrNull(r.saliency.mean_abs[f])},
                      {"std_abs_saliency", numberOrNull(r.saliency.std_abs[f])},
+                     {"raw_mean_abs_gradient", numberOrNull(r.raw_mean_abs[f])},
+                     {"feature_std", numberOrNull(r.feature_std[f])},
                      {"rank", r.saliency.rank[f]},
                      {"ig_mean_abs", numberOrNull(r.ig.mean_abs_attribution[f])},
                      {"permutation_kl", numberOrNull(r.permutation.kl_mean[f])},
@@ -246,11 +250,12 @@ void writeCsvs(const ExplainReport& r, const fs::path& dir) {
   {
     CsvWriter w((dir / "saliency.csv").string(),
                 "feature,group,mean_abs_saliency,std_abs_saliency,rank,ig_mean_abs,"
-                "permutation_kl,permutation_flip");
+                "permutation_kl,permutation_flip,raw_mean_abs_gradient,feature_std");
     for (std::size_t f = 0; f < r.features.size(); ++f) {
       w.row(safeName(r.features[f].name), safeName(r.features[f].group), r.saliency.mean_abs[f],
             r.saliency.std_abs[f], r.saliency.rank[f], r.ig.mean_abs_attribution[f],
-            r.permutation.kl_mean[f], r.permutation.flip_mean[f]);
+            r.permutation.kl_mean[f], r.permutation.flip_mean[f], r.raw_mean_abs[f],
+            r.feature_std[f]);
     }
     w.close();
   }
@@ -347,6 +352,66 @@ void writeCsvs(const ExplainReport& r, const fs::path& dir) {
 }
 
 }  // namespace
+
+std::string tableThreeText(const std::vector<const ExplainReport*>& reports) {
+  const auto fmt = [](double v, int digits) {
+    if (!std::isfinite(v)) return std::string("-");
+    char buf[64];
+    std::snprintf(buf, sizeof(buf), "%.*f", digits, v);
+    return std::string(buf);
+  };
+  std::ostringstream o;
+  char line[512];
+  std::snprintf(line, sizeof(line), "%-46s", "Metric");
+  o << line;
+  for (const ExplainReport* r : reports) {
+    const std::string head = "S" + std::to_string(r->scenario) + " ours";
+    std::snprintf(line, sizeof(line), " | %-17s | %-17s", head.c_str(), "paper");
+    o << line;
+  }
+  o << "\n";
+  const auto row = [&](const char* name, auto ours, auto paper) {
+    std::snprintf(line, sizeof(line), "%-46s", name);
+    o << line;
+    for (const ExplainReport* r : reports) {
+      const PaperReference* p = paperReference(r->scenario);
+      std::snprintf(line, sizeof(line), " | %-17s | %-17s", ours(*r).c_str(),
+                    p ? paper(*p).c_str() : "-");
+      o << line;
+    }
+    o << "\n";
+  };
+  row(
+      "Feature attribution consistency (Spearman rho)",
+      [&](const ExplainReport& r) {
+        return fmt(r.consistency.mean, 3) + " +- " + fmt(r.consistency.std, 3);
+      },
+      [&](const PaperReference& p) {
+        return fmt(p.spearman_mean, 3) + " +- " + fmt(p.spearman_std, 3);
+      });
+  row(
+      "Decision transparency score", [&](const ExplainReport& r) { return fmt(r.transparency, 3); },
+      [&](const PaperReference& p) { return fmt(p.transparency, 3); });
+  row(
+      "Confident decision ratio",
+      [&](const ExplainReport& r) {
+        return fmt(100 * r.confident_ratio, 1) + "% (t=" + fmt(r.confidence_threshold, 2) + ")";
+      },
+      [&](const PaperReference& p) { return fmt(100 * p.confident_ratio, 1) + "%"; });
+  row(
+      "Mean inference latency (ms)",
+      [&](const ExplainReport& r) {
+        return fmt(r.latency.mean_us / 1000, 4) + " +- " + fmt(r.latency.std_us / 1000, 4);
+      },
+      [&](const PaperReference& p) {
+        return fmt(p.latency_mean_ms, 3) + " +- " + fmt(p.latency_std_ms, 3);
+      });
+  row(
+      "Max decision rate (Hz)",
+      [&](const ExplainReport& r) { return fmt(r.latency.decision_rate_hz, 0); },
+      [&](const PaperReference& p) { return fmt(p.decision_rate_hz, 0); });
+  return o.str();
+}
 
 void writeReportData(const ExplainReport& report, const std::string& dir) {
   fs::create_directories(dir);
@@ -457,7 +522,8 @@ void writeHtmlReport(const ExplainReport& r, const std::string& dir) {
   h << "<p>Scenario " << r.scenario << " &middot; " << r.episodes
     << " evaluation episodes &middot; " << r.decisions
     << " decisions &middot; saliency target: " << targetName(r.target)
-    << " (absolute gradient, mean over decisions)</p>\n";
+    << " (absolute gradient, mean over decisions; scaling: " << scaleName(r.saliency_scale)
+    << ")</p>\n";
   if (!r.outcomes.empty()) {
     h << "<table><tr><th>Outcome</th><th>Episodes</th><th>Share</th></tr>\n";
     int total = 0;
@@ -506,10 +572,14 @@ void writeHtmlReport(const ExplainReport& r, const std::string& dir) {
     << (r.ig.errors.empty() ? 0 : r.ig.errors.back().steps) << " steps)</td><td>" << pct(ig_err)
     << "</td><td>&lt; 5%</td>" << verdict(ig_err < 0.05) << "</tr>\n";
   if (r.randomisation) {
-    for (const auto& s : r.randomisation->stages) {
-      h << "<tr><td>Randomisation (" << esc(s.name) << "): Spearman of mean |saliency|</td><td>"
-        << num(s.spearman) << "</td><td>|&rho;| &lt; 0.3</td>"
-        << verdict(std::abs(s.spearman) < 0.3) << "</tr>\n";
+    const auto& stages = r.randomisation->stages;
+    for (std::size_t i = 0; i < stages.size(); ++i) {
+      const auto& s = stages[i];
+      const bool last = i + 1 == stages.size();
+      h << "<tr><td>Randomisation (" << esc(s.name) << "): Spearman of mean |saliency| "
+        << "(per-decision mean " << num(s.mean_per_decision) << ")</td><td>" << num(s.spearman)
+        << "</td><td>" << (last ? "|&rho;| &lt; 0.3" : "informative") << "</td>"
+        << (last ? verdict(std::abs(s.spearman) < 0.3) : "<td></td>") << "</tr>\n";
     }
   } else {
     h << "<tr><td>Randomisation</td><td>not run (no randomised model supplied)</td><td></td>"

@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "xai/explainer.h"
 
@@ -23,8 +24,13 @@ nlohmann::json reportJson(const ExplainReport& report);
 
 /// The short summary printed by `utm explain --json`: spearman_mean, spearman_std,
 /// transparency, confident_ratio, ig_completeness_error, randomisation_spearman (null without a
-/// randomised model), deletion_auc_saliency, deletion_auc_random, plus a few identifiers.
+/// randomised model; the last stage, i.e. the fully randomised network), deletion_auc_saliency,
+/// deletion_auc_random, plus a few identifiers.
 nlohmann::json summaryJson(const ExplainReport& report);
+
+/// Plain-text Table III (and Table II latency) of one or more reports, each column beside the
+/// paper's value for its scenario, e.g. for `utm explain` to print on stdout.
+std::string tableThreeText(const std::vector<const ExplainReport*>& reports);
 
 /// Writes metrics.json and every CSV into `dir` (created if missing). Throws
 /// std::runtime_error if a file cannot be written.

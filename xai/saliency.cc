@@ -6,6 +6,32 @@
 
 namespace utm::xai {
 
+std::string scaleName(AttributionScale scale) {
+  return scale == AttributionScale::kFeatureStd ? "feature_std" : "raw";
+}
+
+std::vector<double> featureStd(std::span<const Decision> decisions, int obs_dim) {
+  std::vector<double> mean(obs_dim, 0.0), ss(obs_dim, 0.0), out(obs_dim, 0.0);
+  const double n = static_cast<double>(decisions.size());
+  if (decisions.size() < 2) return out;
+  for (const auto& d : decisions) {
+    for (int j = 0; j < obs_dim; ++j) mean[j] += d.obs[j];
+  }
+  for (double& m : mean) m /= n;
+  for (const auto& d : decisions) {
+    for (int j = 0; j < obs_dim; ++j) ss[j] += (d.obs[j] - mean[j]) * (d.obs[j] - mean[j]);
+  }
+  for (int j = 0; j < obs_dim; ++j) out[j] = std::sqrt(ss[j] / (n - 1.0));
+  return out;
+}
+
+void scaleColumns(AttributionMatrix& m, std::span<const double> scale) {
+  for (int i = 0; i < m.rows; ++i) {
+    auto r = m.row(i);
+    for (int j = 0; j < m.cols; ++j) r[j] *= scale[j];
+  }
+}
+
 void targetGradient(const PolicyModel& model, std::span<const float> obs, int action,
                     AttributionTarget target, std::span<double> out) {
   std::vector<float> g(model.obsDim());

@@ -4,10 +4,18 @@
 // j is S_ij = |d f(s_i) / d s_ij|, where f is the attribution target (default: the logit of the
 // taken action, z_{a_i}; optionally log pi(a_i|s_i)). The per-feature saliency of a data set is
 // the mean over decisions, mean_i S_ij ("mean |gradient|"). Gradients are taken with respect to
-// the observation exactly as the policy receives it (no extra normalisation).
+// the observation exactly as the policy receives it.
+//
+// Optional scaling (AttributionScale::kFeatureStd, the pipeline default): S_ij is multiplied by
+// sigma_j, the sample standard deviation of feature j over the evaluation decisions. This makes
+// saliency "change of the target per one-standard-deviation change of the feature", comparable
+// across features with different units (m, m/s, flags) and independent of the observation
+// normaliser's per-feature scale (which would otherwise dominate the ranking of any network,
+// trained or random, that shares the normaliser). Features that never vary get saliency 0.
 #pragma once
 
 #include <span>
+#include <string>
 #include <vector>
 
 #include "xai/attribution.h"
@@ -15,6 +23,21 @@
 #include "xai/policy_model.h"
 
 namespace utm::xai {
+
+/// Scaling applied to |gradient| saliency.
+enum class AttributionScale {
+  kRaw,         ///< |d f / d x_j| in target units per feature unit
+  kFeatureStd,  ///< |d f / d x_j| * sigma_j (sample std of feature j over the decisions)
+};
+
+/// "raw" or "feature_std".
+std::string scaleName(AttributionScale scale);
+
+/// Sample standard deviation of every feature over `decisions` (obs_dim values; 0 if < 2).
+std::vector<double> featureStd(std::span<const Decision> decisions, int obs_dim);
+
+/// Multiplies column j of `m` by scale[j] (scale.size() == m.cols).
+void scaleColumns(AttributionMatrix& m, std::span<const double> scale);
 
 /// |d f / d obs| of one observation into `out` (obsDim() values, >= 0).
 void saliency(const PolicyModel& model, std::span<const float> obs, int action,

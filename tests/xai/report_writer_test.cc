@@ -100,6 +100,26 @@ TEST(ReportWriterTest, WritesJsonAndCsvs) {
   fs::remove_all(dir);
 }
 
+TEST(ReportWriterTest, TableThreeTextShowsOursBesidePaper) {
+  ExplainReport r;
+  r.scenario = 2;
+  r.consistency.mean = 0.9971;
+  r.consistency.std = 0.0012;
+  r.transparency = 0.81234;
+  r.confident_ratio = 0.7;
+  r.latency.mean_us = 2.5;
+  r.latency.std_us = 0.5;
+  r.latency.decision_rate_hz = 400000;
+  const std::string t = tableThreeText({&r});
+  EXPECT_NE(t.find("0.997 +- 0.001"), std::string::npos) << t;
+  EXPECT_NE(t.find("0.995 +- 0.002"), std::string::npos) << t;
+  EXPECT_NE(t.find("0.812"), std::string::npos) << t;
+  EXPECT_NE(t.find("0.794"), std::string::npos) << t;
+  EXPECT_NE(t.find("70.0% (t=0.90)"), std::string::npos) << t;
+  EXPECT_NE(t.find("71.9%"), std::string::npos) << t;
+  EXPECT_NE(t.find("17951"), std::string::npos) << t;
+}
+
 TEST(ReportWriterTest, PlotScriptProducesPngsAndHtmlShowsThem) {
   if (findPython().empty()) GTEST_SKIP() << "no python3 with matplotlib";
   const ExplainReport r = sampleReport();

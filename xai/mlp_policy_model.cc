@@ -1,0 +1,82 @@
+#include "xai/mlp_policy_model.h"
+
+#include <stdexcept>
+#include <string>
+
+namespace utm::xai {
+
+MlpPolicyModel::MlpPolicyModel(policy::Mlp<float> net, policy::Normalizer normalizer)
+    : net_(std::move(net)), normalizer_(std::move(normalizer)) {
+  if (net_.numLayers() < 1) throw std::invalid_argument("MlpPolicyModel: empty network");
+  if (net_.outputDim() < 2) {
+    throw std::invalid_argument("MlpPolicyModel: network has " + std::to_string(net_.outputDim()) +
+                                " outputs, need >= 2");
+  }
+  if (normalizer_.dim() != net_.inputDim()) {
+    throw std::invalid_argument("MlpPolicyModel: normaliser dim " +
+                                std::to_string(normalizer_.dim()) + " != network input " +
+                                std::to_string(net_.inputDim()));
+  }
+  norm_.resize(net_.inputDim());
+  gnorm_.resize(net_.inputDim());
+}
+
+MlpPolicyModel::MlpPolicyModel(const policy::Checkpoint& checkpoint)
+    : MlpPolicyModel(checkpoint.policy, checkpoint.normalizer) {}
+
+void MlpPolicyModel::logits(std::span<const float> obs, std::span<float> out) const {
+  normalizer_.normalize(obs, norm_);
+  net_.forward(norm_, out, ws_);
+}
+
+void MlpPolicyModel::gradientWithWeights(std::span<const float> obs,
+                                         std::span<const float> out_weights,
+                                         std::span<float> grad) const {
+  normalizer_.normalize(obs, norm_);
+  net_.inputGradient(norm_, out_weights, gnorm_, ws_);
+  normalizer_.chainGradient(obs, gnorm_, grad);
+}
+
+void MlpPolicyModel::logitGradient(std::span<const float> obs, int action,
+                                   std::span<float> grad) const {
+  std::vector<float> w(numActions(), 0.0f);
+  w[action] = 1.0f;
+  gradientWithWeights(obs, w, grad);
+}
+
+void MlpPolicyModel::logProbGradient(std::span<const float> obs, int action,
+                                     std::span<float> grad) const {
+  std::vector<float> z(numActions());
+  logits(obs, z);
+  std::vector<double> pi(z.size());
+  softmax(z, pi);
+  std::vector<float> w(z.size());
+  for (std::size_t a = 0; a < z.size(); ++a) {
+    w[a] = static_cast<float>((static_cast<int>(a) == action ? 1.0 : 0.0) - pi[a]);
+  }
+  gradientWithWeights(obs, w, grad);
+}
+
+std::vector<FeatureInfo> checkpointFeatures(const policy::Checkpoint& checkpoint) {
+  if (checkpoint.features.empty()) return genericFeatures(checkpoint.obsDim());
+  std::vector<FeatureInfo> out;
+  for (const auto& f : checkpoint.features) out.push_back({f.name, f.group});
+  return out;
+}
+
+std::vector<RandomisedMlp> cascadingRandomisation(const MlpPolicyModel& trained, std::uint64_t seed,
+                                                  double hidden_gain, double output_gain) {
+  const policy::Mlp<float>& net = trained.network();
+  const policy::Mlp<float> fresh =
+      policy::Mlp<float>::orthogonal(net.sizes(), hidden_gain, output_gain, seed);
+  std::vector<RandomisedMlp> out;
+  policy::Mlp<float> current = net;
+  for (int l = net.numLayers() - 1; l >= 0; --l) {
+    current.weight(l) = fresh.weight(l);
+    current.bias(l) = fresh.bias(l);
+    out.push_back({"cascade:" + std::to_string(l), MlpPolicyModel(current, trained.normalizer())});
+  }
+  return out;
+}
+
+}  // namespace utm::xai
