@@ -57,12 +57,21 @@ void SpatialGrid::Build(std::span<const Vec3> positions, std::span<const std::ui
   // Pass 1: the indexed drones in ascending index order, with their cell keys.
   rank_index_.clear();
   rank_key_.clear();
+  for (int a = 0; a < 3; ++a) {
+    cell_lo_[a] = kCellClamp;
+    cell_hi_[a] = -kCellClamp;
+  }
   for (std::size_t i = 0; i < positions.size(); ++i) {
     if (!all_active && (i >= active.size() || active[i] == 0)) continue;
     const Vec3& p = positions[i];
     if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.z())) continue;
     rank_index_.push_back(static_cast<std::int32_t>(i));
-    rank_key_.push_back(PackCell(CellCoord(p.x()), CellCoord(p.y()), CellCoord(p.z())));
+    const std::int64_t c[3] = {CellCoord(p.x()), CellCoord(p.y()), CellCoord(p.z())};
+    for (int a = 0; a < 3; ++a) {
+      cell_lo_[a] = std::min(cell_lo_[a], c[a]);
+      cell_hi_[a] = std::max(cell_hi_[a], c[a]);
+    }
+    rank_key_.push_back(PackCell(c[0], c[1], c[2]));
   }
   const std::size_t n = rank_index_.size();
 
@@ -99,11 +108,17 @@ void SpatialGrid::Build(std::span<const Vec3> positions, std::span<const std::ui
   }
   for (std::size_t b = num_buckets; b > 0; --b) bucket_start_[b] = bucket_start_[b - 1];
   bucket_start_[0] = 0;
+  // One bit per bucket (a few KB, stays in L1): most probed neighbour cells are empty.
+  occupied_.assign((num_buckets + 63) / 64, 0);
+  for (std::size_t r = 0; r < n; ++r) {
+    occupied_[rank_bucket_[r] >> 6] |= std::uint64_t{1} << (rank_bucket_[r] & 63);
+  }
 }
 
 template <typename Visit>
 void SpatialGrid::VisitCell(std::uint64_t key, Visit&& visit) const {
   const std::uint32_t b = Bucket(key);
+  if ((occupied_[b >> 6] & (std::uint64_t{1} << (b & 63))) == 0) return;
   const std::uint32_t end = bucket_start_[b + 1];
   for (std::uint32_t s = bucket_start_[b]; s < end; ++s) {
     if (sorted_key_[s] == key) visit(s);
@@ -136,10 +151,14 @@ void SpatialGrid::FindPairs(double radius_m, std::vector<IndexPair>* pairs) {
       const std::int64_t cx = static_cast<std::int64_t>(key & kAxisMask) - kCellBias;
       const std::int64_t cy = static_cast<std::int64_t>((key >> 21) & kAxisMask) - kCellBias;
       const std::int64_t cz = static_cast<std::int64_t>((key >> 42) & kAxisMask) - kCellBias;
-      for (std::int64_t dz = -k; dz <= k; ++dz) {
-        for (std::int64_t dy = -k; dy <= k; ++dy) {
-          for (std::int64_t dx = -k; dx <= k; ++dx) {
-            VisitCell(PackCell(cx + dx, cy + dy, cz + dz), [&](std::uint32_t w) {
+      // The stencil, clipped to the occupied cell range (thin altitude bands scan one layer).
+      const std::int64_t x0 = std::max(cx - k, cell_lo_[0]), x1 = std::min(cx + k, cell_hi_[0]);
+      const std::int64_t y0 = std::max(cy - k, cell_lo_[1]), y1 = std::min(cy + k, cell_hi_[1]);
+      const std::int64_t z0 = std::max(cz - k, cell_lo_[2]), z1 = std::min(cz + k, cell_hi_[2]);
+      for (std::int64_t z = z0; z <= z1; ++z) {
+        for (std::int64_t y = y0; y <= y1; ++y) {
+          for (std::int64_t x = x0; x <= x1; ++x) {
+            VisitCell(PackCell(x, y, z), [&](std::uint32_t w) {
               const std::uint32_t rw = sorted_rank_[w];
               const double xw = sorted_x_[w], yw = sorted_y_[w], zw = sorted_z_[w];
               for (const std::uint32_t u : members_) {
@@ -189,10 +208,13 @@ void SpatialGrid::FindNeighbours(const Vec3& p, double radius_m,
   const double r = std::min(std::max(radius_m, 0.0), kMaxReachCells * cell_size_);
   const double r2 = r * r;
   const std::int64_t cx = CellCoord(p.x()), cy = CellCoord(p.y()), cz = CellCoord(p.z());
-  for (std::int64_t dz = -k; dz <= k; ++dz) {
-    for (std::int64_t dy = -k; dy <= k; ++dy) {
-      for (std::int64_t dx = -k; dx <= k; ++dx) {
-        VisitCell(PackCell(cx + dx, cy + dy, cz + dz), [&](std::uint32_t t) {
+  const std::int64_t x0 = std::max(cx - k, cell_lo_[0]), x1 = std::min(cx + k, cell_hi_[0]);
+  const std::int64_t y0 = std::max(cy - k, cell_lo_[1]), y1 = std::min(cy + k, cell_hi_[1]);
+  const std::int64_t z0 = std::max(cz - k, cell_lo_[2]), z1 = std::min(cz + k, cell_hi_[2]);
+  for (std::int64_t z = z0; z <= z1; ++z) {
+    for (std::int64_t y = y0; y <= y1; ++y) {
+      for (std::int64_t x = x0; x <= x1; ++x) {
+        VisitCell(PackCell(x, y, z), [&](std::uint32_t t) {
           if (SquaredDistance(p.x(), p.y(), p.z(), sorted_x_[t], sorted_y_[t], sorted_z_[t]) <=
               r2) {
             neighbours->push_back(sorted_index_[t]);

@@ -72,6 +72,9 @@ class SpatialGrid {
   double cell_size_ = 1.0;
   double inv_cell_ = 1.0;
   int bucket_bits_ = 0;
+  // Bounding box of the occupied cells (lo > hi when empty).
+  std::int64_t cell_lo_[3] = {0, 0, 0};
+  std::int64_t cell_hi_[3] = {-1, -1, -1};
   // Pass-1 buffers, per indexed drone in ascending drone index ("rank" order).
   std::vector<std::int32_t> rank_index_;
   std::vector<std::uint64_t> rank_key_;
@@ -83,6 +86,7 @@ class SpatialGrid {
   std::vector<double> sorted_x_, sorted_y_, sorted_z_;
   // bucket_start_[b] .. bucket_start_[b + 1] is bucket b's slot range.
   std::vector<std::uint32_t> bucket_start_;
+  std::vector<std::uint64_t> occupied_;  // bit b set when bucket b is not empty
   // FindPairs scratch: members (slots) of the current cell, pairs of ranks found, row starts.
   std::vector<std::uint32_t> members_;
   std::vector<IndexPair> found_;

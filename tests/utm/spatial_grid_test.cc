@@ -152,6 +152,27 @@ TEST(SpatialGridTest, NeighboursOfAPointAreSortedAndComplete) {
   }
 }
 
+TEST(SpatialGridTest, NeighboursOfPointsOutsideTheOccupiedCells) {
+  // A thin layer of drones (one cell layer in z); queries above, below and beside it.
+  std::vector<Vec3> p = Uniform(400, 200.0, 41);
+  for (Vec3& v : p) v.z() = 0.5 * v.z() / 20.0;  // z in [-0.25, 0.25]
+  SpatialGrid grid;
+  grid.Build(p, {}, 10.0);
+  std::vector<std::int32_t> got;
+  std::mt19937_64 rng(42);
+  std::uniform_real_distribution<double> u(-130, 130), h(-25, 25);
+  for (int q = 0; q < 200; ++q) {
+    const Vec3 c(u(rng), u(rng), h(rng));
+    grid.FindNeighbours(c, 9.99, &got);
+    std::vector<std::int32_t> want;
+    for (std::size_t j = 0; j < p.size(); ++j) {
+      const double dx = p[j].x() - c.x(), dy = p[j].y() - c.y(), dz = p[j].z() - c.z();
+      if (dx * dx + dy * dy + dz * dz <= 9.99 * 9.99) want.push_back(static_cast<std::int32_t>(j));
+    }
+    EXPECT_EQ(got, want) << "query " << c.transpose();
+  }
+}
+
 TEST(SpatialGridTest, EmptyAndSingleDrone) {
   SpatialGrid grid;
   std::vector<IndexPair> pairs{{0, 1}};
