@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 #include <libsumo/TraCIConstants.h>
 
+#include <random>
+
 #include "tests/tools/traci/linear_backend.h"
 #include "tests/tools/traci/raw_client.h"
 #include "tools/traci/framing.h"
@@ -322,6 +324,43 @@ TEST_F(CommandProcessorTest, SetOrderAndCloseAndMalformedFraming) {
   const auto s = ReadStatus(r2);
   EXPECT_EQ(s->id, 0xa4);
   EXPECT_EQ(s->result, libsumo::RTYPE_ERR);
+}
+
+TEST_F(CommandProcessorTest, RandomContentForKnownCommandsIsAnsweredNeverCrashes) {
+  // Seeded fuzzing of the content parsers (run under UTM_SANITIZE for memory errors).
+  const std::vector<int> ids{libsumo::CMD_GETVERSION,
+                             libsumo::CMD_SIMSTEP,
+                             libsumo::CMD_SETORDER,
+                             libsumo::CMD_GET_VEHICLE_VARIABLE,
+                             libsumo::CMD_GET_SIM_VARIABLE,
+                             libsumo::CMD_SET_VEHICLE_VARIABLE,
+                             libsumo::CMD_SUBSCRIBE_VEHICLE_VARIABLE,
+                             libsumo::CMD_SUBSCRIBE_SIM_VARIABLE};
+  std::mt19937 rng(7);
+  auto uniform = [&](int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng); };
+  for (int i = 0; i < 20000; ++i) {
+    Writer content;
+    const int id = ids[static_cast<std::size_t>(uniform(0, static_cast<int>(ids.size()) - 1))];
+    if (uniform(0, 1) == 0 && id != libsumo::CMD_SIMSTEP && id != libsumo::CMD_SETORDER) {
+      content.UByte(uniform(0, 255));  // plausible prefix: variable + vehicle id
+      content.String("d" + std::to_string(uniform(0, 5)));
+    }
+    const int n = uniform(0, 48);
+    for (int k = 0; k < n; ++k) content.UByte(uniform(0, 255));
+    Writer body;
+    AppendCommand(body, id, content.bytes());
+    Writer out;
+    CommandProcessor::Outcome o = processor_.ProcessMessage(session_, body.bytes(), &out);
+    if (o.action == Action::kStep) {
+      if (!processor_.Reached(o.target_time)) backend_.Step();
+      o = processor_.ResumeAfterStep(session_, &out);
+    }
+    Reader r(out.bytes());
+    const auto status = ReadStatus(r);
+    ASSERT_TRUE(status) << "command " << i;
+    EXPECT_TRUE(status->result == libsumo::RTYPE_OK || status->result == libsumo::RTYPE_ERR ||
+                status->result == libsumo::RTYPE_NOTIMPLEMENTED);
+  }
 }
 
 }  // namespace
