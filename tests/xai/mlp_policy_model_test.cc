@@ -2,10 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "tests/xai/test_models.h"
+#include "xai/explainer.h"
 #include "xai/randomisation_check.h"
 #include "xai/saliency.h"
 
@@ -88,6 +91,69 @@ TEST(MlpPolicyModelTest, RejectsMismatchedNormaliser) {
   EXPECT_THROW(MlpPolicyModel(net, policy::Normalizer(4)), std::invalid_argument);
   auto one = policy::Mlp<float>::orthogonal({3, 4, 1}, 1.0, 1.0, 1);
   EXPECT_THROW(MlpPolicyModel(one, policy::Normalizer(3)), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace utm::xai
+
+namespace utm::xai {
+namespace {
+
+// Scale figures for the report (not run by default; takes ~1 min):
+//   utm_xai_tests --gtest_also_run_disabled_tests --gtest_filter='*PaperSizedPipeline*'
+// A paper-sized 36 -> 256 -> 128 -> 6 network (orthogonal init, untrained) behind a normaliser
+// fitted on 200 synthetic episodes x 300 steps with feature scales from 0.5 to 20.
+TEST(MlpPolicyModelTest, DISABLED_PaperSizedPipeline) {
+  const int d = 36, episodes = 200, steps = 300;
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::vector<Decision> decisions;
+  policy::Normalizer norm(d);
+  for (int e = 0; e < episodes; ++e) {
+    for (int s = 0; s < steps; ++s) {
+      Decision dec;
+      dec.episode = e;
+      dec.step = s;
+      dec.obs.resize(d);
+      for (int j = 0; j < d; ++j) dec.obs[j] = static_cast<float>((0.5 + j * 0.55) * n(rng));
+      dec.adversary_distance = 60.0 * (1.0 - static_cast<double>(s) / steps);
+      norm.update(dec.obs);
+      decisions.push_back(std::move(dec));
+    }
+  }
+  norm.freeze();
+  const MlpPolicyModel model(
+      policy::Mlp<float>::orthogonal(policy::paperSizes(d, 6), std::sqrt(2.0), 0.01, 7), norm);
+  const MlpPolicyModel baseline(
+      policy::Mlp<float>::orthogonal(policy::paperSizes(d, 6), std::sqrt(2.0), 0.01, 8), norm);
+  for (auto& dec : decisions) {
+    dec.probs = actionProbabilities(model, dec.obs);
+    dec.action = argmax(dec.probs);
+  }
+  const auto stages = cascadingRandomisation(model, 99);
+  ExplainInput in;
+  in.policy = &model;
+  in.baseline = &baseline;
+  for (const auto& s : stages) in.randomised.push_back({s.name, &s.model});
+  in.decisions = decisions;
+  const auto t0 = std::chrono::steady_clock::now();
+  const ExplainReport r = explain(in);
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("decisions %d, explain() %.1f s\n", r.decisions, secs);
+  std::printf("latency mean %.2f us std %.2f us rate %.0f Hz\n", r.latency.mean_us,
+              r.latency.std_us, r.latency.decision_rate_hz);
+  std::printf("consistency %.4f +- %.4f, transparency %.3f, confident %.3f\n", r.consistency.mean,
+              r.consistency.std, r.transparency, r.confident_ratio);
+  for (const auto& e : r.ig.errors) {
+    std::printf("IG %d steps pooled error %.2e\n", e.steps, e.pooled_error);
+  }
+  for (const auto& s : r.randomisation->stages) {
+    std::printf("randomisation %s spearman %.3f per-decision %.3f\n", s.name.c_str(), s.spearman,
+                s.mean_per_decision);
+  }
+  std::printf("deletion AUC saliency %.3f random %.3f; permutation kendall %.3f\n",
+              r.deletion.auc_saliency, r.deletion.auc_random, r.permutation.kendall_vs_saliency);
+  EXPECT_LT(r.ig.errors.back().pooled_error, 0.05);
 }
 
 }  // namespace
