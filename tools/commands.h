@@ -15,5 +15,11 @@ inline constexpr int kExitBadInput = 2;    ///< invalid scenario/config: nothing
 void addValidateCommand(CLI::App& app, int& exit_code);
 /// `utm run FILE [--seed N] [--episodes N] [--fcd-output F] [--json]`
 void addRunCommand(CLI::App& app, int& exit_code);
+/// `utm train --phase {1,2,s1,s2} | --curriculum [...]`
+void addTrainCommand(CLI::App& app, int& exit_code);
+/// `utm evaluate [--episodes N] [--seed N] [--json]`: Table I
+void addEvaluateCommand(CLI::App& app, int& exit_code);
+/// `utm bench [--json]`: Table II decision latency and batched throughput
+void addBenchCommand(CLI::App& app, int& exit_code);
 
 }  // namespace utm::tools

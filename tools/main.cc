@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "tools/commands.h"
+#include "tools/provenance.h"
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -14,6 +15,10 @@ int main(int argc, char** argv) {
   int exit_code = utm::tools::kExitOk;
   utm::tools::addValidateCommand(app, exit_code);
   utm::tools::addRunCommand(app, exit_code);
+  utm::tools::addTrainCommand(app, exit_code);
+  utm::tools::addEvaluateCommand(app, exit_code);
+  utm::tools::addBenchCommand(app, exit_code);
+  utm::tools::setCommandLine(argc, argv);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

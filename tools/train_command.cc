@@ -1,0 +1,106 @@
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "tools/commands.h"
+#include "tools/progress.h"
+#include "tools/provenance.h"
+#include "training/curriculum.h"
+
+namespace utm::tools {
+
+namespace {
+
+struct TrainCliOptions {
+  std::string phase;
+  bool curriculum = false;
+  std::uint64_t episodes = 0;
+  double episode_scale = 1.0;
+  std::uint64_t seed = 1;
+  std::string scenario_dir = "scenarios/stock";
+  std::string policy_dir = "policy";
+  int threads = 2;
+  bool resume = false;
+};
+
+int runTrain(const TrainCliOptions& o, const std::string& command_line) {
+  if (o.curriculum == !o.phase.empty()) {
+    std::cerr << "utm train: give exactly one of --phase {1,2,s1,s2} or --curriculum\n";
+    return kExitBadInput;
+  }
+  std::vector<training::PhaseSpec> specs =
+      training::stockCurriculum(o.scenario_dir, o.policy_dir, o.episode_scale);
+  if (!o.curriculum) {
+    std::erase_if(specs, [&](const training::PhaseSpec& s) {
+      return o.phase != training::phaseName(s.phase);
+    });
+    if (specs.empty()) {
+      std::cerr << "utm train: --phase must be 1, 2, s1 or s2 (got '" << o.phase << "')\n";
+      return kExitBadInput;
+    }
+  }
+  if (o.episodes > 0) {
+    for (auto& s : specs) s.episodes = o.episodes;
+  }
+  training::TrainOptions opt;
+  opt.seed = o.seed;
+  opt.envs = std::max(1, o.threads);
+  opt.threads = std::max(1, o.threads);
+  opt.resume = o.resume;
+  opt.command_line = command_line;
+  opt.git_commit = gitCommit();
+  opt.ppo.reward_scale = 0.01;
+
+  for (const training::PhaseSpec& spec : specs) {
+    const std::string label = fmt::format("phase {:<2}", training::phaseName(spec.phase));
+    try {
+      ProgressBar bar(static_cast<long>(spec.episodes), label);
+      const training::PhaseResult r =
+          training::trainPhase(spec, opt, [&](const training::PhaseProgress& p) {
+            bar.update(static_cast<long>(p.episode),
+                       fmt::format("goal {:5.1f}%  coll {:5.1f}%  evade {:5.1f}%  R {:8.1f}",
+                                   100 * p.goal_rate, 100 * p.collision_rate,
+                                   100 * p.evasion_rate, p.mean_reward));
+          });
+      std::cout << fmt::format(
+          "{}: {} episodes in {:.1f} s  (last 100: goal {:.1f}%  collision {:.1f}%  timeout "
+          "{:.1f}%  evasion {:.1f}%  reward {:.1f})  -> {}\n",
+          label, r.episodes, r.seconds, 100 * r.goal_rate, 100 * r.collision_rate,
+          100 * r.timeout_rate, 100 * r.evasion_rate, r.mean_reward, spec.output);
+    } catch (const std::exception& e) {
+      std::cerr << "utm train: " << label << ": " << e.what() << "\n";
+      return kExitFailure;
+    }
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+void addTrainCommand(CLI::App& app, int& exit_code) {
+  auto o = std::make_shared<TrainCliOptions>();
+  auto* cmd = app.add_subcommand(
+      "train", "Train policies with PPO: one curriculum phase or the whole curriculum");
+  cmd->add_option("--phase", o->phase, "Phase to train: 1, 2, s1 or s2");
+  cmd->add_flag("--curriculum", o->curriculum, "Train all four phases in order");
+  cmd->add_option("--episodes", o->episodes,
+                  "Episodes per phase (default: the paper's 1000/1000/7000/7000)");
+  cmd->add_option("--episode-scale", o->episode_scale,
+                  "Multiply the paper's episode counts (e.g. 0.01 for a smoke run)")
+      ->capture_default_str();
+  cmd->add_option("--seed", o->seed, "Training seed")->capture_default_str();
+  cmd->add_option("--scenario-dir", o->scenario_dir, "Folder of the phase scenario files")
+      ->capture_default_str();
+  cmd->add_option("--policy-dir", o->policy_dir, "Folder for checkpoints and training logs")
+      ->capture_default_str();
+  cmd->add_option("--threads", o->threads, "Parallel environments / collection threads")
+      ->capture_default_str();
+  cmd->add_flag("--resume", o->resume,
+                "Continue an interrupted phase from its last checkpoint (<output>.resume)");
+  cmd->callback([o, &exit_code] { exit_code = runTrain(*o, commandLine()); });
+}
+
+}  // namespace utm::tools

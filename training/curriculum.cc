@@ -1,0 +1,244 @@
+#include "training/curriculum.h"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <deque>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <stdexcept>
+
+#include "policy/checkpoint.h"
+#include "scenarios/loader.h"
+#include "scenarios/world_builder.h"
+#include "training/utm_env.h"
+#include "utm/feature_schema.h"
+#include "utm/rng.h"
+
+namespace utm::training {
+
+namespace {
+
+const char* scenarioLabel(Phase p) {
+  switch (p) {
+    case Phase::kPhase1:
+      return "phase1";
+    case Phase::kPhase2:
+      return "phase2";
+    case Phase::kScenario1:
+      return "scenario1";
+    case Phase::kScenario2:
+      return "scenario2";
+  }
+  return "?";
+}
+
+/// Rolling statistics over the last 100 episodes.
+class Window {
+ public:
+  struct Row {
+    bool goal, collision, timeout, engaged;
+    double reward;
+  };
+  void add(const Row& r) {
+    rows_.push_back(r);
+    if (rows_.size() > 100) rows_.pop_front();
+  }
+  double rate(bool Row::*field) const {
+    if (rows_.empty()) return 0.0;
+    int n = 0;
+    for (const Row& r : rows_) n += (r.*field) ? 1 : 0;
+    return static_cast<double>(n) / rows_.size();
+  }
+  double evasion() const {
+    int engaged = 0;
+    int evaded = 0;
+    for (const Row& r : rows_) {
+      engaged += r.engaged;
+      evaded += r.engaged && !r.collision;
+    }
+    return engaged > 0 ? static_cast<double>(evaded) / engaged : 0.0;
+  }
+  double meanReward() const {
+    double s = 0.0;
+    for (const Row& r : rows_) s += r.reward;
+    return rows_.empty() ? 0.0 : s / rows_.size();
+  }
+
+ private:
+  std::deque<Row> rows_;
+};
+
+std::vector<policy::FeatureInfo> schemaOf(const World& world, Phase phase) {
+  const auto features =
+      phase == Phase::kPhase2 ? adversaryFeatureSchema(world) : heroFeatureSchema(world);
+  std::vector<policy::FeatureInfo> out;
+  for (const Feature& f : features) out.push_back({f.name, f.group, f.unit, f.lo, f.hi});
+  return out;
+}
+
+policy::Actor actorOf(const policy::Checkpoint& c) { return policy::Actor(c.policy, c.normalizer); }
+
+/// Keeps the first `rows` data rows of a CSV log (for resuming), or starts it with a header.
+void prepareLog(const std::string& path, std::uint64_t rows, const std::string& header) {
+  std::vector<std::string> kept;
+  if (rows > 0) {
+    std::ifstream in(path);
+    std::string line;
+    std::getline(in, line);  // header
+    while (kept.size() < rows && std::getline(in, line)) kept.push_back(line);
+    if (kept.size() != rows) {
+      throw std::runtime_error(fmt::format("{}: has {} rows, the resume checkpoint expects {}",
+                                           path, kept.size(), rows));
+    }
+  }
+  std::ofstream out(path, std::ios::trunc);
+  out << header << "\n";
+  for (const std::string& l : kept) out << l << "\n";
+  if (!out) throw std::runtime_error(path + ": cannot write the training log");
+}
+
+}  // namespace
+
+std::vector<PhaseSpec> stockCurriculum(const std::string& scenario_dir,
+                                       const std::string& policy_dir, double episode_scale) {
+  auto scaled = [&](std::uint64_t n) {
+    return std::max<std::uint64_t>(1, static_cast<std::uint64_t>(n * episode_scale + 0.5));
+  };
+  const std::string p1 = policy_dir + "/hero_phase1.ckpt";
+  const std::string p2 = policy_dir + "/adversary_phase2.ckpt";
+  std::vector<PhaseSpec> out(4);
+  out[0] = {Phase::kPhase1, scenario_dir + "/phase1.pbtxt", scaled(1000), 3e-4, p1, "", "", "",
+            policy_dir + "/train_phase1.csv"};
+  out[1] = {Phase::kPhase2, scenario_dir + "/phase2.pbtxt", scaled(1000), 3e-4, p2, "", p1, "",
+            policy_dir + "/train_phase2.csv"};
+  out[2] = {Phase::kScenario1, scenario_dir + "/scenario1.pbtxt", scaled(7000), 1e-4,
+            policy_dir + "/hero_scenario1.ckpt", p1, "", p2, policy_dir + "/train_scenario1.csv"};
+  out[3] = {Phase::kScenario2, scenario_dir + "/scenario2.pbtxt", scaled(7000), 1e-4,
+            policy_dir + "/hero_scenario2.ckpt", p1, "", p2, policy_dir + "/train_scenario2.csv"};
+  return out;
+}
+
+PhaseResult trainPhase(const PhaseSpec& spec, const TrainOptions& options,
+                       const ProgressFn& progress) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const scenario::Scenario s = scenario::loadScenario(spec.scenario_file);
+  auto world = std::make_shared<const World>(scenario::buildWorld(s, spec.scenario_file));
+
+  std::vector<std::unique_ptr<UtmEnv>> envs;
+  std::vector<Env*> raw;
+  for (int i = 0; i < std::max(1, options.envs); ++i) {
+    envs.push_back(std::make_unique<UtmEnv>(world, spec.phase));
+    raw.push_back(envs.back().get());
+  }
+  if (!spec.hero_checkpoint.empty()) {
+    const policy::Checkpoint hero = policy::loadCheckpoint(spec.hero_checkpoint);
+    for (auto& e : envs) e->setHeroPolicy(actorOf(hero));
+  }
+  if (!spec.adversary_checkpoint.empty()) {
+    const policy::Checkpoint adv = policy::loadCheckpoint(spec.adversary_checkpoint);
+    for (auto& e : envs) e->setAdversaryPolicy(actorOf(adv));
+  }
+
+  PpoConfig cfg = options.ppo;
+  cfg.learning_rate = spec.learning_rate;
+  cfg.seed = deriveSeed(options.seed, static_cast<std::uint64_t>(spec.phase));
+  cfg.num_threads = std::clamp(options.threads, 1, static_cast<int>(raw.size()));
+  PpoTrainer trainer(raw, cfg);
+
+  const std::string resume_path = spec.output + ".resume";
+  std::uint64_t done = 0;
+  if (options.resume && std::filesystem::exists(resume_path)) {
+    const policy::Checkpoint ck = policy::loadCheckpoint(resume_path);
+    if (!ck.resume) throw std::runtime_error(resume_path + ": has no resume state");
+    trainer.setNetworks(ck.policy, ck.value, ck.normalizer);
+    done = ck.provenance.episodes_trained;
+    trainer.restoreResumeState(*ck.resume, done);
+  } else if (!spec.init_checkpoint.empty()) {
+    const policy::Checkpoint init = policy::loadCheckpoint(spec.init_checkpoint);
+    trainer.setNetworks(init.policy, init.value, init.normalizer);
+  }
+  const bool hero_learns = spec.phase != Phase::kPhase2;
+  auto refreshFriend = [&] {
+    if (!hero_learns) return;
+    for (auto& e : envs) e->setFriendPolicy(policy::Actor(trainer.policyNet(), trainer.normalizer()));
+  };
+  refreshFriend();
+
+  prepareLog(spec.log_csv, done,
+             "episode,scenario,goal,collision,timeout,evasion,reward,length,closest_approach,"
+             "passes,goal_rate_100,collision_rate_100,evasion_rate_100,mean_reward_100");
+  std::ofstream log(spec.log_csv, std::ios::app);
+  Window window;
+  PhaseResult result;
+
+  auto makeCheckpoint = [&](std::uint64_t episodes) {
+    policy::Checkpoint ck;
+    ck.role = hero_learns ? policy::PolicyRole::kHero : policy::PolicyRole::kAdversary;
+    trainer.exportTo(ck);
+    ck.features = schemaOf(*world, spec.phase);
+    ck.provenance.command_line = options.command_line;
+    ck.provenance.seed = options.seed;
+    ck.provenance.git_commit = options.git_commit;
+    ck.provenance.episodes_trained = episodes;
+    ck.provenance.phase = phaseName(spec.phase);
+    ck.provenance.final_metrics = {{"goal_rate_100", window.rate(&Window::Row::goal)},
+                                   {"collision_rate_100", window.rate(&Window::Row::collision)},
+                                   {"timeout_rate_100", window.rate(&Window::Row::timeout)},
+                                   {"evasion_rate_100", window.evasion()},
+                                   {"mean_reward_100", window.meanReward()}};
+    return ck;
+  };
+
+  std::uint64_t episode = done;
+  std::uint64_t updates = 0;
+  const auto onEpisode = [&](const EpisodeStats& st) {
+    const auto outcome = static_cast<EpisodeStatus>(st.info.outcome);
+    const auto value = [&](const char* k) {
+      const auto it = st.info.values.find(k);
+      return it == st.info.values.end() ? 0.0 : it->second;
+    };
+    Window::Row row{outcome == EpisodeStatus::kGoalReached, outcome == EpisodeStatus::kCollision,
+                    outcome == EpisodeStatus::kTimeout, value("engaged") > 0.5,
+                    st.episode_return};
+    window.add(row);
+    const double closest = value("min_sep_adversary");
+    log << fmt::format("{},{},{:d},{:d},{:d},{:d},{:.6g},{},{},{},{:.4f},{:.4f},{:.4f},{:.6g}\n",
+                       episode, scenarioLabel(spec.phase), row.goal, row.collision, row.timeout,
+                       row.engaged && !row.collision, st.episode_return, st.length,
+                       std::isfinite(closest) ? fmt::format("{:.4f}", closest) : "nan",
+                       static_cast<int>(value("passes")), window.rate(&Window::Row::goal),
+                       window.rate(&Window::Row::collision), window.evasion(),
+                       window.meanReward());
+    ++episode;
+    if (progress) {
+      progress({spec.phase, episode, spec.episodes, window.rate(&Window::Row::goal),
+                window.rate(&Window::Row::collision), window.evasion(), window.meanReward()});
+    }
+  };
+  const auto onUpdate = [&](const UpdateStats&) {
+    refreshFriend();
+    if (++updates % static_cast<std::uint64_t>(std::max(1, options.checkpoint_every)) == 0) {
+      log.flush();
+      policy::Checkpoint ck = makeCheckpoint(episode);
+      ck.resume = trainer.resumeState();
+      policy::saveCheckpoint(resume_path, ck);
+    }
+  };
+  if (spec.episodes > done) trainer.train(spec.episodes - done, onEpisode, onUpdate);
+  log.flush();
+
+  policy::saveCheckpoint(spec.output, makeCheckpoint(spec.episodes));
+  std::filesystem::remove(resume_path);
+  result.episodes = spec.episodes;
+  result.goal_rate = window.rate(&Window::Row::goal);
+  result.collision_rate = window.rate(&Window::Row::collision);
+  result.timeout_rate = window.rate(&Window::Row::timeout);
+  result.evasion_rate = window.evasion();
+  result.mean_reward = window.meanReward();
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return result;
+}
+
+}  // namespace utm::training

@@ -1,0 +1,76 @@
+// The paper's three-phase curriculum: Phase 1 (Hero goal seeking), Phase 2 (Adversary vs the
+// frozen Phase 1 Hero), Phase 3 Scenario 1 and Scenario 2 (Hero fine-tuned from Phase 1 against
+// the frozen Phase 2 Adversary). Each phase trains PPO on its stock scenario file, logs the
+// Fig. 1 series per episode to a CSV, checkpoints periodically for resuming and writes the
+// final checkpoint with its provenance.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "training/ppo.h"
+#include "training/rewards.h"
+
+namespace utm::training {
+
+/// One phase of the curriculum.
+struct PhaseSpec {
+  Phase phase = Phase::kPhase1;
+  std::string scenario_file;        ///< stock scenario the environment is built from
+  std::uint64_t episodes = 1000;    ///< paper: 1000 (phases 1, 2), 7000 (s1, s2)
+  double learning_rate = 3e-4;      ///< paper: 3e-4 (phases 1, 2), 1e-4 (s1, s2)
+  std::string output;               ///< final checkpoint path
+  std::string init_checkpoint;      ///< s1, s2: Phase 1 Hero to fine-tune from
+  std::string hero_checkpoint;      ///< phase 2: frozen Hero (and Friend) policy
+  std::string adversary_checkpoint; ///< s1, s2: frozen Adversary policy
+  std::string log_csv;              ///< training log (one row per episode)
+};
+
+/// Options shared by every phase.
+struct TrainOptions {
+  std::uint64_t seed = 1;          ///< PPO seed of phase 1; later phases use derived seeds
+  int envs = 2;                    ///< environment instances collected in parallel, >= 1
+  int threads = 2;                 ///< collection threads, 1..envs
+  int checkpoint_every = 10;       ///< updates between resume checkpoints, >= 1
+  bool resume = false;             ///< continue from `<output>.resume` when present
+  std::string command_line;        ///< recorded in the provenance
+  std::string git_commit;          ///< recorded in the provenance
+  PpoConfig ppo;                   ///< base PPO settings (learning rate and seed set per phase)
+};
+
+/// Progress of a running phase, reported after every episode.
+struct PhaseProgress {
+  Phase phase = Phase::kPhase1;
+  std::uint64_t episode = 0;   ///< episodes done
+  std::uint64_t total = 0;     ///< episodes planned
+  double goal_rate = 0;        ///< last 100 episodes
+  double collision_rate = 0;   ///< last 100 episodes
+  double evasion_rate = 0;     ///< last 100 episodes
+  double mean_reward = 0;      ///< last 100 episodes
+};
+
+using ProgressFn = std::function<void(const PhaseProgress&)>;
+
+/// Final metrics of a phase (last 100 episodes), also stored in the checkpoint provenance.
+struct PhaseResult {
+  std::uint64_t episodes = 0;
+  double goal_rate = 0;
+  double collision_rate = 0;
+  double timeout_rate = 0;
+  double evasion_rate = 0;
+  double mean_reward = 0;
+  double seconds = 0;  ///< wall time of this run of the phase
+};
+
+/// The stock curriculum: scenario files from `scenario_dir`, checkpoints and logs in
+/// `policy_dir`, the paper's episode counts scaled by `episode_scale` (1 = the paper's).
+std::vector<PhaseSpec> stockCurriculum(const std::string& scenario_dir,
+                                       const std::string& policy_dir, double episode_scale = 1.0);
+
+/// Trains one phase. Throws std::runtime_error on I/O or checkpoint errors.
+PhaseResult trainPhase(const PhaseSpec& spec, const TrainOptions& options,
+                       const ProgressFn& progress = {});
+
+}  // namespace utm::training

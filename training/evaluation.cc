@@ -1,0 +1,42 @@
+#include "training/evaluation.h"
+
+#include <memory>
+#include <stdexcept>
+#include <vector>
+
+#include "policy/checkpoint.h"
+#include "policy/controller_factory.h"
+#include "policy/episode_runner.h"
+#include "policy/policy_controller.h"
+#include "scenarios/loader.h"
+#include "scenarios/world_builder.h"
+#include "utm/rng.h"
+
+namespace utm::training {
+
+policy::EpisodeStats evaluate(const EvalSpec& spec) {
+  if (spec.episodes < 1) throw std::invalid_argument("evaluation needs at least one episode");
+  const scenario::Scenario s = scenario::loadScenario(spec.scenario_file);
+  const World world = scenario::buildWorld(s, spec.scenario_file);
+  std::vector<std::unique_ptr<policy::Controller>> controllers = policy::makeControllers(s, world);
+  const policy::Checkpoint hero = policy::loadCheckpoint(spec.hero_checkpoint);
+  std::unique_ptr<policy::Checkpoint> adversary;
+  if (!spec.adversary_checkpoint.empty()) {
+    adversary = std::make_unique<policy::Checkpoint>(policy::loadCheckpoint(spec.adversary_checkpoint));
+  }
+  for (int i = 0; i < world.size(); ++i) {
+    if (world.agents[i].role != Role::kAdversary) {
+      controllers[i] = std::make_unique<policy::PolicyController>(hero, spec.greedy);
+    } else if (adversary) {
+      controllers[i] = std::make_unique<policy::PolicyController>(*adversary, spec.greedy);
+    }
+  }
+  const auto raw = policy::rawPointers(controllers);
+  policy::EpisodeStats stats;
+  for (int k = 0; k < spec.episodes; ++k) {
+    stats.add(policy::runEpisode(world, raw, deriveSeed(spec.seed, static_cast<std::uint64_t>(k))));
+  }
+  return stats;
+}
+
+}  // namespace utm::training

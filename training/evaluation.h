@@ -1,0 +1,26 @@
+// Evaluation of trained policies on the paper's four settings (Table I): the Hero (and the
+// Friend, which flies the same Hero policy) and the Adversary are flown by checkpoints.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "policy/episode_stats.h"
+
+namespace utm::training {
+
+/// One evaluation setting.
+struct EvalSpec {
+  std::string scenario_file;         ///< stock scenario of the setting
+  std::string hero_checkpoint;       ///< flies the Hero and the Friend
+  std::string adversary_checkpoint;  ///< flies the Adversary ("" = scenario's own controller)
+  int episodes = 200;                ///< >= 1
+  std::uint64_t seed = 1;            ///< episode k uses deriveSeed(seed, k)
+  bool greedy = true;                ///< argmax actions (false: sampled from pi)
+};
+
+/// Runs the episodes and aggregates them. Throws ScenarioError / std::runtime_error on bad
+/// files.
+policy::EpisodeStats evaluate(const EvalSpec& spec);
+
+}  // namespace utm::training
