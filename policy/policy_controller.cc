@@ -12,8 +12,7 @@ namespace utm::policy {
 
 PolicyController::PolicyController(const Checkpoint& checkpoint, bool greedy)
     : actor_(checkpoint.policy, checkpoint.normalizer), role_(checkpoint.role), greedy_(greedy) {
-  const int want = role_ == PolicyRole::kHero ? static_cast<int>(kHeroObsDim)
-                                               : static_cast<int>(kAdversaryObsDim);
+  const int want = role_ == PolicyRole::kHero ? kHeroObsDim : kAdversaryObsDim;
   if (checkpoint.obsDim() != want || checkpoint.actDim() != kNumActions) {
     throw std::invalid_argument(fmt::format(
         "policy checkpoint has {} inputs and {} actions; a {} policy needs {} and {}",

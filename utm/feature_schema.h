@@ -35,8 +35,11 @@ enum HeroFeature : int {
   kClForward, kClBack, kClLeft, kClRight, kClUp, kClDown,  // clearances [m]
   kThreatInRange,                       // adversary within evasion range (0/1)
   kThreatOnPath,                        // adversary on the Hero's remaining route (0/1)
-  kHeroObsDim                           // = 36
+  kHeroFeatureCount                     // = 36
 };
+
+/// Size of the Hero observation.
+inline constexpr int kHeroObsDim = kHeroFeatureCount;
 
 /// Adversary observation layout (18 features).
 enum AdversaryFeature : int {
@@ -49,8 +52,11 @@ enum AdversaryFeature : int {
   kHeroClosingSpeed,                        // rate of distance decrease [m/s]
   kHeroTtc,                                 // time to collision [s], capped
   kHeroInCruiseZone,                        // Hero within 1.5 m of the cruise altitude (0/1)
-  kAdversaryObsDim                          // = 18
+  kAdversaryFeatureCount                    // = 18
 };
+
+/// Size of the Adversary observation.
+inline constexpr int kAdversaryObsDim = kAdversaryFeatureCount;
 
 /// Half-height [m] of the band around the cruise altitude that counts as the cruise zone.
 inline constexpr double kCruiseZoneHalfHeight = 1.5;
