@@ -96,13 +96,14 @@ typename Mlp<Scalar>::ConstBiasMap Mlp<Scalar>::constBiasIn(const Scalar* buffer
 template <typename Scalar>
 void Mlp<Scalar>::prepare(Workspace& ws) const {
   const auto n = static_cast<std::size_t>(numLayers());
-  if (ws.act.size() != n + 1 || ws.act[0].size() != sizes_[0] || ws.act[n].size() != sizes_[n]) {
-    ws.act.resize(n + 1);
-    ws.grad.resize(n + 1);
-    for (std::size_t l = 0; l <= n; ++l) {
-      ws.act[l].setZero(sizes_[l]);
-      ws.grad[l].setZero(sizes_[l]);
-    }
+  bool fits = ws.act.size() == n + 1 && ws.grad.size() == n + 1;
+  for (std::size_t l = 0; fits && l <= n; ++l) fits = ws.act[l].size() == sizes_[l];
+  if (fits) return;
+  ws.act.resize(n + 1);
+  ws.grad.resize(n + 1);
+  for (std::size_t l = 0; l <= n; ++l) {
+    ws.act[l].setZero(sizes_[l]);
+    ws.grad[l].setZero(sizes_[l]);
   }
 }
 

@@ -170,7 +170,8 @@ class PpoTrainer {
   /// Frozen inference copy of the current policy (normaliser frozen).
   policy::Actor actor() const;
   /// Action for a raw observation with the current policy and normaliser statistics (not
-  /// updated): argmax if `greedy`, else sampled with one uniform draw from `rng`.
+  /// updated): argmax if `greedy`, else sampled with one uniform draw from `rng`. Allocates
+  /// scratch per call; use actor() in hot loops.
   int act(std::span<const float> raw_obs, bool greedy, std::mt19937_64& rng) const;
 
   std::uint64_t episodesDone() const { return episodes_done_; }

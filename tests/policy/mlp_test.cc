@@ -198,6 +198,19 @@ TEST(MlpTest, InputGradientMatchesFiniteDifferences) {
   }
 }
 
+TEST(MlpTest, WorkspaceCanBeSharedBetweenShapes) {
+  MlpD a = randomNet({4, 8, 2}, 41, 1.0), b = randomNet({4, 5, 7, 2}, 42, 1.0);
+  const std::vector<double> x{0.1, -0.2, 0.3, 0.4};
+  std::vector<double> ya(2), yb(2), ya2(2);
+  MlpD::Workspace shared, own;
+  a.forward(x, ya, shared);
+  b.forward(x, yb, shared);
+  a.forward(x, ya2, shared);
+  EXPECT_EQ(ya, ya2);
+  b.forward(x, ya2, own);
+  EXPECT_EQ(yb, ya2);
+}
+
 TEST(MlpTest, FloatInputGradientAgreesWithDouble) {
   MlpD net = randomNet({8, 16, 4}, 31, 1.0);
   auto netf = net.cast<float>();
