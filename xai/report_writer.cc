@@ -558,6 +558,9 @@ void writeHtmlReport(const ExplainReport& r, const std::string& dir) {
     << " ms</td><td>"
     << (p ? num(p->latency_mean_ms, 3) + " ms &plusmn; " + num(p->latency_std_ms, 3) + " ms"
           : "&ndash;")
+    << "</td></tr>\n<tr><td>Median / p99 / max latency</td><td>"
+    << num(r.latency.median_us / 1000.0, 4) << " / " << num(r.latency.p99_us / 1000.0, 4) << " / "
+    << num(r.latency.max_us / 1000.0, 4) << " ms</td><td>&ndash;"
     << "</td></tr>\n<tr><td>Max decision rate</td><td>" << num(r.latency.decision_rate_hz, 0)
     << " Hz</td><td>" << (p ? num(p->decision_rate_hz, 0) + " Hz" : "&ndash;")
     << "</td></tr>\n<tr><td>Real-time capable (&ge; 10 Hz)</td><td>"
