@@ -18,6 +18,7 @@ enum class AgentStatus : std::uint8_t {
   kLanded,    ///< reached its goal (Friend); stays at its goal, no longer collides
   kCrashed,   ///< collided with a drone or an obstacle; removed from the air
   kInactive,  ///< deactivated adversary (passes used up); removed from the air
+  kScheduled, ///< not departed yet (fleet runs with staggered departures); not in the air
 };
 
 /// Outcome of an episode, decided by the Hero.

@@ -17,7 +17,9 @@ bool insideObstacle(const World& world, const Vec3& p) {
   return world.octomap_obstacles && world.clearance->occupied(p);
 }
 
-void moveDrone(const World& world, SimState& s, int i, int action, StepEvents& ev) {
+}  // namespace
+
+void moveDrone(const World& world, SimState& s, int i, int action, StepEvents& ev) noexcept {
   const SimParams& sim = world.sim;
   const Action a = (action >= 0 && action < kNumActions) ? static_cast<Action>(action)
                                                          : Action::kForwardLevel;
@@ -36,6 +38,8 @@ void moveDrone(const World& world, SimState& s, int i, int action, StepEvents& e
   s.pos[i] = clamped;
   if (insideObstacle(world, clamped)) s.status[i] = AgentStatus::kCrashed;
 }
+
+namespace {
 
 void updateAdversary(const World& world, SimState& s, int i, StepEvents& ev) {
   const int h = world.hero;

@@ -20,6 +20,12 @@ struct StepEvents {
 /// toward the Hero (Adversary; toward the target zone when there is no flying Hero).
 Vec3 referenceDirection(const World& world, const SimState& state, int i);
 
+/// Moves flying drone `i` by `action` (out-of-range: forward-level) for one step: clamps the
+/// move to the airspace (counting a geofence hit in `state` and `events`), updates velocity,
+/// heading and flown length, and marks the drone kCrashed when it ends inside an obstacle.
+/// The building block of step() and of fleet steps. Never throws.
+void moveDrone(const World& world, SimState& state, int i, int action, StepEvents& events) noexcept;
+
 /// Advances `state` by one step of world.sim.dt with `actions[i]` (0..5) for every drone i;
 /// entries of drones that are not flying are ignored, out-of-range actions count as
 /// forward-level. Order within a step: move every flying drone (clamped to the airspace, each
