@@ -500,6 +500,14 @@ std::string num(double v, int digits = 3) {
 
 std::string pct(double v) { return std::isfinite(v) ? num(100.0 * v, 1) + "%" : "&ndash;"; }
 
+// Percentage with 3 significant digits, for small errors (e.g. "0.0342%").
+std::string pctSig(double v) {
+  if (!std::isfinite(v)) return "&ndash;";
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.3g%%", 100.0 * v);
+  return buf;
+}
+
 std::string verdict(bool ok) {
   return ok ? "<td class=\"ok\">pass</td>" : "<td class=\"bad\">fail</td>";
 }
@@ -572,7 +580,7 @@ void writeHtmlReport(const ExplainReport& r, const std::string& dir) {
   const double ig_err = finalIgError(r);
   h << "<tr><td>Integrated gradients completeness error (baseline "
     << baselineName(r.ig.baseline_kind) << ", "
-    << (r.ig.errors.empty() ? 0 : r.ig.errors.back().steps) << " steps)</td><td>" << pct(ig_err)
+    << (r.ig.errors.empty() ? 0 : r.ig.errors.back().steps) << " steps)</td><td>" << pctSig(ig_err)
     << "</td><td>&lt; 5%</td>" << verdict(ig_err < 0.05) << "</tr>\n";
   if (r.randomisation) {
     const auto& stages = r.randomisation->stages;
@@ -600,8 +608,8 @@ void writeHtmlReport(const ExplainReport& r, const std::string& dir) {
   h << "</table>\n<table><tr><th>IG steps</th><th>Pooled error</th><th>Mean error</th>"
     << "<th>Max error</th></tr>\n";
   for (const auto& e : r.ig.errors) {
-    h << "<tr><td>" << e.steps << "</td><td>" << pct(e.pooled_error) << "</td><td>"
-      << pct(e.mean_error) << "</td><td>" << pct(e.max_error) << "</td></tr>\n";
+    h << "<tr><td>" << e.steps << "</td><td>" << pctSig(e.pooled_error) << "</td><td>"
+      << pctSig(e.mean_error) << "</td><td>" << pctSig(e.max_error) << "</td></tr>\n";
   }
   h << "</table>\n";
   if (r.kl) {
