@@ -8,8 +8,8 @@
 // heading spread of +-30 deg and a vertical speed uniform in [-1, 1] m/s. Default
 // ConflictParams (R 10 m, H 5 m, look-ahead 10 s), so the candidate reach is ~162 m.
 //
-// After the Google Benchmark table the program prints a summary: ms per step, ns per drone and
-// the brute-force / grid ratio per fleet size, plus heap allocations per step (this binary
+// After the Google Benchmark table the program prints a summary: CPU ms per step, ns per drone
+// and the brute-force / grid ratio per fleet size, plus heap allocations per step (this binary
 // replaces global operator new to count them; 0 after warm-up is the requirement).
 #include <benchmark/benchmark.h>
 
@@ -114,7 +114,9 @@ void BM_BruteForce(benchmark::State& state) {
 BENCHMARK(BM_Grid)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BruteForce)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond);
 
-// Console output plus a record of every run's real time per iteration [ms].
+// Console output plus a record of every run's CPU time per iteration [ms]. CPU time, not wall
+// time, because the machine may be shared: single-threaded, CPU time is the work done (on an
+// idle machine the two agree).
 class SummaryReporter : public benchmark::ConsoleReporter {
  public:
   void ReportRuns(const std::vector<Run>& reports) override {
@@ -135,7 +137,7 @@ class SummaryReporter : public benchmark::ConsoleReporter {
     const auto grid = times_.find("BM_Grid");
     const auto brute = times_.find("BM_BruteForce");
     if (grid == times_.end()) return;
-    std::printf("\nconflict detection per step (single thread)\n");
+    std::printf("\nconflict detection per step (single thread, CPU time)\n");
     std::printf("%8s %12s %14s %14s %10s %12s\n", "drones", "grid_ms", "grid_ns/drone", "brute_ms",
                 "ratio", "grid_allocs");
     for (const auto& [n, ms] : grid->second) {
