@@ -21,7 +21,7 @@ namespace utm {
 /// Obstacles are voxelised conservatively: every voxel (cube of edge `resolution`, on OctoMap's
 /// grid, faces at integer multiples of the resolution) whose open interior overlaps the open
 /// interior of a declared box/cylinder, or of an occupied leaf of the optional .bt file, is an
-/// occupied leaf. Free space is left unknown; ray casting ignores unknown cells. Only voxels that
+/// occupied leaf. Free space is left unknown and counts as free. Only voxels that
 /// overlap the airspace (grown by one voxel) are stored: rays never leave the airspace.
 ///
 /// Clearance error bound (obstacles; the boundary part is exact): with `true` the exact distance
