@@ -62,8 +62,9 @@ struct PpoConfig {
   std::vector<int> hidden = {256, 128};  ///< hidden layer widths, each >= 1
   double adam_eps = 1e-5;                ///< Adam epsilon, > 0
   int num_threads = 1;                   ///< collection threads (<= number of envs), >= 1
-  int update_threads = 2;  ///< 2: the policy and value passes of the update run on two threads
-                           ///< (identical results); 1: sequential
+  int update_threads = 1;  ///< 1: sequential update; 2: the policy and value passes run on two
+                           ///< threads (identical results; faster only when both cores are
+                           ///< idle — thread hand-offs per minibatch stall on a busy machine)
   std::uint64_t seed = 1;  ///< everything random derives from this
 
   /// Throws std::invalid_argument naming the first out-of-range field.
