@@ -17,6 +17,9 @@ namespace {
 constexpr double kKeyHalfRange = 32768.0;
 // Snapping tolerance (in voxels) so that faces lying on the grid are voxelised exactly.
 constexpr double kSnap = 1e-9;
+// Largest number of voxels inserted into the tree (and so the largest distance grid, 1 byte
+// per voxel of the obstacles' bounding box): beyond this, building takes minutes and GBs.
+constexpr double kMaxVoxels = 1 << 28;
 
 octomap::point3d toPoint(const Vec3& v) {
   return octomap::point3d(static_cast<float>(v.x()), static_cast<float>(v.y()),
@@ -59,9 +62,16 @@ ClearanceMap::ClearanceMap(const Aabb& airspace, const std::vector<Obstacle>& ob
                                 std::to_string(resolution_m) + " m");
   }
   tree_ = std::make_unique<octomap::OcTree>(resolution_m);
+  voxel_budget_ = kMaxVoxels;
   for (const Obstacle& ob : obstacles) {
+    const Aabb b = ob.bounds();
+    if (!b.lo.allFinite() || !b.hi.allFinite()) {
+      throw std::invalid_argument("ClearanceMap: obstacle '" + ob.id +
+                                  "' has non-finite coordinates: bounds lo " + vecText(b.lo) +
+                                  " hi " + vecText(b.hi));
+    }
     if (ob.shape == Obstacle::Shape::kBox) {
-      insertBox(ob.box);
+      insertBox(ob.box, ob.id);
     } else {
       insertCylinder(ob);
     }
@@ -101,7 +111,15 @@ void ClearanceMap::buildDistanceGrid() {
     grid_box_.lo[i] = lo[i] * res;
     grid_box_.hi[i] = hi[i] * res;
   }
-  grid_.assign(static_cast<std::size_t>(grid_n_[0] * grid_n_[1] * grid_n_[2]), 255);
+  const double cells = static_cast<double>(grid_n_[0]) * grid_n_[1] * grid_n_[2];
+  if (cells > kMaxVoxels) {
+    throw std::invalid_argument(
+        "ClearanceMap: the obstacles' bounding box " + vecText(grid_box_.lo) + " - " +
+        vecText(grid_box_.hi) + " needs a distance grid of " + std::to_string(cells) +
+        " voxels (limit " + std::to_string(kMaxVoxels) + ") at resolution " + std::to_string(res) +
+        " m; use a coarser resolution");
+  }
+  grid_.assign(static_cast<std::size_t>(cells), 255);
   for (auto it = tree_->begin_leafs(), end = tree_->end_leafs(); it != end; ++it) {
     if (!tree_->isNodeOccupied(*it)) continue;
     long a[3], b[3];
@@ -143,7 +161,17 @@ void ClearanceMap::buildDistanceGrid() {
   pass(-1);
 }
 
-void ClearanceMap::insertBox(const Aabb& box) {
+void ClearanceMap::chargeVoxels(double count, const std::string& what) {
+  voxel_budget_ -= count;
+  if (voxel_budget_ < 0.0) {
+    throw std::invalid_argument("ClearanceMap: obstacle '" + what +
+                                "' brings the voxel count over " + std::to_string(kMaxVoxels) +
+                                " at resolution " + std::to_string(resolution_) +
+                                " m; use a coarser resolution");
+  }
+}
+
+void ClearanceMap::insertBox(const Aabb& box, const std::string& what) {
   const double res = resolution_;
   long x0, x1, y0, y1, z0, z1;
   voxelRange(box.lo.x(), box.hi.x(), res, x0, x1);
@@ -157,6 +185,8 @@ void ClearanceMap::insertBox(const Aabb& box) {
   x0 = std::max(x0, ax0 - 1), x1 = std::min(x1, ax1 + 1);
   y0 = std::max(y0, ay0 - 1), y1 = std::min(y1, ay1 + 1);
   z0 = std::max(z0, az0 - 1), z1 = std::min(z1, az1 + 1);
+  if (x0 > x1 || y0 > y1 || z0 > z1) return;
+  chargeVoxels(static_cast<double>(x1 - x0 + 1) * (y1 - y0 + 1) * (z1 - z0 + 1), what);
   const float occ = tree_->getClampingThresMaxLog();
   for (long ix = x0; ix <= x1; ++ix) {
     for (long iy = y0; iy <= y1; ++iy) {
@@ -171,6 +201,7 @@ void ClearanceMap::insertBox(const Aabb& box) {
 }
 
 void ClearanceMap::insertCylinder(const Obstacle& cyl) {
+  const std::string& what = cyl.id;
   const double res = resolution_;
   const Aabb b = cyl.bounds();
   long x0, x1, y0, y1, z0, z1;
@@ -184,6 +215,8 @@ void ClearanceMap::insertCylinder(const Obstacle& cyl) {
   x0 = std::max(x0, ax0 - 1), x1 = std::min(x1, ax1 + 1);
   y0 = std::max(y0, ay0 - 1), y1 = std::min(y1, ay1 + 1);
   z0 = std::max(z0, az0 - 1), z1 = std::min(z1, az1 + 1);
+  if (x0 > x1 || y0 > y1 || z0 > z1) return;
+  chargeVoxels(static_cast<double>(x1 - x0 + 1) * (y1 - y0 + 1) * (z1 - z0 + 1), what);
   const double r2 = cyl.radius * cyl.radius;
   const float occ = tree_->getClampingThresMaxLog();
   for (long ix = x0; ix <= x1; ++ix) {
@@ -289,7 +322,7 @@ void ClearanceMap::mergeBtFile(const std::string& path) {
     const octomap::point3d c = it.getCoordinate();
     const double h = 0.5 * it.getSize();
     const Vec3 centre(c.x(), c.y(), c.z());
-    insertBox(Aabb{centre - Vec3::Constant(h), centre + Vec3::Constant(h)});
+    insertBox(Aabb{centre - Vec3::Constant(h), centre + Vec3::Constant(h)}, path);
   }
 }
 

@@ -52,7 +52,8 @@ class ClearanceMap {
   /// @param octomap_bt_file  optional OctoMap binary (.bt) file whose occupied leaves are merged
   ///                   (resampled onto this map's grid, any source resolution); "" for none.
   /// @throws std::invalid_argument naming the value or the file on resolution <= 0 / not finite,
-  ///         an invalid airspace, or an unreadable / invalid .bt file.
+  ///         an invalid airspace, an obstacle with non-finite coordinates, more than 2^28
+  ///         obstacle voxels (use a coarser resolution), or an unreadable / invalid .bt file.
   ClearanceMap(const Aabb& airspace, const std::vector<Obstacle>& obstacles, double resolution_m,
                const std::string& octomap_bt_file = "");
 
@@ -90,7 +91,8 @@ class ClearanceMap {
   bool hasObstacles() const { return has_occupied_; }
 
  private:
-  void insertBox(const Aabb& box);
+  void chargeVoxels(double count, const std::string& what);
+  void insertBox(const Aabb& box, const std::string& what);
   void insertCylinder(const Obstacle& cyl);
   void mergeBtFile(const std::string& path);
   double boundaryDistance(const Vec3& p, const Vec3& d) const noexcept;
@@ -104,6 +106,7 @@ class ClearanceMap {
   double resolution_;
   std::unique_ptr<octomap::OcTree> tree_;
   bool has_occupied_ = false;
+  double voxel_budget_ = 0.0;  // voxels that may still be inserted (set by the constructor)
   // Distance grid over the occupied voxels' bounding box: voxel (i, j, k) of the grid is the
   // map voxel grid_lo_ + (i, j, k), spanning [index * res, (index + 1) * res] per axis.
   long grid_lo_[3] = {0, 0, 0};

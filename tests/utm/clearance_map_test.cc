@@ -199,6 +199,34 @@ TEST(ClearanceMapTest, RejectsBadResolutionAndAirspace) {
   }
 }
 
+TEST(ClearanceMapTest, RejectsNonFiniteAndOversizedObstacles) {
+  try {
+    ClearanceMap(templateAirspace(), {box("nanbox", Vec3(std::nan(""), 0, 0), Vec3(1, 1, 1))},
+                 kRes);
+    FAIL() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("nanbox"), std::string::npos) << e.what();
+  }
+  // 4 km x 4 km x 100 m of building at 0.25 m: 1e11 voxels, refused before inserting any.
+  const Aabb huge{Vec3(-2000, -2000, 0), Vec3(2000, 2000, 100)};
+  try {
+    ClearanceMap(huge, {box("block", Vec3(-2000, -2000, 0), Vec3(2000, 2000, 100))}, kRes);
+    FAIL() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("block"), std::string::npos) << e.what();
+  }
+  // Two small obstacles at opposite corners: few voxels, but a 1.6e10-voxel bounding box.
+  try {
+    ClearanceMap(huge,
+                 {box("a", Vec3(-1999, -1999, 0), Vec3(-1998, -1998, 1)),
+                  box("b", Vec3(1998, 1998, 98), Vec3(1999, 1999, 99))},
+                 kRes);
+    FAIL() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("bounding box"), std::string::npos) << e.what();
+  }
+}
+
 TEST(ClearanceMapTest, BtFileRoundTrip) {
   // A 0.5 m tree with the cells of x in [10, 12], y in [-1, 1], z in [0, 14] occupied.
   octomap::OcTree src(0.5);
