@@ -193,12 +193,31 @@ std::span<const PairEncounter> ConflictDetector::Detect(std::span<const Vec3> po
   if (mode_ == DetectionMode::kGrid) {
     grid_.Build(positions.first(n), all_active ? active : active.first(std::min(n, active.size())),
                 reach * (1.0 + kCellMargin));
-    grid_.FindPairs(reach, &candidates_);
-    for (const IndexPair& p : candidates_) {
-      // The grid skips only non-finite positions and inactive drones; velocities checked here.
-      if (!Finite(velocities[p.i]) || !Finite(velocities[p.j])) continue;
-      evaluate(p.i, p.j);
+    grid_.FindSlotPairs(reach, &candidates_);
+    // Per-slot copies (slots are grouped by cell) so that the pair loop reads nearby memory.
+    const std::span<const std::int32_t> index = grid_.slot_indices();
+    slot_velocity_.resize(index.size());
+    slot_live_.resize(index.size());
+    for (std::size_t s = 0; s < index.size(); ++s) {
+      slot_velocity_[s] = velocities[index[s]];
+      slot_live_[s] = Finite(velocities[index[s]]) ? 1 : 0;  // the grid checked positions
     }
+    for (const IndexPair& c : candidates_) {
+      const auto a = static_cast<std::size_t>(c.i), b = static_cast<std::size_t>(c.j);
+      if (slot_live_[a] == 0 || slot_live_[b] == 0) continue;
+      ++stats_.candidates;
+      PairEncounter e = EvaluatePair(params_, grid_.slot_position(a), slot_velocity_[a],
+                                     grid_.slot_position(b), slot_velocity_[b]);
+      if (e.flags == 0) continue;
+      e.i = index[a];
+      e.j = index[b];
+      encounters_.push_back(e);
+    }
+    // Candidates come in cell order; the output is in (i, j) order (keys are unique).
+    std::sort(encounters_.begin(), encounters_.end(),
+              [](const PairEncounter& x, const PairEncounter& y) {
+                return x.i != y.i ? x.i < y.i : x.j < y.j;
+              });
   } else {
     live_.clear();
     for (std::size_t i = 0; i < n; ++i) {

@@ -131,8 +131,10 @@ class ConflictDetector {
   ConflictParams params_;
   DetectionMode mode_;
   SpatialGrid grid_;
-  std::vector<IndexPair> candidates_;
-  std::vector<std::int32_t> live_;  // brute force: active drones with finite state, ascending
+  std::vector<IndexPair> candidates_;    // grid: candidate pairs of slots
+  std::vector<Vec3> slot_velocity_;      // grid: velocity per slot
+  std::vector<std::uint8_t> slot_live_;  // grid: finite velocity per slot
+  std::vector<std::int32_t> live_;       // brute force: active drones with finite state, ascending
   std::vector<PairEncounter> encounters_;
   DetectionStats stats_;
 };

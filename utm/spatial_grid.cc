@@ -93,18 +93,14 @@ void SpatialGrid::Build(std::span<const Vec3> positions, std::span<const std::ui
   sorted_rank_.resize(n);
   sorted_index_.resize(n);
   sorted_key_.resize(n);
-  sorted_x_.resize(n);
-  sorted_y_.resize(n);
-  sorted_z_.resize(n);
+  sorted_pos_.resize(n);
   for (std::size_t r = 0; r < n; ++r) {
     const std::uint32_t slot = bucket_start_[rank_bucket_[r]]++;
     sorted_rank_[slot] = static_cast<std::uint32_t>(r);
     const std::int32_t i = rank_index_[r];
     sorted_index_[slot] = i;
     sorted_key_[slot] = rank_key_[r];
-    sorted_x_[slot] = positions[i].x();
-    sorted_y_[slot] = positions[i].y();
-    sorted_z_[slot] = positions[i].z();
+    sorted_pos_[slot] = positions[i];
   }
   for (std::size_t b = num_buckets; b > 0; --b) bucket_start_[b] = bucket_start_[b - 1];
   bucket_start_[0] = 0;
@@ -125,11 +121,11 @@ void SpatialGrid::VisitCell(std::uint64_t key, Visit&& visit) const {
   }
 }
 
-void SpatialGrid::FindPairs(double radius_m, std::vector<IndexPair>* pairs) {
-  pairs->clear();
-  found_.clear();
+void SpatialGrid::FindSlotPairs(double radius_m, std::vector<IndexPair>* slot_pairs) {
+  slot_pairs->clear();
   const std::size_t n = sorted_index_.size();
   if (n < 2) return;
+  std::vector<std::uint32_t>& members_ = members_scratch_;
   const int k = ReachCells(radius_m);
   const double r = std::min(std::max(radius_m, 0.0), kMaxReachCells * cell_size_);
   const double r2 = r * r;
@@ -160,12 +156,15 @@ void SpatialGrid::FindPairs(double radius_m, std::vector<IndexPair>* pairs) {
           for (std::int64_t x = x0; x <= x1; ++x) {
             VisitCell(PackCell(x, y, z), [&](std::uint32_t w) {
               const std::uint32_t rw = sorted_rank_[w];
-              const double xw = sorted_x_[w], yw = sorted_y_[w], zw = sorted_z_[w];
+              const Vec3& pw = sorted_pos_[w];
+              const double xw = pw.x(), yw = pw.y(), zw = pw.z();
               for (const std::uint32_t u : members_) {
                 const std::uint32_t ru = sorted_rank_[u];
                 if (ru >= rw) continue;
-                if (SquaredDistance(sorted_x_[u], sorted_y_[u], sorted_z_[u], xw, yw, zw) <= r2) {
-                  found_.push_back({static_cast<std::int32_t>(ru), static_cast<std::int32_t>(rw)});
+                const Vec3& pu = sorted_pos_[u];
+                if (SquaredDistance(pu.x(), pu.y(), pu.z(), xw, yw, zw) <= r2) {
+                  slot_pairs->push_back(
+                      {static_cast<std::int32_t>(u), static_cast<std::int32_t>(w)});
                 }
               }
             });
@@ -174,7 +173,15 @@ void SpatialGrid::FindPairs(double radius_m, std::vector<IndexPair>* pairs) {
       }
     }
   }
+}
 
+void SpatialGrid::FindPairs(double radius_m, std::vector<IndexPair>* pairs) {
+  FindSlotPairs(radius_m, &found_);
+  for (IndexPair& p : found_) {  // slots -> ranks
+    p.i = static_cast<std::int32_t>(sorted_rank_[static_cast<std::size_t>(p.i)]);
+    p.j = static_cast<std::int32_t>(sorted_rank_[static_cast<std::size_t>(p.j)]);
+  }
+  const std::size_t n = sorted_index_.size();
   // Counting sort by the first rank, then each (short) row by the second; ranks ascend with
   // drone indices, so this is the (i, j) order.
   row_start_.assign(n + 1, 0);
@@ -215,8 +222,8 @@ void SpatialGrid::FindNeighbours(const Vec3& p, double radius_m,
     for (std::int64_t y = y0; y <= y1; ++y) {
       for (std::int64_t x = x0; x <= x1; ++x) {
         VisitCell(PackCell(x, y, z), [&](std::uint32_t t) {
-          if (SquaredDistance(p.x(), p.y(), p.z(), sorted_x_[t], sorted_y_[t], sorted_z_[t]) <=
-              r2) {
+          const Vec3& q = sorted_pos_[t];
+          if (SquaredDistance(p.x(), p.y(), p.z(), q.x(), q.y(), q.z()) <= r2) {
             neighbours->push_back(sorted_index_[t]);
           }
         });

@@ -49,6 +49,20 @@ class SpatialGrid {
   /// cells around each drone. Not const because it uses an internal scratch buffer.
   void FindPairs(double radius_m, std::vector<IndexPair>* pairs);
 
+  /// Like FindPairs but faster for callers that only need the pairs' data: replaces *slot_pairs
+  /// with the same pairs as *slot* numbers (see slot_index / slot_position), each pair {a, b}
+  /// with slot_index(a) < slot_index(b), in the grid's cell order (deterministic for a given
+  /// input, but not sorted). Slots are contiguous in space, so reading per-slot data in this
+  /// order is cache friendly.
+  void FindSlotPairs(double radius_m, std::vector<IndexPair>* slot_pairs);
+
+  /// Drone index held by slot s, s < size().
+  std::int32_t slot_index(std::size_t s) const { return sorted_index_[s]; }
+  /// Position [m] of the drone in slot s (an exact copy of the Build input), s < size().
+  const Vec3& slot_position(std::size_t s) const { return sorted_pos_[s]; }
+  /// Drone index per slot (size() entries).
+  std::span<const std::int32_t> slot_indices() const { return sorted_index_; }
+
   /// Replaces *neighbours with the indices of the indexed drones within radius_m [m] of `p`
   /// (same distance test and radius range as FindPairs), ascending. A drone located at `p`
   /// itself is included; callers filter their own index.
@@ -83,12 +97,12 @@ class SpatialGrid {
   std::vector<std::int32_t> sorted_index_;
   std::vector<std::uint32_t> sorted_rank_;
   std::vector<std::uint64_t> sorted_key_;
-  std::vector<double> sorted_x_, sorted_y_, sorted_z_;
+  std::vector<Vec3> sorted_pos_;  // copies of the positions
   // bucket_start_[b] .. bucket_start_[b + 1] is bucket b's slot range.
   std::vector<std::uint32_t> bucket_start_;
   std::vector<std::uint64_t> occupied_;  // bit b set when bucket b is not empty
-  // FindPairs scratch: members (slots) of the current cell, pairs of ranks found, row starts.
-  std::vector<std::uint32_t> members_;
+  // Scratch: members (slots) of the current cell, pairs of ranks found, row starts.
+  std::vector<std::uint32_t> members_scratch_;
   std::vector<IndexPair> found_;
   std::vector<std::uint32_t> row_start_;
 };
