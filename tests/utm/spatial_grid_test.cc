@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -171,6 +172,28 @@ TEST(SpatialGridTest, NeighboursOfPointsOutsideTheOccupiedCells) {
     }
     EXPECT_EQ(got, want) << "query " << c.transpose();
   }
+}
+
+TEST(SpatialGridTest, SlotPairsAreThePairsInCellOrder) {
+  const std::vector<Vec3> p = Clustered(700, 51);
+  SpatialGrid grid;
+  grid.Build(p, {}, 9.0);
+  std::vector<IndexPair> slots, pairs;
+  grid.FindSlotPairs(8.9, &slots);
+  std::vector<IndexPair> mapped;
+  for (const IndexPair& s : slots) {
+    const std::int32_t i = grid.slot_index(static_cast<std::size_t>(s.i));
+    const std::int32_t j = grid.slot_index(static_cast<std::size_t>(s.j));
+    ASSERT_LT(i, j);
+    EXPECT_EQ(grid.slot_position(static_cast<std::size_t>(s.i)), p[static_cast<std::size_t>(i)]);
+    mapped.push_back({i, j});
+  }
+  std::sort(mapped.begin(), mapped.end(), [](const IndexPair& a, const IndexPair& b) {
+    return a.i != b.i ? a.i < b.i : a.j < b.j;
+  });
+  grid.FindPairs(8.9, &pairs);
+  EXPECT_EQ(mapped, pairs);
+  EXPECT_EQ(pairs, BrutePairs(p, {}, 8.9));
 }
 
 TEST(SpatialGridTest, EmptyAndSingleDrone) {
