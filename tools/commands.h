@@ -21,5 +21,11 @@ void addTrainCommand(CLI::App& app, int& exit_code);
 void addEvaluateCommand(CLI::App& app, int& exit_code);
 /// `utm bench [--json]`: Table II decision latency and batched throughput
 void addBenchCommand(CLI::App& app, int& exit_code);
+/// `utm explain --scenario {1,2} [--episodes N] --out DIR [--json]`: XAI report, Table III
+void addExplainCommand(CLI::App& app, int& exit_code);
+/// `utm serve SCENARIO [--port 8813] [--bind 127.0.0.1] [--num-clients 1] [--fcd-output F]`
+void addServeCommand(CLI::App& app, int& exit_code);
+/// `utm cosim SCENARIO --sumo-cfg FILE.sumocfg [--steps N]`: lockstep co-simulation with SUMO
+void addCosimCommand(CLI::App& app, int& exit_code);
 
 }  // namespace utm::tools

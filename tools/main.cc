@@ -18,6 +18,9 @@ int main(int argc, char** argv) {
   utm::tools::addTrainCommand(app, exit_code);
   utm::tools::addEvaluateCommand(app, exit_code);
   utm::tools::addBenchCommand(app, exit_code);
+  utm::tools::addExplainCommand(app, exit_code);
+  utm::tools::addServeCommand(app, exit_code);
+  utm::tools::addCosimCommand(app, exit_code);
   utm::tools::setCommandLine(argc, argv);
   try {
     app.parse(argc, argv);

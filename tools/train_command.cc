@@ -24,6 +24,7 @@ struct TrainCliOptions {
   std::string policy_dir = "policy";
   int threads = 2;
   bool resume = false;
+  int checkpoint_every = 10;
 };
 
 int runTrain(const TrainCliOptions& o, const std::string& command_line) {
@@ -50,6 +51,7 @@ int runTrain(const TrainCliOptions& o, const std::string& command_line) {
   opt.envs = std::max(1, o.threads);
   opt.threads = std::max(1, o.threads);
   opt.resume = o.resume;
+  opt.checkpoint_every = std::max(1, o.checkpoint_every);
   opt.command_line = command_line;
   opt.git_commit = gitCommit();
   opt.ppo.reward_scale = 0.01;
@@ -97,6 +99,9 @@ void addTrainCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--policy-dir", o->policy_dir, "Folder for checkpoints and training logs")
       ->capture_default_str();
   cmd->add_option("--threads", o->threads, "Parallel environments / collection threads")
+      ->capture_default_str();
+  cmd->add_option("--checkpoint-every", o->checkpoint_every,
+                  "PPO updates between resume checkpoints (<output>.resume)")
       ->capture_default_str();
   cmd->add_flag("--resume", o->resume,
                 "Continue an interrupted phase from its last checkpoint (<output>.resume)");

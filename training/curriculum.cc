@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <sstream>
 #include <stdexcept>
 
 #include "policy/checkpoint.h"
@@ -80,8 +81,14 @@ std::vector<policy::FeatureInfo> schemaOf(const World& world, Phase phase) {
 
 policy::Actor actorOf(const policy::Checkpoint& c) { return policy::Actor(c.policy, c.normalizer); }
 
-/// Keeps the first `rows` data rows of a CSV log (for resuming), or starts it with a header.
-void prepareLog(const std::string& path, std::uint64_t rows, const std::string& header) {
+/// Column order of the training log.
+constexpr const char* kLogHeader =
+    "episode,scenario,goal,collision,timeout,engaged,evasion,reward,length,closest_approach,"
+    "passes,goal_rate_100,collision_rate_100,evasion_rate_100,mean_reward_100";
+
+/// Keeps the first `rows` data rows of a CSV log (for resuming) and refills `window` from them,
+/// or starts the log with a header.
+void prepareLog(const std::string& path, std::uint64_t rows, Window& window) {
   std::vector<std::string> kept;
   if (rows > 0) {
     std::ifstream in(path);
@@ -93,8 +100,15 @@ void prepareLog(const std::string& path, std::uint64_t rows, const std::string& 
                                            path, kept.size(), rows));
     }
   }
+  for (const std::string& l : kept) {
+    std::vector<std::string> f;
+    std::stringstream ss(l);
+    for (std::string cell; std::getline(ss, cell, ',');) f.push_back(cell);
+    if (f.size() < 8) throw std::runtime_error(path + ": malformed row: " + l);
+    window.add({f[2] == "1", f[3] == "1", f[4] == "1", f[5] == "1", std::stod(f[7])});
+  }
   std::ofstream out(path, std::ios::trunc);
-  out << header << "\n";
+  out << kLogHeader << "\n";
   for (const std::string& l : kept) out << l << "\n";
   if (!out) throw std::runtime_error(path + ": cannot write the training log");
 }
@@ -166,11 +180,9 @@ PhaseResult trainPhase(const PhaseSpec& spec, const TrainOptions& options,
   };
   refreshFriend();
 
-  prepareLog(spec.log_csv, done,
-             "episode,scenario,goal,collision,timeout,evasion,reward,length,closest_approach,"
-             "passes,goal_rate_100,collision_rate_100,evasion_rate_100,mean_reward_100");
-  std::ofstream log(spec.log_csv, std::ios::app);
   Window window;
+  prepareLog(spec.log_csv, done, window);
+  std::ofstream log(spec.log_csv, std::ios::app);
   PhaseResult result;
 
   auto makeCheckpoint = [&](std::uint64_t episodes) {
@@ -204,9 +216,9 @@ PhaseResult trainPhase(const PhaseSpec& spec, const TrainOptions& options,
                     st.episode_return};
     window.add(row);
     const double closest = value("min_sep_adversary");
-    log << fmt::format("{},{},{:d},{:d},{:d},{:d},{:.6g},{},{},{},{:.4f},{:.4f},{:.4f},{:.6g}\n",
+    log << fmt::format("{},{},{:d},{:d},{:d},{:d},{:d},{:.17g},{},{},{},{:.4f},{:.4f},{:.4f},{:.6g}\n",
                        episode, scenarioLabel(spec.phase), row.goal, row.collision, row.timeout,
-                       row.engaged && !row.collision, st.episode_return, st.length,
+                       row.engaged, row.engaged && !row.collision, st.episode_return, st.length,
                        std::isfinite(closest) ? fmt::format("{:.4f}", closest) : "nan",
                        static_cast<int>(value("passes")), window.rate(&Window::Row::goal),
                        window.rate(&Window::Row::collision), window.evasion(),
