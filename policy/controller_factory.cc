@@ -25,8 +25,7 @@ std::vector<std::unique_ptr<Controller>> makeControllers(const scenario::Scenari
       const PolicyRole want = adversary ? PolicyRole::kAdversary : PolicyRole::kHero;
       if (it->second.role != want) {
         throw std::runtime_error(fmt::format("{}: a {} policy cannot fly agent '{}'", path,
-                                             adversary ? "hero" : "adversary",
-                                             world.agents[i].id));
+                                             adversary ? "hero" : "adversary", world.agents[i].id));
       }
       try {
         out.push_back(std::make_unique<PolicyController>(it->second, c.policy().greedy()));

@@ -15,14 +15,14 @@ namespace utm::policy {
 struct EpisodeSummary {
   EpisodeStatus outcome = EpisodeStatus::kRunning;
   CollisionKind collision = CollisionKind::kNone;
-  int steps = 0;                  ///< steps until the episode ended
-  double min_sep_adversary = 0;   ///< closest Hero-Adversary distance [m] (inf: no adversary)
-  double min_sep_friend = 0;      ///< closest Hero-Friend distance [m] (inf: no friend)
-  int geofence_hits = 0;          ///< clamped moves over all drones
-  int hero_geofence_hits = 0;     ///< clamped moves of the Hero
-  int passes = 0;                 ///< adversary passes completed (all adversaries)
-  bool engaged = false;           ///< the adversary came within the evasion range
-  double hero_flown = 0;          ///< Hero path length [m]
+  int steps = 0;                 ///< steps until the episode ended
+  double min_sep_adversary = 0;  ///< closest Hero-Adversary distance [m] (inf: no adversary)
+  double min_sep_friend = 0;     ///< closest Hero-Friend distance [m] (inf: no friend)
+  int geofence_hits = 0;         ///< clamped moves over all drones
+  int hero_geofence_hits = 0;    ///< clamped moves of the Hero
+  int passes = 0;                ///< adversary passes completed (all adversaries)
+  bool engaged = false;          ///< the adversary came within the evasion range
+  double hero_flown = 0;         ///< Hero path length [m]
 };
 
 /// Called after reset (step 0) and after every step with the current state.

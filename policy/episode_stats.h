@@ -16,8 +16,8 @@ struct EpisodeStats {
   int adversary_collisions = 0;  ///< collisions with the adversary
   int friend_collisions = 0;     ///< collisions with the friend
   int obstacle_collisions = 0;   ///< collisions with an obstacle
-  int evasions = 0;              ///< engaged episodes (adversary within evasion range) without collision
-  int engaged = 0;               ///< episodes in which the adversary came within evasion range
+  int evasions = 0;  ///< engaged episodes (adversary within evasion range) without collision
+  int engaged = 0;   ///< episodes in which the adversary came within evasion range
   long total_steps = 0;
   long geofence_hits = 0;
   long passes = 0;
@@ -35,7 +35,9 @@ struct EpisodeStats {
   double timeoutRate() const { return rate(timeouts); }
   /// Fraction of engaged episodes that ended without collision (0 when none engaged).
   double evasionRate() const { return engaged > 0 ? static_cast<double>(evasions) / engaged : 0.0; }
-  double meanSteps() const { return episodes > 0 ? static_cast<double>(total_steps) / episodes : 0.0; }
+  double meanSteps() const {
+    return episodes > 0 ? static_cast<double>(total_steps) / episodes : 0.0;
+  }
   /// min(min_sep_adversary, min_sep_friend) [m].
   double minSeparation() const;
 

@@ -14,10 +14,10 @@ PolicyController::PolicyController(const Checkpoint& checkpoint, bool greedy)
     : actor_(checkpoint.policy, checkpoint.normalizer), role_(checkpoint.role), greedy_(greedy) {
   const int want = role_ == PolicyRole::kHero ? kHeroObsDim : kAdversaryObsDim;
   if (checkpoint.obsDim() != want || checkpoint.actDim() != kNumActions) {
-    throw std::invalid_argument(fmt::format(
-        "policy checkpoint has {} inputs and {} actions; a {} policy needs {} and {}",
-        checkpoint.obsDim(), checkpoint.actDim(),
-        role_ == PolicyRole::kHero ? "hero" : "adversary", want, kNumActions));
+    throw std::invalid_argument(
+        fmt::format("policy checkpoint has {} inputs and {} actions; a {} policy needs {} and {}",
+                    checkpoint.obsDim(), checkpoint.actDim(),
+                    role_ == PolicyRole::kHero ? "hero" : "adversary", want, kNumActions));
   }
   obs_.resize(want);
 }

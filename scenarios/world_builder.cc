@@ -107,9 +107,9 @@ World buildWorld(const Scenario& s, const std::string& display_name) {
       req.seed = deriveSeed(w.seed, static_cast<std::uint64_t>(i));
       RouteResult route = planNominalRoute(req);
       if (route.status != RouteResult::Status::kOk) {
-        throw ScenarioError(display_name, 0, 0, fmt::format("agent[{}]", i),
-                            fmt::format("agent '{}': no nominal route: {}", spec.id,
-                                        route.message));
+        throw ScenarioError(
+            display_name, 0, 0, fmt::format("agent[{}]", i),
+            fmt::format("agent '{}': no nominal route: {}", spec.id, route.message));
       }
       spec.route = std::move(route.waypoints);
       spec.nominal_length = polylineLength(spec.start, spec.route);

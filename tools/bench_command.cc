@@ -10,9 +10,9 @@
 
 #include "policy/actor.h"
 #include "policy/checkpoint.h"
+#include "policy/episode_runner.h"
 #include "policy/policy_controller.h"
 #include "policy/scripted_controllers.h"
-#include "policy/episode_runner.h"
 #include "scenarios/loader.h"
 #include "scenarios/world_builder.h"
 #include "tools/commands.h"
@@ -141,9 +141,10 @@ int runBench(const BenchOptions& o) {
       "normalise + MLP + argmax)\n",
       o.trials, o.warmup);
   std::cout << fmt::format("{:<28} {:>22} {:>22}\n", "", "Scenario 1", "Scenario 2");
-  std::cout << fmt::format("{:<28} {:>22} {:>22}\n", "mean latency (ours)",
-                           fmt::format("{:.2f} ± {:.2f} µs", results[0].mean_us, results[0].std_us),
-                           fmt::format("{:.2f} ± {:.2f} µs", results[1].mean_us, results[1].std_us));
+  std::cout << fmt::format(
+      "{:<28} {:>22} {:>22}\n", "mean latency (ours)",
+      fmt::format("{:.2f} ± {:.2f} µs", results[0].mean_us, results[0].std_us),
+      fmt::format("{:.2f} ± {:.2f} µs", results[1].mean_us, results[1].std_us));
   std::cout << fmt::format("{:<28} {:>22} {:>22}\n", "mean latency (paper)", "64 ± 46 µs",
                            "56 ± 14 µs");
   std::cout << fmt::format("{:<28} {:>22} {:>22}\n", "max decision rate (ours)",
@@ -164,8 +165,8 @@ int runBench(const BenchOptions& o) {
 
 void addBenchCommand(CLI::App& app, int& exit_code) {
   auto o = std::make_shared<BenchOptions>();
-  auto* cmd = app.add_subcommand(
-      "bench", "Table II: policy decision latency and batched throughput");
+  auto* cmd =
+      app.add_subcommand("bench", "Table II: policy decision latency and batched throughput");
   cmd->add_flag("--json", o->json, "Print JSON (scenario1.mean_us, scenario1.std_us, ...)");
   cmd->add_option("--trials", o->trials, "Timed decisions per policy")->capture_default_str();
   cmd->add_option("--warmup", o->warmup, "Untimed warm-up decisions")->capture_default_str();

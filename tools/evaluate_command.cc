@@ -43,7 +43,9 @@ constexpr Setting kSettings[] = {
      "adversary_phase2", 0.866, 0.134, 0.0},
 };
 
-std::string pct(double f) { return f < 0 ? std::string("    --") : fmt::format("{:5.1f}%", 100 * f); }
+std::string pct(double f) {
+  return f < 0 ? std::string("    --") : fmt::format("{:5.1f}%", 100 * f);
+}
 
 int runEvaluate(const EvaluateOptions& o) {
   nlohmann::ordered_json out;
@@ -56,7 +58,8 @@ int runEvaluate(const EvaluateOptions& o) {
     training::EvalSpec spec;
     spec.scenario_file = fmt::format("{}/{}.pbtxt", o.scenario_dir, s.scenario);
     spec.hero_checkpoint = fmt::format("{}/{}.ckpt", o.policy_dir, s.hero);
-    if (*s.adversary) spec.adversary_checkpoint = fmt::format("{}/{}.ckpt", o.policy_dir, s.adversary);
+    if (*s.adversary)
+      spec.adversary_checkpoint = fmt::format("{}/{}.ckpt", o.policy_dir, s.adversary);
     spec.episodes = o.episodes;
     spec.seed = o.seed;
     spec.greedy = !o.sampled;
@@ -79,10 +82,11 @@ int runEvaluate(const EvaluateOptions& o) {
     j["mean_steps"] = r.meanSteps();
     j["min_separation_adversary_m"] =
         std::isfinite(r.min_sep_adversary) ? nlohmann::ordered_json(r.min_sep_adversary) : nullptr;
-    j["paper"] = {{"goal_rate", s.paper_goal},
-                  {"collision_rate", s.paper_collision < 0 ? nlohmann::ordered_json(nullptr)
-                                                           : nlohmann::ordered_json(s.paper_collision)},
-                  {"timeout_rate", s.paper_timeout}};
+    j["paper"] = {
+        {"goal_rate", s.paper_goal},
+        {"collision_rate", s.paper_collision < 0 ? nlohmann::ordered_json(nullptr)
+                                                 : nlohmann::ordered_json(s.paper_collision)},
+        {"timeout_rate", s.paper_timeout}};
     out[s.key] = j;
     bar.update(static_cast<long>(results.size()));
   }
@@ -113,7 +117,8 @@ int runEvaluate(const EvaluateOptions& o) {
 void addEvaluateCommand(CLI::App& app, int& exit_code) {
   auto o = std::make_shared<EvaluateOptions>();
   auto* cmd = app.add_subcommand(
-      "evaluate", "Table I: goal/collision/timeout rates of the trained policies, beside the paper's");
+      "evaluate",
+      "Table I: goal/collision/timeout rates of the trained policies, beside the paper's");
   cmd->add_option("--episodes", o->episodes, "Episodes per setting")->capture_default_str();
   cmd->add_option("--seed", o->seed, "Base seed")->capture_default_str();
   cmd->add_flag("--json", o->json, "Print JSON (keys phase1, phase2, scenario1, scenario2)");

@@ -123,9 +123,8 @@ int runExplain(const ExplainCliOptions& o) {
         }
       };
     }
-    const policy::EpisodeSummary e =
-        policy::runEpisode(world, controllers, deriveSeed(o.seed, static_cast<std::uint64_t>(k)),
-                           on_step);
+    const policy::EpisodeSummary e = policy::runEpisode(
+        world, controllers, deriveSeed(o.seed, static_cast<std::uint64_t>(k)), on_step);
     ++outcomes[episodeStatusName(e.outcome)];
     bar.update(k + 1);
   }

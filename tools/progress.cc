@@ -35,8 +35,8 @@ void ProgressBar::update(long done, const std::string& extra) {
   if (filled < kWidth) bar[filled] = '>';
   const double t = elapsed();
   const double eta = done > 0 ? t * (static_cast<double>(total_ - done) / done) : 0.0;
-  std::fprintf(stderr, "\r%s [%s] %ld/%ld  %.1fs  eta %.1fs  %s\x1b[K", label_.c_str(),
-               bar.c_str(), done, total_, t, eta, extra.c_str());
+  std::fprintf(stderr, "\r%s [%s] %ld/%ld  %.1fs  eta %.1fs  %s\x1b[K", label_.c_str(), bar.c_str(),
+               done, total_, t, eta, extra.c_str());
   std::fflush(stderr);
   drawn_ = true;
 }

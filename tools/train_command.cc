@@ -64,8 +64,8 @@ int runTrain(const TrainCliOptions& o, const std::string& command_line) {
           training::trainPhase(spec, opt, [&](const training::PhaseProgress& p) {
             bar.update(static_cast<long>(p.episode),
                        fmt::format("goal {:5.1f}%  coll {:5.1f}%  evade {:5.1f}%  R {:8.1f}",
-                                   100 * p.goal_rate, 100 * p.collision_rate,
-                                   100 * p.evasion_rate, p.mean_reward));
+                                   100 * p.goal_rate, 100 * p.collision_rate, 100 * p.evasion_rate,
+                                   p.mean_reward));
           });
       std::cout << fmt::format(
           "{}: {} episodes in {:.1f} s  (last 100: goal {:.1f}%  collision {:.1f}%  timeout "

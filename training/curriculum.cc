@@ -123,14 +123,42 @@ std::vector<PhaseSpec> stockCurriculum(const std::string& scenario_dir,
   const std::string p1 = policy_dir + "/hero_phase1.ckpt";
   const std::string p2 = policy_dir + "/adversary_phase2.ckpt";
   std::vector<PhaseSpec> out(4);
-  out[0] = {Phase::kPhase1, scenario_dir + "/phase1.pbtxt", scaled(1000), 3e-4, p1, "", "", "",
+  out[0] = {Phase::kPhase1,
+            scenario_dir + "/phase1.pbtxt",
+            scaled(1000),
+            3e-4,
+            p1,
+            "",
+            "",
+            "",
             policy_dir + "/train_phase1.csv"};
-  out[1] = {Phase::kPhase2, scenario_dir + "/phase2.pbtxt", scaled(1000), 3e-4, p2, "", p1, "",
+  out[1] = {Phase::kPhase2,
+            scenario_dir + "/phase2.pbtxt",
+            scaled(1000),
+            3e-4,
+            p2,
+            "",
+            p1,
+            "",
             policy_dir + "/train_phase2.csv"};
-  out[2] = {Phase::kScenario1, scenario_dir + "/scenario1.pbtxt", scaled(7000), 1e-4,
-            policy_dir + "/hero_scenario1.ckpt", p1, "", p2, policy_dir + "/train_scenario1.csv"};
-  out[3] = {Phase::kScenario2, scenario_dir + "/scenario2.pbtxt", scaled(7000), 1e-4,
-            policy_dir + "/hero_scenario2.ckpt", p1, "", p2, policy_dir + "/train_scenario2.csv"};
+  out[2] = {Phase::kScenario1,
+            scenario_dir + "/scenario1.pbtxt",
+            scaled(7000),
+            1e-4,
+            policy_dir + "/hero_scenario1.ckpt",
+            p1,
+            "",
+            p2,
+            policy_dir + "/train_scenario1.csv"};
+  out[3] = {Phase::kScenario2,
+            scenario_dir + "/scenario2.pbtxt",
+            scaled(7000),
+            1e-4,
+            policy_dir + "/hero_scenario2.ckpt",
+            p1,
+            "",
+            p2,
+            policy_dir + "/train_scenario2.csv"};
   return out;
 }
 
@@ -176,7 +204,8 @@ PhaseResult trainPhase(const PhaseSpec& spec, const TrainOptions& options,
   const bool hero_learns = spec.phase != Phase::kPhase2;
   auto refreshFriend = [&] {
     if (!hero_learns) return;
-    for (auto& e : envs) e->setFriendPolicy(policy::Actor(trainer.policyNet(), trainer.normalizer()));
+    for (auto& e : envs)
+      e->setFriendPolicy(policy::Actor(trainer.policyNet(), trainer.normalizer()));
   };
   refreshFriend();
 
@@ -212,17 +241,16 @@ PhaseResult trainPhase(const PhaseSpec& spec, const TrainOptions& options,
       return it == st.info.values.end() ? 0.0 : it->second;
     };
     Window::Row row{outcome == EpisodeStatus::kGoalReached, outcome == EpisodeStatus::kCollision,
-                    outcome == EpisodeStatus::kTimeout, value("engaged") > 0.5,
-                    st.episode_return};
+                    outcome == EpisodeStatus::kTimeout, value("engaged") > 0.5, st.episode_return};
     window.add(row);
     const double closest = value("min_sep_adversary");
-    log << fmt::format("{},{},{:d},{:d},{:d},{:d},{:d},{:.17g},{},{},{},{:.4f},{:.4f},{:.4f},{:.6g}\n",
-                       episode, scenarioLabel(spec.phase), row.goal, row.collision, row.timeout,
-                       row.engaged, row.engaged && !row.collision, st.episode_return, st.length,
-                       std::isfinite(closest) ? fmt::format("{:.4f}", closest) : "nan",
-                       static_cast<int>(value("passes")), window.rate(&Window::Row::goal),
-                       window.rate(&Window::Row::collision), window.evasion(),
-                       window.meanReward());
+    log << fmt::format(
+        "{},{},{:d},{:d},{:d},{:d},{:d},{:.17g},{},{},{},{:.4f},{:.4f},{:.4f},{:.6g}\n", episode,
+        scenarioLabel(spec.phase), row.goal, row.collision, row.timeout, row.engaged,
+        row.engaged && !row.collision, st.episode_return, st.length,
+        std::isfinite(closest) ? fmt::format("{:.4f}", closest) : "nan",
+        static_cast<int>(value("passes")), window.rate(&Window::Row::goal),
+        window.rate(&Window::Row::collision), window.evasion(), window.meanReward());
     ++episode;
     if (progress) {
       progress({spec.phase, episode, spec.episodes, window.rate(&Window::Row::goal),

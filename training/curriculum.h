@@ -18,37 +18,37 @@ namespace utm::training {
 /// One phase of the curriculum.
 struct PhaseSpec {
   Phase phase = Phase::kPhase1;
-  std::string scenario_file;        ///< stock scenario the environment is built from
-  std::uint64_t episodes = 1000;    ///< paper: 1000 (phases 1, 2), 7000 (s1, s2)
-  double learning_rate = 3e-4;      ///< paper: 3e-4 (phases 1, 2), 1e-4 (s1, s2)
-  std::string output;               ///< final checkpoint path
-  std::string init_checkpoint;      ///< s1, s2: Phase 1 Hero to fine-tune from
-  std::string hero_checkpoint;      ///< phase 2: frozen Hero (and Friend) policy
-  std::string adversary_checkpoint; ///< s1, s2: frozen Adversary policy
-  std::string log_csv;              ///< training log (one row per episode)
+  std::string scenario_file;         ///< stock scenario the environment is built from
+  std::uint64_t episodes = 1000;     ///< paper: 1000 (phases 1, 2), 7000 (s1, s2)
+  double learning_rate = 3e-4;       ///< paper: 3e-4 (phases 1, 2), 1e-4 (s1, s2)
+  std::string output;                ///< final checkpoint path
+  std::string init_checkpoint;       ///< s1, s2: Phase 1 Hero to fine-tune from
+  std::string hero_checkpoint;       ///< phase 2: frozen Hero (and Friend) policy
+  std::string adversary_checkpoint;  ///< s1, s2: frozen Adversary policy
+  std::string log_csv;               ///< training log (one row per episode)
 };
 
 /// Options shared by every phase.
 struct TrainOptions {
-  std::uint64_t seed = 1;          ///< PPO seed of phase 1; later phases use derived seeds
-  int envs = 2;                    ///< environment instances collected in parallel, >= 1
-  int threads = 2;                 ///< collection threads, 1..envs
-  int checkpoint_every = 10;       ///< updates between resume checkpoints, >= 1
-  bool resume = false;             ///< continue from `<output>.resume` when present
-  std::string command_line;        ///< recorded in the provenance
-  std::string git_commit;          ///< recorded in the provenance
-  PpoConfig ppo;                   ///< base PPO settings (learning rate and seed set per phase)
+  std::uint64_t seed = 1;     ///< PPO seed of phase 1; later phases use derived seeds
+  int envs = 2;               ///< environment instances collected in parallel, >= 1
+  int threads = 2;            ///< collection threads, 1..envs
+  int checkpoint_every = 10;  ///< updates between resume checkpoints, >= 1
+  bool resume = false;        ///< continue from `<output>.resume` when present
+  std::string command_line;   ///< recorded in the provenance
+  std::string git_commit;     ///< recorded in the provenance
+  PpoConfig ppo;              ///< base PPO settings (learning rate and seed set per phase)
 };
 
 /// Progress of a running phase, reported after every episode.
 struct PhaseProgress {
   Phase phase = Phase::kPhase1;
-  std::uint64_t episode = 0;   ///< episodes done
-  std::uint64_t total = 0;     ///< episodes planned
-  double goal_rate = 0;        ///< last 100 episodes
-  double collision_rate = 0;   ///< last 100 episodes
-  double evasion_rate = 0;     ///< last 100 episodes
-  double mean_reward = 0;      ///< last 100 episodes
+  std::uint64_t episode = 0;  ///< episodes done
+  std::uint64_t total = 0;    ///< episodes planned
+  double goal_rate = 0;       ///< last 100 episodes
+  double collision_rate = 0;  ///< last 100 episodes
+  double evasion_rate = 0;    ///< last 100 episodes
+  double mean_reward = 0;     ///< last 100 episodes
 };
 
 using ProgressFn = std::function<void(const PhaseProgress&)>;

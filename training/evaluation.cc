@@ -22,7 +22,8 @@ policy::EpisodeStats evaluate(const EvalSpec& spec) {
   const policy::Checkpoint hero = policy::loadCheckpoint(spec.hero_checkpoint);
   std::unique_ptr<policy::Checkpoint> adversary;
   if (!spec.adversary_checkpoint.empty()) {
-    adversary = std::make_unique<policy::Checkpoint>(policy::loadCheckpoint(spec.adversary_checkpoint));
+    adversary =
+        std::make_unique<policy::Checkpoint>(policy::loadCheckpoint(spec.adversary_checkpoint));
   }
   for (int i = 0; i < world.size(); ++i) {
     if (world.agents[i].role != Role::kAdversary) {

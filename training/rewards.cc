@@ -57,8 +57,7 @@ double heroReward(Phase phase, const RewardConfig& c, const World& world, const 
   if (a >= 0 && s.flying(a) && s.outcome == EpisodeStatus::kRunning) {
     const double d = (s.pos[a] - s.pos[h]).norm();
     const double range = world.sim.separation_shaping;
-    const bool suppressed =
-        phase == Phase::kScenario2 && onRemainingRoute(world, s, h, s.pos[a]);
+    const bool suppressed = phase == Phase::kScenario2 && onRemainingRoute(world, s, h, s.pos[a]);
     if (d < range && !suppressed) r -= c.separation_weight * (1.0 - d / range);
   }
   return r;

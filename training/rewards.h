@@ -36,20 +36,20 @@ const char* phaseName(Phase p);
 /// Reward constants (defaults: the paper's values; separation_weight is ours, the paper gives
 /// none).
 struct RewardConfig {
-  double progress_per_m = 10.0;       ///< all phases [1/m]
-  double p1_step_penalty = 0.05;      ///< Phase 1 time penalty per step
-  double p1_goal = 200.0;             ///< Phase 1 goal bonus
-  double p1_speed_bonus = 5.0;        ///< Phase 1, per remaining step at the goal
-  double p1_timeout = -20.0;          ///< Phase 1 timeout penalty
-  double p1_collision = -20.0;        ///< Phase 1 collision penalty (our choice)
-  double p2_collision = 200.0;        ///< Phase 2 adversary collision bonus
-  double p2_cruise_bonus = 100.0;     ///< Phase 2 extra when the Hero is in the cruise zone
-  double p2_hero_goal = -50.0;        ///< Phase 2 Hero reached its goal
-  double p2_timeout = -20.0;          ///< Phase 2 timeout
-  double p3_goal = 500.0;             ///< Phase 3 goal
-  double p3_collision = -300.0;       ///< Phase 3 collision
-  double p3_survival = 0.5;           ///< Phase 3 per step
-  double separation_weight = 2.0;     ///< Phase 3 shaping scale per step
+  double progress_per_m = 10.0;    ///< all phases [1/m]
+  double p1_step_penalty = 0.05;   ///< Phase 1 time penalty per step
+  double p1_goal = 200.0;          ///< Phase 1 goal bonus
+  double p1_speed_bonus = 5.0;     ///< Phase 1, per remaining step at the goal
+  double p1_timeout = -20.0;       ///< Phase 1 timeout penalty
+  double p1_collision = -20.0;     ///< Phase 1 collision penalty (our choice)
+  double p2_collision = 200.0;     ///< Phase 2 adversary collision bonus
+  double p2_cruise_bonus = 100.0;  ///< Phase 2 extra when the Hero is in the cruise zone
+  double p2_hero_goal = -50.0;     ///< Phase 2 Hero reached its goal
+  double p2_timeout = -20.0;       ///< Phase 2 timeout
+  double p3_goal = 500.0;          ///< Phase 3 goal
+  double p3_collision = -300.0;    ///< Phase 3 collision
+  double p3_survival = 0.5;        ///< Phase 3 per step
+  double separation_weight = 2.0;  ///< Phase 3 shaping scale per step
 };
 
 /// What the reward needs from the state before a step (Hero-centred).

@@ -77,8 +77,8 @@ StepResult UtmEnv::step(int action, std::span<float> obs) {
   utm::step(w, state_, actions_);
   StepResult r;
   r.reward = static_cast<float>(stepReward(phase_, rewards_, w, before, state_));
-  r.terminated = state_.outcome == EpisodeStatus::kGoalReached ||
-                 state_.outcome == EpisodeStatus::kCollision;
+  r.terminated =
+      state_.outcome == EpisodeStatus::kGoalReached || state_.outcome == EpisodeStatus::kCollision;
   r.truncated = state_.outcome == EpisodeStatus::kTimeout;
   observeLearner(obs);
   return r;

@@ -8,12 +8,12 @@ namespace utm {
 
 /// Encounter of an intruder relative to an ownship, both at constant velocity.
 struct Encounter {
-  double distance = 0.0;  ///< current centre distance |r| [m]
-  double ttc = 0.0;       ///< time to collision [s], in [0, cap]
-  double t_cpa = 0.0;     ///< time of closest approach [s], in [0, cap]
-  double d_cpa = 0.0;     ///< distance at closest approach [m]
+  double distance = 0.0;       ///< current centre distance |r| [m]
+  double ttc = 0.0;            ///< time to collision [s], in [0, cap]
+  double t_cpa = 0.0;          ///< time of closest approach [s], in [0, cap]
+  double d_cpa = 0.0;          ///< distance at closest approach [m]
   double closing_speed = 0.0;  ///< -d|r|/dt [m/s], > 0 when closing
-  double risk = 0.0;      ///< risk score in [0, 1]
+  double risk = 0.0;           ///< risk score in [0, 1]
 };
 
 /// Evaluates an encounter. `rel_pos` = intruder - own [m], `rel_vel` = intruder - own [m/s].

@@ -7,12 +7,12 @@ namespace utm {
 namespace {
 
 struct Bounds {
-  Vec3 lo, hi;     // airspace
-  double span;     // largest relative distance [m]
-  double speed;    // largest speed of one drone [m/s]
-  double range;    // camera range [m]
-  double lidar;    // LiDAR range [m]
-  double ttc;      // TTC cap [s]
+  Vec3 lo, hi;   // airspace
+  double span;   // largest relative distance [m]
+  double speed;  // largest speed of one drone [m/s]
+  double range;  // camera range [m]
+  double lidar;  // LiDAR range [m]
+  double ttc;    // TTC cap [s]
 };
 
 Bounds boundsOf(const World& w) {

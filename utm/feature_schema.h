@@ -18,6 +18,7 @@ struct Feature {
   double hi = 0.0;    ///< upper bound
 };
 
+// clang-format off
 /// Hero observation layout (36 features), indices into the observation vector.
 enum HeroFeature : int {
   kOwnX = 0, kOwnY, kOwnZ,              // own position (GPS, noisy) [m]
@@ -38,9 +39,12 @@ enum HeroFeature : int {
   kHeroFeatureCount                     // = 36
 };
 
+// clang-format on
+
 /// Size of the Hero observation.
 inline constexpr int kHeroObsDim = kHeroFeatureCount;
 
+// clang-format off
 /// Adversary observation layout (18 features).
 enum AdversaryFeature : int {
   kAdvOwnX = 0, kAdvOwnY, kAdvOwnZ,         // own position [m]
@@ -54,6 +58,8 @@ enum AdversaryFeature : int {
   kHeroInCruiseZone,                        // Hero within 1.5 m of the cruise altitude (0/1)
   kAdversaryFeatureCount                    // = 18
 };
+
+// clang-format on
 
 /// Size of the Adversary observation.
 inline constexpr int kAdversaryObsDim = kAdversaryFeatureCount;

@@ -27,12 +27,12 @@ struct Aabb {
 /// A static obstacle (building, tower...). Boxes are axis aligned; cylinders are vertical.
 struct Obstacle {
   enum class Shape { kBox, kCylinder };
-  std::string id;               ///< scenario-given name, used in messages
-  Shape shape = Shape::kBox;    ///< which of the fields below apply
-  Aabb box;                     ///< kBox: the box [m]
-  Vec3 base = Vec3::Zero();     ///< kCylinder: centre of the bottom disc [m]
-  double radius = 0.0;          ///< kCylinder: radius [m], > 0
-  double height = 0.0;          ///< kCylinder: height above `base` [m], > 0
+  std::string id;             ///< scenario-given name, used in messages
+  Shape shape = Shape::kBox;  ///< which of the fields below apply
+  Aabb box;                   ///< kBox: the box [m]
+  Vec3 base = Vec3::Zero();   ///< kCylinder: centre of the bottom disc [m]
+  double radius = 0.0;        ///< kCylinder: radius [m], > 0
+  double height = 0.0;        ///< kCylinder: height above `base` [m], > 0
 
   /// True when p is inside the obstacle grown by `margin` [m] (margin >= 0).
   bool contains(const Vec3& p, double margin = 0.0) const;

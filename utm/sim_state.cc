@@ -52,7 +52,8 @@ SimState resetState(const World& world, std::uint64_t seed) {
   }
   for (int i = 0; i < n; ++i) {
     const AgentSpec& a = world.agents[i];
-    const Vec3 target = (a.role == Role::kAdversary && world.hero >= 0) ? s.pos[world.hero] : a.goal;
+    const Vec3 target =
+        (a.role == Role::kAdversary && world.hero >= 0) ? s.pos[world.hero] : a.goal;
     s.heading[i] = horizontalUnit(target - s.pos[i], Vec3::UnitX());
   }
   if (world.sensors.gps_sigma > 0.0) {

@@ -14,11 +14,11 @@ namespace utm {
 
 /// Status of one drone.
 enum class AgentStatus : std::uint8_t {
-  kFlying,    ///< active, moves every step
-  kLanded,    ///< reached its goal (Friend); stays at its goal, no longer collides
-  kCrashed,   ///< collided with a drone or an obstacle; removed from the air
-  kInactive,  ///< deactivated adversary (passes used up); removed from the air
-  kScheduled, ///< not departed yet (fleet runs with staggered departures); not in the air
+  kFlying,     ///< active, moves every step
+  kLanded,     ///< reached its goal (Friend); stays at its goal, no longer collides
+  kCrashed,    ///< collided with a drone or an obstacle; removed from the air
+  kInactive,   ///< deactivated adversary (passes used up); removed from the air
+  kScheduled,  ///< not departed yet (fleet runs with staggered departures); not in the air
 };
 
 /// Outcome of an episode, decided by the Hero.
@@ -45,10 +45,10 @@ struct SimState {
   std::vector<Vec3> heading;    ///< horizontal unit heading (z = 0)
   std::vector<Vec3> gps_error;  ///< current own-position GPS error [m]
   std::vector<AgentStatus> status;
-  std::vector<int> waypoint;         ///< index into AgentSpec::route of the next waypoint
-  std::vector<double> flown;         ///< path length flown [m]
-  std::vector<int> geofence_hits;    ///< steps whose move was clamped at the airspace boundary
-  std::vector<int> passes;           ///< adversary: completed passes
+  std::vector<int> waypoint;          ///< index into AgentSpec::route of the next waypoint
+  std::vector<double> flown;          ///< path length flown [m]
+  std::vector<int> geofence_hits;     ///< steps whose move was clamped at the airspace boundary
+  std::vector<int> passes;            ///< adversary: completed passes
   std::vector<std::uint8_t> in_pass;  ///< adversary: currently inside the pass radius (0/1)
 
   EpisodeStatus outcome = EpisodeStatus::kRunning;

@@ -21,8 +21,8 @@ bool insideObstacle(const World& world, const Vec3& p) {
 
 void moveDrone(const World& world, SimState& s, int i, int action, StepEvents& ev) noexcept {
   const SimParams& sim = world.sim;
-  const Action a = (action >= 0 && action < kNumActions) ? static_cast<Action>(action)
-                                                         : Action::kForwardLevel;
+  const Action a =
+      (action >= 0 && action < kNumActions) ? static_cast<Action>(action) : Action::kForwardLevel;
   const ActionFrame frame = makeActionFrame(referenceDirection(world, s, i), s.heading[i]);
   const Vec3 target = s.pos[i] + actionDisplacement(a, frame, sim.move_delta);
   const Vec3 clamped = target.cwiseMax(world.airspace.lo).cwiseMin(world.airspace.hi);
@@ -137,7 +137,8 @@ StepEvents step(const World& world, SimState& s, std::span<const int> actions) n
   const int h = world.hero;
   if (s.outcome == EpisodeStatus::kRunning && h >= 0 && s.flying(h)) {
     const AgentSpec& hero = world.agents[h];
-    const bool last_leg = hero.route.empty() || s.waypoint[h] + 1 == static_cast<int>(hero.route.size());
+    const bool last_leg =
+        hero.route.empty() || s.waypoint[h] + 1 == static_cast<int>(hero.route.size());
     if (last_leg && (s.pos[h] - hero.goal).norm() <= world.sim.goal_radius) {
       s.outcome = EpisodeStatus::kGoalReached;
       s.status[h] = AgentStatus::kLanded;

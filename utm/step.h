@@ -10,10 +10,10 @@ namespace utm {
 
 /// Events of one step, for rewards and logging.
 struct StepEvents {
-  bool pass_completed = false;    ///< an adversary left the pass radius after a dip inside it
+  bool pass_completed = false;          ///< an adversary left the pass radius after a dip inside it
   bool adversary_repositioned = false;  ///< persistent mode: moved to the Hero's path
   bool adversary_deactivated = false;   ///< passes used up
-  int geofence_hits = 0;          ///< moves clamped at the airspace boundary this step
+  int geofence_hits = 0;                ///< moves clamped at the airspace boundary this step
 };
 
 /// Reference direction of drone `i` (not normalised): toward its next waypoint (Hero/Friend) or

@@ -25,37 +25,37 @@ enum class AdversaryMode : std::uint8_t {
 
 /// Simulation constants (defaults are the paper's).
 struct SimParams {
-  double dt = 0.1;                    ///< control step [s], > 0
-  double move_delta = 0.75;           ///< distance one action moves a drone [m], > 0
-  double collision_radius = 1.5;      ///< centre distance counted as a collision [m], > 0
-  int max_steps = 200;                ///< episode step limit, >= 1
-  double evasion_range = 25.0;        ///< threat flag / evasion detection range [m]
-  double goal_radius = 1.0;           ///< goal reached within this distance [m]
-  double separation_shaping = 10.0;   ///< separation shaping range (Phase 3 rewards) [m]
-  double cruise_altitude = 10.5;      ///< Hero/Friend cruise altitude [m]
+  double dt = 0.1;                   ///< control step [s], > 0
+  double move_delta = 0.75;          ///< distance one action moves a drone [m], > 0
+  double collision_radius = 1.5;     ///< centre distance counted as a collision [m], > 0
+  int max_steps = 200;               ///< episode step limit, >= 1
+  double evasion_range = 25.0;       ///< threat flag / evasion detection range [m]
+  double goal_radius = 1.0;          ///< goal reached within this distance [m]
+  double separation_shaping = 10.0;  ///< separation shaping range (Phase 3 rewards) [m]
+  double cruise_altitude = 10.5;     ///< Hero/Friend cruise altitude [m]
 };
 
 /// Sensor models.
 struct SensorParams {
-  double camera_range = 50.0;   ///< 360 deg camera: intruders beyond are unseen [m]
-  double lidar_range = 100.0;   ///< clearance values are capped here [m]
-  double gps_sigma = 0.0;       ///< std-dev of own-position noise per axis [m], >= 0
-  bool v2v = true;              ///< Friend state shared with the Hero by V2V
-  double ttc_cap = 10.0;        ///< TTC reported when not on a collision course [s], > 0
+  double camera_range = 50.0;  ///< 360 deg camera: intruders beyond are unseen [m]
+  double lidar_range = 100.0;  ///< clearance values are capped here [m]
+  double gps_sigma = 0.0;      ///< std-dev of own-position noise per axis [m], >= 0
+  bool v2v = true;             ///< Friend state shared with the Hero by V2V
+  double ttc_cap = 10.0;       ///< TTC reported when not on a collision course [s], > 0
 };
 
 /// Adversary rules.
 struct AdversaryParams {
   AdversaryMode mode = AdversaryMode::kUnlimited;
-  int max_passes = 3;                  ///< kPersistent: passes before deactivation, >= 1
-  double pass_radius = 4.0;            ///< a pass is a dip inside this distance [m]
-  double reposition_fraction = 0.6;    ///< kPersistent: along Hero-to-goal path, (0, 1)
+  int max_passes = 3;                   ///< kPersistent: passes before deactivation, >= 1
+  double pass_radius = 4.0;             ///< a pass is a dip inside this distance [m]
+  double reposition_fraction = 0.6;     ///< kPersistent: along Hero-to-goal path, (0, 1)
   Vec3 target_zone = Vec3(10, 10, 10);  ///< encounter zone the adversary aims at [m]
 };
 
 /// One drone as declared by the scenario, with its planned nominal route.
 struct AgentSpec {
-  std::string id;            ///< unique name (FCD vehicle id)
+  std::string id;  ///< unique name (FCD vehicle id)
   Role role = Role::kHero;
   Vec3 start = Vec3::Zero();  ///< start position [m]
   Vec3 goal = Vec3::Zero();   ///< landing point (Hero/Friend) [m]
@@ -74,13 +74,13 @@ struct World {
   bool octomap_obstacles = false;  ///< the map also holds cells of a .bt file (not in obstacles)
   SimParams sim;
   SensorParams sensors;
-  AdversaryParams rules;  ///< adversary pass rules
-  double start_jitter = 0.0;        ///< per-episode uniform start jitter on x, y [m]
-  std::uint64_t seed = 1;           ///< scenario seed
-  std::vector<AgentSpec> agents;    ///< all drones, index = drone index in SimState
-  int hero = -1;       ///< index of the first Hero, -1 if none
-  int friend_ = -1;    ///< index of the first Friend, -1 if none
-  int adversary = -1;  ///< index of the first Adversary, -1 if none
+  AdversaryParams rules;          ///< adversary pass rules
+  double start_jitter = 0.0;      ///< per-episode uniform start jitter on x, y [m]
+  std::uint64_t seed = 1;         ///< scenario seed
+  std::vector<AgentSpec> agents;  ///< all drones, index = drone index in SimState
+  int hero = -1;                  ///< index of the first Hero, -1 if none
+  int friend_ = -1;               ///< index of the first Friend, -1 if none
+  int adversary = -1;             ///< index of the first Adversary, -1 if none
 
   /// Number of drones.
   int size() const { return static_cast<int>(agents.size()); }

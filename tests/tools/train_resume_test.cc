@@ -20,9 +20,21 @@ namespace {
 namespace fs = std::filesystem;
 
 pid_t spawnTrain(const fs::path& dir, bool resume) {
-  std::vector<std::string> args = {UTM_BINARY, "train", "--phase", "1", "--episodes", "120",
-                                   "--seed", "5", "--threads", "2", "--checkpoint-every", "1",
-                                   "--policy-dir", dir.string(), "--scenario-dir",
+  std::vector<std::string> args = {UTM_BINARY,
+                                   "train",
+                                   "--phase",
+                                   "1",
+                                   "--episodes",
+                                   "120",
+                                   "--seed",
+                                   "5",
+                                   "--threads",
+                                   "2",
+                                   "--checkpoint-every",
+                                   "1",
+                                   "--policy-dir",
+                                   dir.string(),
+                                   "--scenario-dir",
                                    std::string(UTM_SOURCE_DIR) + "/scenarios/stock"};
   if (resume) args.push_back("--resume");
   const pid_t pid = fork();
