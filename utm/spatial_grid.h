@@ -52,8 +52,8 @@ class SpatialGrid {
   /// Like FindPairs but faster for callers that only need the pairs' data: replaces *slot_pairs
   /// with the same pairs as *slot* numbers (see slot_index / slot_position), each pair {a, b}
   /// with slot_index(a) < slot_index(b), in the grid's cell order (deterministic for a given
-  /// input, but not sorted). Slots are contiguous in space, so reading per-slot data in this
-  /// order is cache friendly.
+  /// input, but not sorted). The drones of one cell occupy consecutive slots, so reading
+  /// per-slot data in this order is cache friendlier than by drone index.
   void FindSlotPairs(double radius_m, std::vector<IndexPair>* slot_pairs);
 
   /// Drone index held by slot s, s < size().
