@@ -14,7 +14,8 @@ endif()
 
 option(UTM_NATIVE "Compile with -march=native (binaries become machine-specific)" OFF)
 option(UTM_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
-option(UTM_BUILD_TESTS "Build unit/integration tests and benchmarks" ON)
+option(UTM_BUILD_TESTS "Build unit/integration tests" ON)
+option(UTM_BUILD_BENCHMARKS "Build the Google Benchmark programs (with the tests)" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 # GCC 12 reports false -Wrestrict positives inside std::string at -O2 (GCC PR 105651).
