@@ -21,9 +21,16 @@ utm_test_suite(utm_policy_tests policy utm_policy)
 utm_test_suite(utm_training_tests training utm_training)
 utm_test_suite(utm_xai_tests xai utm_xai)
 utm_test_suite(utm_tools_tests tools utm_training utm_xai nlohmann_json::nlohmann_json)
+if(TARGET utm_tools_tests)
+  # tests/tools/cli_test.cc runs the real `utm` program.
+  target_compile_definitions(utm_tools_tests PRIVATE UTM_BINARY="$<TARGET_FILE:utm>")
+  add_dependencies(utm_tools_tests utm)
+endif()
 
-# Google Benchmark programs: one per file under tests/bench.
-file(GLOB bench_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*_bench.cc)
+# Google Benchmark programs: one per file under tests/bench (not in sanitizer builds).
+if(UTM_BUILD_BENCHMARKS)
+  file(GLOB bench_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*_bench.cc)
+endif()
 foreach(src ${bench_srcs})
   get_filename_component(bn ${src} NAME_WE)
   add_executable(${bn} ${src})
