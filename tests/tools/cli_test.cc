@@ -1,0 +1,298 @@
+// End-to-end tests of the `utm` program: runs the real binary (UTM_BINARY) on the stock
+// scenarios and on broken files, and checks exit codes, JSON, FCD determinism and that SUMO's
+// own traceExporter.py reads the FCD.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#ifndef UTM_BINARY
+#error "UTM_BINARY (path of the utm executable) must be defined by the build"
+#endif
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+
+std::string readFile(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) {
+    if (c == '\'') {
+      q += "'\\''";
+    } else {
+      q += c;
+    }
+  }
+  return q + "'";
+}
+
+std::string stock(const std::string& name) {
+  return std::string(UTM_SOURCE_DIR) + "/scenarios/stock/" + name + ".pbtxt";
+}
+
+class CliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ =
+        fs::temp_directory_path() / ("utm_cli_" + std::to_string(::getpid()) + "_" + info->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  fs::path path(const std::string& name) const { return dir_ / name; }
+
+  // Runs `utm ARGS` with stdout and stderr captured in files of the test directory.
+  Result utm(const std::string& args) const {
+    const fs::path out = path("stdout.txt"), err = path("stderr.txt");
+    const std::string cmd = quote(UTM_BINARY) + " " + args + " >" + quote(out.string()) + " 2>" +
+                            quote(err.string()) + " </dev/null";
+    const int status = std::system(cmd.c_str());
+    Result r;
+    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = readFile(out);
+    r.err = readFile(err);
+    return r;
+  }
+
+  // A scenario file in the test directory.
+  fs::path writeScenario(const std::string& name, const std::string& text) const {
+    const fs::path p = path(name);
+    std::ofstream(p) << text;
+    return p;
+  }
+
+  fs::path dir_;
+};
+
+const char* kGoodScenario = R"txt(name: "mini"
+airspace { min { x: -10 y: -10 z: 0 } max { x: 30 y: 30 z: 20 } }
+agent { id: "hero" role: HERO start { x: 0 y: 0 z: 0 } goal { x: 20.3 y: 20.3 z: 0 } }
+)txt";
+
+// kGoodScenario followed by a two-line `simulation` block whose second line, `  dt_s: -0.1`,
+// is the bad value: its 1-based line number.
+const char* kBadDt = "simulation {\n  dt_s: -0.1\n}\n";
+int badDtLine() {
+  const std::string good = kGoodScenario;
+  return static_cast<int>(std::count(good.begin(), good.end(), '\n')) + 2;
+}
+
+TEST_F(CliTest, EveryStockScenarioRuns) {
+  for (const char* name : {"phase1", "phase2", "scenario1", "scenario2", "buildings"}) {
+    const fs::path fcd = path(std::string(name) + ".xml");
+    const Result r = utm("run " + quote(stock(name)) + " --fcd-output " + quote(fcd.string()));
+    EXPECT_EQ(r.exit_code, 0) << name << "\n" << r.err;
+    EXPECT_NE(r.out.find("goal"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("collision"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("timeout"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("min separation"), std::string::npos) << r.out;
+    EXPECT_GT(fs::file_size(fcd), 1000u) << name;
+  }
+}
+
+TEST_F(CliTest, ValidateAcceptsTheStockScenarios) {
+  std::string files;
+  for (const char* name : {"phase1", "phase2", "scenario1", "scenario2", "buildings"}) {
+    files += " " + quote(stock(name));
+  }
+  const Result r = utm("validate" + files);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("phase1.pbtxt: ok"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("buildings.pbtxt: ok"), std::string::npos) << r.out;
+}
+
+TEST_F(CliTest, JsonSummary) {
+  Result r = utm("run " + quote(stock("phase1")) + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);  // throws on invalid JSON
+  for (const char* key :
+       {"episodes", "goal_rate", "collision_rate", "timeout_rate", "min_separation_m"}) {
+    EXPECT_TRUE(j.contains(key)) << key << "\n" << r.out;
+  }
+  EXPECT_EQ(j["episodes"].get<int>(), 1);
+  EXPECT_DOUBLE_EQ(j["goal_rate"].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(j["collision_rate"].get<double>(), 0.0);
+  EXPECT_DOUBLE_EQ(j["timeout_rate"].get<double>(), 0.0);
+  // Phase 1 has no adversary: the minimum separation is the Friend's 3 m offset (give or take
+  // the start jitter).
+  EXPECT_NEAR(j["min_separation_m"].get<double>(), 3.0, 1.0);
+
+  r = utm("run " + quote(stock("phase2")) + " --json --episodes 2");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json k = nlohmann::json::parse(r.out);
+  EXPECT_EQ(k["episodes"].get<int>(), 2);
+  EXPECT_DOUBLE_EQ(k["collision_rate"].get<double>(), 1.0) << "the undefended Hero is hit";
+  EXPECT_DOUBLE_EQ(k["goal_rate"].get<double>() + k["collision_rate"].get<double>() +
+                       k["timeout_rate"].get<double>(),
+                   1.0);
+  EXPECT_LT(k["min_separation_m"].get<double>(), 1.5);
+}
+
+TEST_F(CliTest, SameSeedGivesByteIdenticalOutputsAnotherSeedDiffers) {
+  auto runWith = [&](int seed, const std::string& tag) {
+    const fs::path fcd = path(tag + ".xml"), json = path(tag + ".json");
+    const Result r =
+        utm("run " + quote(stock("scenario1")) + " --episodes 3 --seed " + std::to_string(seed) +
+            " --fcd-output " + quote(fcd.string()) + " --summary-json " + quote(json.string()));
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return std::make_pair(readFile(fcd), readFile(json));
+  };
+  const auto a = runWith(11, "a");
+  const auto b = runWith(11, "b");
+  const auto c = runWith(12, "c");
+  ASSERT_FALSE(a.first.empty());
+  ASSERT_FALSE(a.second.empty());
+  EXPECT_EQ(a.first, b.first) << "FCD differs for the same seed";
+  EXPECT_EQ(a.second, b.second) << "JSON differs for the same seed";
+  EXPECT_NE(a.first, c.first) << "FCD identical for another seed";
+  // Three episodes, vehicle ids suffixed per episode.
+  EXPECT_NE(a.first.find("id=\"hero_e2\""), std::string::npos);
+  EXPECT_EQ(nlohmann::json::parse(a.second)["episodes"].get<int>(), 3);
+}
+
+TEST_F(CliTest, ValidateReportsTheLocationOfABadValue) {
+  // Line 3, the negative dt.
+  const fs::path bad = writeScenario("bad_dt.pbtxt", std::string(kGoodScenario) + kBadDt);
+  const Result r = utm("validate " + quote(bad.string()));
+  EXPECT_EQ(r.exit_code, 2);
+  const std::regex located(
+      std::regex_replace(bad.string(), std::regex(R"([.^$|()\[\]{}*+?\\])"), R"(\$&)") +
+      R"(:(\d+):(\d+): error: .*dt)");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(r.err, m, located)) << r.err;
+  EXPECT_EQ(m[1].str(), std::to_string(badDtLine())) << r.err;
+  EXPECT_EQ(m[2].str(), "3") << r.err;  // the column of `dt_s`
+  EXPECT_EQ(r.out.find("ok"), std::string::npos);
+}
+
+TEST_F(CliTest, ValidateReportsTheLocationOfASyntaxError) {
+  const fs::path bad = writeScenario("bad_syntax.pbtxt", "name: \"x\"\nairspace { min { x: 1 }\n");
+  const Result r = utm("validate " + quote(bad.string()));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(std::regex_search(r.err, std::regex("bad_syntax\\.pbtxt:\\d+:\\d+: error: ")))
+      << r.err;
+}
+
+TEST_F(CliTest, ValidateAStockBadFileFromTheTestData) {
+  const std::string bad = std::string(UTM_TEST_DATA) + "/scenarios/bad/negative_dt.pbtxt";
+  ASSERT_TRUE(fs::exists(bad));
+  const Result r = utm("validate " + quote(bad));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(std::regex_search(r.err, std::regex("negative_dt\\.pbtxt:\\d+:\\d+: error: ")))
+      << r.err;
+}
+
+TEST_F(CliTest, RunOnABadFileExitsTwoAndWritesNothing) {
+  const fs::path bad = writeScenario("bad_run.pbtxt", std::string(kGoodScenario) + kBadDt);
+  const fs::path fcd = path("never.xml"), json = path("never.json");
+  const Result r = utm("run " + quote(bad.string()) + " --fcd-output " + quote(fcd.string()) +
+                       " --summary-json " + quote(json.string()));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_FALSE(fs::exists(fcd));
+  EXPECT_FALSE(fs::exists(json));
+  EXPECT_NE(r.err.find("bad_run.pbtxt:" + std::to_string(badDtLine()) + ":3: error:"),
+            std::string::npos)
+      << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+}
+
+TEST_F(CliTest, RunOnAMissingFileExitsTwo) {
+  const fs::path fcd = path("never.xml");
+  const Result r =
+      utm("run " + quote(path("missing.pbtxt").string()) + " --fcd-output " + quote(fcd.string()));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_FALSE(fs::exists(fcd));
+  EXPECT_NE(r.err.find("missing.pbtxt"), std::string::npos) << r.err;
+}
+
+TEST_F(CliTest, GoodMinimalScenarioRunsAndValidates) {
+  const fs::path good = writeScenario("mini.pbtxt", kGoodScenario);
+  EXPECT_EQ(utm("validate " + quote(good.string())).exit_code, 0);
+  const Result r = utm("run " + quote(good.string()) + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_DOUBLE_EQ(j["goal_rate"].get<double>(), 1.0);
+  EXPECT_TRUE(j["min_separation_m"].is_null()) << "no other drone: no separation";
+}
+
+// SUMO's own tools read the FCD: traceExporter.py converts it to an IPG trace (one line per
+// vehicle and timestep: time x y z angle ...) without needing a road network.
+TEST_F(CliTest, SumoTraceExporterReadsTheFcd) {
+  const fs::path exporter = "/usr/share/sumo/tools/traceExporter.py";
+  if (!fs::exists(exporter) || std::system("command -v python3 >/dev/null 2>&1") != 0) {
+    GTEST_SKIP() << "sumo-tools (traceExporter.py) or python3 not installed";
+  }
+  const fs::path fcd = path("phase1.xml"), ipg = path("phase1.ipg");
+  ASSERT_EQ(utm("run " + quote(stock("phase1")) + " --fcd-output " + quote(fcd.string())).exit_code,
+            0);
+  const std::string cmd = "SUMO_HOME=/usr/share/sumo python3 " + quote(exporter.string()) +
+                          " --fcd-input " + quote(fcd.string()) + " --ipg-output " +
+                          quote(ipg.string()) + " >" + quote(path("te.log").string()) + " 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << readFile(path("te.log"));
+
+  // Vehicle records of our FCD, in file order.
+  struct Rec {
+    double t, x, y, z, angle;
+  };
+  std::vector<Rec> want;
+  {
+    const std::string xml = readFile(fcd);
+    const std::regex step(R"re(<timestep time="([-0-9.]+)">)re");
+    const std::regex veh(
+        R"re(<vehicle id="[^"]*" x="([-0-9.]+)" y="([-0-9.]+)" z="([-0-9.]+)" angle="([-0-9.]+)")re");
+    double t = 0;
+    std::istringstream lines(xml);
+    for (std::string line; std::getline(lines, line);) {
+      std::smatch m;
+      if (std::regex_search(line, m, step)) t = std::stod(m[1]);
+      if (std::regex_search(line, m, veh)) {
+        want.push_back({t, std::stod(m[1]), std::stod(m[2]), std::stod(m[3]), std::stod(m[4])});
+      }
+    }
+  }
+  ASSERT_GT(want.size(), 100u);
+  std::vector<Rec> got;
+  std::istringstream lines(readFile(ipg));
+  for (std::string line; std::getline(lines, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream f(line);
+    Rec r{};
+    f >> r.t >> r.x >> r.y >> r.z >> r.angle;
+    ASSERT_FALSE(f.fail()) << line;
+    got.push_back(r);
+  }
+  ASSERT_EQ(got.size(), want.size());
+  for (std::size_t k = 0; k < want.size(); ++k) {
+    EXPECT_NEAR(got[k].t, want[k].t, 1e-6) << k;
+    EXPECT_NEAR(got[k].x, want[k].x, 1e-3) << k;
+    EXPECT_NEAR(got[k].y, want[k].y, 1e-3) << k;
+    EXPECT_NEAR(got[k].z, want[k].z, 1e-3) << k;
+    EXPECT_NEAR(got[k].angle, want[k].angle, 1e-2) << k;
+  }
+}
+
+}  // namespace
