@@ -1,0 +1,148 @@
+#include "policy/fleet_controller.h"
+
+#include <limits>
+#include <stdexcept>
+
+#include "policy/scripted_controllers.h"
+#include "utm/actions.h"
+#include "utm/encounter.h"
+#include "utm/feature_schema.h"
+#include "utm/observation.h"
+
+namespace utm::policy {
+
+const char* avoidanceModeName(AvoidanceMode m) {
+  switch (m) {
+    case AvoidanceMode::kHero:
+      return "hero";
+    case AvoidanceMode::kMvp:
+      return "mvp";
+    case AvoidanceMode::kNone:
+      return "none";
+  }
+  return "unknown";
+}
+
+AvoidanceMode parseAvoidanceMode(const std::string& name) {
+  if (name == "hero") return AvoidanceMode::kHero;
+  if (name == "mvp") return AvoidanceMode::kMvp;
+  if (name == "none") return AvoidanceMode::kNone;
+  throw std::invalid_argument("unknown controller '" + name + "' (expected hero, mvp or none)");
+}
+
+int selectIntruder(const World& world, const SimState& state, const SpatialGrid& grid, int self,
+                   int partner, std::vector<std::int32_t>& scratch) {
+  const double range = world.sensors.camera_range;
+  grid.FindNeighbours(state.pos[self], range, &scratch);
+  int best = -1;
+  double best_ttc = std::numeric_limits<double>::infinity(), best_risk = -1.0,
+         best_dist = std::numeric_limits<double>::infinity();
+  for (const std::int32_t j : scratch) {
+    if (j == self || j == partner || !state.flying(j)) continue;
+    const Encounter e = evaluateEncounter(
+        state.pos[j] - state.pos[self], state.vel[j] - state.vel[self], world.sim.collision_radius,
+        world.sensors.ttc_cap, world.sim.separation_shaping);
+    const bool better = e.ttc < best_ttc ||
+                        (e.ttc == best_ttc &&
+                         (e.risk > best_risk || (e.risk == best_risk && e.distance < best_dist)));
+    if (better) {  // neighbours come in ascending index order: ties keep the lowest index
+      best = j;
+      best_ttc = e.ttc;
+      best_risk = e.risk;
+      best_dist = e.distance;
+    }
+  }
+  return best;
+}
+
+FleetController::FleetController(const Fleet& fleet, AvoidanceMode mode,
+                                 std::unique_ptr<Actor> hero, const MvpOptions& mvp)
+    : fleet_(fleet), mode_(mode), hero_(std::move(hero)), mvp_(fleet.conflict, mvp) {
+  if (mode_ == AvoidanceMode::kHero) {
+    if (!hero_) throw std::invalid_argument("FleetController: hero mode needs a Hero policy");
+    if (hero_->obsDim() != kHeroObsDim || hero_->numActions() != kNumActions) {
+      throw std::invalid_argument("FleetController: Hero policy has " +
+                                  std::to_string(hero_->obsDim()) + " inputs and " +
+                                  std::to_string(hero_->numActions()) + " actions, expected " +
+                                  std::to_string(kHeroObsDim) + " and 6");
+    }
+  }
+  const int n = fleet.size();
+  coop_mask_.assign(n, 0);
+  intruder_.assign(n, -1);
+  for (int i = 0; i < n; ++i) coop_mask_[i] = fleet.kind[i] == FlightKind::kCooperative;
+}
+
+void FleetController::decide(const FleetSim& sim, std::span<int> actions) {
+  const World& w = fleet_.world;
+  const SimState& s = sim.state();
+  const int n = fleet_.size();
+  // Non-cooperative flights and interceptors.
+  for (int i = 0; i < n; ++i) {
+    if (!s.flying(i)) continue;
+    if (fleet_.kind[i] == FlightKind::kNonCooperative) {
+      actions[i] = routeFollowAction(w, s, i);
+    } else if (fleet_.kind[i] == FlightKind::kInterceptor) {
+      const int t = fleet_.target[i];
+      const Vec3 aim = s.pos[t] + fleet_.pursuit_lead_s * s.vel[t];
+      actions[i] = closestAction(w, s, i, aim);
+    }
+  }
+  switch (mode_) {
+    case AvoidanceMode::kNone:
+      routeFollowAll(w, s, coop_mask_, actions);
+      return;
+    case AvoidanceMode::kMvp:
+      mvp_.decide(w, s, sim.encounters(), coop_mask_, fleet_.partner, actions);
+      return;
+    case AvoidanceMode::kHero:
+      break;
+  }
+  coop_.clear();
+  for (int i = 0; i < n; ++i) {
+    if (coop_mask_[i] && s.flying(i)) coop_.push_back(i);
+  }
+  if (coop_.empty()) return;
+  grid_.Build(s.pos, sim.activeMask(), w.sensors.camera_range);
+  const auto m = static_cast<Eigen::Index>(coop_.size());
+  if (obs_.cols() < m) obs_.resize(kHeroObsDim, std::max<Eigen::Index>(m, 2 * obs_.cols()));
+  for (Eigen::Index k = 0; k < m; ++k) {
+    const int i = coop_[k];
+    const int p = fleet_.partner[i];
+    const int partner = (p >= 0 && s.flying(p)) ? p : -1;
+    intruder_[i] = selectIntruder(w, s, grid_, i, p, scratch_);
+    buildHeroObservation(w, s, i, intruder_[i], partner,
+                         std::span<float>(obs_.col(k).data(), kHeroObsDim));
+  }
+  batch_actions_.resize(coop_.size());
+  hero_->greedyBatch(obs_.leftCols(m), batch_actions_);
+  for (Eigen::Index k = 0; k < m; ++k) actions[coop_[k]] = batch_actions_[k];
+}
+
+}  // namespace utm::policy
+
+namespace utm::policy {
+
+FleetRunResult runFleet(const Fleet& fleet, AvoidanceMode mode, const Actor* hero,
+                        std::uint64_t seed, const FleetStepHook& hook, DetectionMode detection) {
+  FleetSim sim(fleet, seed, detection);
+  FleetController controller(
+      fleet, mode,
+      mode == AvoidanceMode::kHero && hero != nullptr ? std::make_unique<Actor>(*hero) : nullptr);
+  std::vector<int> actions(fleet.size(), static_cast<int>(Action::kForwardLevel));
+  FleetRunResult r;
+  while (!sim.done()) {
+    sim.sense();
+    controller.decide(sim, actions);
+    if (hook) hook(sim, controller);
+    sim.advance(actions);
+    ++r.steps;
+  }
+  sim.finish();
+  r.metrics = sim.metrics().Summary();
+  r.drones = fleet.size();
+  r.peak_airborne = sim.peakAirborne();
+  return r;
+}
+
+}  // namespace utm::policy

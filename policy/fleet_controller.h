@@ -1,0 +1,106 @@
+// Fleet control for corridor runs: one action per flying drone per step.
+//
+// - Cooperative drones run the chosen avoidance mode:
+//   * kHero: the Hero policy on the drone's own 36-D observation (utm::buildHeroObservation).
+//     Adversary slot = the most threatening intruder within camera range (see selectIntruder),
+//     friend slot = the formation partner while it flies. All cooperative decisions of a step
+//     are ONE batched forward pass (policy::Actor::greedyBatch).
+//   * kMvp: Modified Voltage Potential resolution (policy/mvp_controller.h).
+//   * kNone: route follower without avoidance.
+// - Non-cooperative drones follow their route.
+// - Interceptors pursue their target: closest action to target position + velocity * lead
+//   (Fleet::pursuit_lead_s). (The trained adversary policy is not used in fleets: its action
+//   frame is defined relative to the direction to World::hero, see docs/corridors.md.)
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "policy/actor.h"
+#include "policy/mvp_controller.h"
+#include "utm/fleet_step.h"
+#include "utm/spatial_grid.h"
+
+namespace utm::policy {
+
+/// Avoidance used by cooperative drones.
+enum class AvoidanceMode : std::uint8_t { kHero, kMvp, kNone };
+
+/// "hero", "mvp", "none".
+const char* avoidanceModeName(AvoidanceMode m);
+/// Parses a name of avoidanceModeName; throws std::invalid_argument naming the value.
+AvoidanceMode parseAvoidanceMode(const std::string& name);
+
+/// Most threatening intruder of drone `self`: among flying drones j != self, j != partner
+/// within camera_range [m] (3-D distance, true positions), the one with the smallest time to
+/// collision (utm::evaluateEncounter with the observation's collision radius, TTC cap and risk
+/// range), then the highest risk, then the smallest distance, then the lowest index. -1 when
+/// none is in range. `grid` must index the flying drones (cell >= camera_range is not needed;
+/// any cell size works, a cell of about camera_range is fastest).
+int selectIntruder(const World& world, const SimState& state, const SpatialGrid& grid, int self,
+                   int partner, std::vector<std::int32_t>& scratch);
+
+/// Chooses every drone's action for one fleet step. One controller per run and thread.
+class FleetController {
+ public:
+  /// `hero` is required (non-null) for kHero and must take kHeroObsDim inputs and give
+  /// kNumActions outputs; throws std::invalid_argument otherwise.
+  FleetController(const Fleet& fleet, AvoidanceMode mode, std::unique_ptr<Actor> hero = nullptr,
+                  const MvpOptions& mvp = {});
+
+  /// Writes actions (size fleet.size()) for the flying drones of `sim` after sim.sense().
+  void decide(const FleetSim& sim, std::span<int> actions);
+
+  AvoidanceMode mode() const { return mode_; }
+  /// kHero: the observations of the last decide() (kHeroObsDim x count, one column per
+  /// cooperative flying drone, in slot order) and their slots.
+  Eigen::Ref<const Eigen::MatrixXf> lastObservations() const {
+    return obs_.leftCols(static_cast<Eigen::Index>(coop_.size()));
+  }
+  std::span<const int> lastCooperative() const { return coop_; }
+  /// kHero: adversary-slot intruder chosen for slot i at the last decide() (-1 none).
+  int lastIntruder(int i) const { return intruder_[i]; }
+  Actor* hero() { return hero_.get(); }
+
+ private:
+  const Fleet& fleet_;
+  AvoidanceMode mode_;
+  std::unique_ptr<Actor> hero_;
+  MvpController mvp_;
+  SpatialGrid grid_;
+  std::vector<std::uint8_t> coop_mask_;
+  std::vector<int> coop_;
+  std::vector<int> intruder_;
+  std::vector<int> batch_actions_;
+  std::vector<std::int32_t> scratch_;
+  Eigen::MatrixXf obs_;
+};
+
+}  // namespace utm::policy
+
+namespace utm::policy {
+
+/// Outcome of one fleet run.
+struct FleetRunResult {
+  RunMetrics metrics;     ///< SeparationMetrics::Summary() after finish()
+  int steps = 0;          ///< fleet steps run
+  int drones = 0;         ///< fleet slots (flights, partners, interceptors)
+  int peak_airborne = 0;  ///< largest number of drones flying at once
+};
+
+/// Called after every decide() with the sim and the controller (e.g. to sample decisions).
+using FleetStepHook = std::function<void(const FleetSim&, const FleetController&)>;
+
+/// Runs `fleet` to the end with cooperative drones in `mode`: sense, decide, advance until
+/// done(), then finish(). `hero` (kHero only) is copied, so one prototype can serve many runs
+/// and threads. Same inputs -> identical result.
+FleetRunResult runFleet(const Fleet& fleet, AvoidanceMode mode, const Actor* hero,
+                        std::uint64_t seed, const FleetStepHook& hook = {},
+                        DetectionMode detection = DetectionMode::kGrid);
+
+}  // namespace utm::policy

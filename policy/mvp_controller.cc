@@ -1,0 +1,129 @@
+#include "policy/mvp_controller.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "policy/scripted_controllers.h"
+#include "utm/actions.h"
+#include "utm/step.h"
+
+namespace utm::policy {
+
+Vec3 mvpResolution(const ConflictParams& params, const MvpOptions& o, const Vec3& d,
+                   const Vec3& v) {
+  const double rpz = params.protected_radius_m * o.resolution_factor;
+  const double hpz = params.protected_half_height_m * o.resolution_factor;
+  const double v2 = v.x() * v.x() + v.y() * v.y();
+  double t = v2 > 1e-12 ? -(d.x() * v.x() + d.y() * v.y()) / v2 : 0.0;
+  t = std::max(t, o.min_tcpa_s);
+  const Vec3 c = d + v * t;
+  const double dist = std::hypot(d.x(), d.y());
+  double cx = c.x(), cy = c.y();
+  double ch = std::hypot(cx, cy);
+  if (ch < 1e-3 * rpz) {  // head-on: sidestep perpendicular to the line of sight
+    if (dist < 1e-9) {
+      cx = 0.0;
+      cy = -1e-3 * rpz;
+    } else {
+      cx = d.y() / dist * 1e-3 * rpz;
+      cy = -d.x() / dist * 1e-3 * rpz;
+    }
+    ch = 1e-3 * rpz;
+  }
+  double push = rpz - ch;
+  if (rpz < dist && ch < dist) {
+    const double erratum = std::cos(std::asin(rpz / dist) - std::asin(ch / dist));
+    push = rpz / erratum - ch;
+  }
+  Vec3 dv = Vec3::Zero();
+  if (push > 0.0) {
+    dv.x() = -push * cx / (t * ch);
+    dv.y() = -push * cy / (t * ch);
+  }
+  if (o.vertical && std::abs(d.z()) > 1e-9) {
+    const double iv = hpz - std::abs(d.z());
+    if (iv > 0.0) dv.z() = -(d.z() > 0 ? 1.0 : -1.0) * iv / t;
+  }
+  return dv;
+}
+
+int routeFollowAction(const World& world, const SimState& state, int self) {
+  const AgentSpec& a = world.agents[self];
+  const Vec3 target = a.route.empty() ? a.goal : a.route[state.waypoint[self]];
+  return closestAction(world, state, self, target);
+}
+
+void routeFollowAll(const World& world, const SimState& state, std::span<const std::uint8_t> apply,
+                    std::span<int> actions) {
+  for (int i = 0; i < world.size(); ++i) {
+    if (apply[i] && state.flying(i)) actions[i] = routeFollowAction(world, state, i);
+  }
+}
+
+MvpController::MvpController(const ConflictParams& params, const MvpOptions& options)
+    : params_(params), options_(options) {
+  params_.Validate();
+}
+
+void MvpController::decide(const World& world, const SimState& state,
+                           std::span<const PairEncounter> encounters,
+                           std::span<const std::uint8_t> apply, std::span<const int> partner,
+                           std::span<int> actions) {
+  const int n = world.size();
+  if (static_cast<int>(dv_.size()) < n) {
+    dv_.resize(n, Vec3::Zero());
+    error_.resize(n, Vec3::Zero());
+    in_conflict_.resize(n, 0);
+  }
+  std::fill(dv_.begin(), dv_.begin() + n, Vec3::Zero());
+  std::fill(in_conflict_.begin(), in_conflict_.begin() + n, 0);
+  for (const PairEncounter& e : encounters) {
+    if (!e.conflict()) continue;
+    if (!partner.empty() && partner[e.i] == e.j) continue;
+    const Vec3 d = state.pos[e.j] - state.pos[e.i];
+    const Vec3 v = state.vel[e.j] - state.vel[e.i];
+    if (apply[e.i]) {
+      dv_[e.i] += mvpResolution(params_, options_, d, v);
+      in_conflict_[e.i] = 1;
+    }
+    if (apply[e.j]) {
+      dv_[e.j] += mvpResolution(params_, options_, -d, -v);
+      in_conflict_[e.j] = 1;
+    }
+  }
+  const double delta = world.sim.move_delta;
+  const double speed = delta / world.sim.dt;
+  for (int i = 0; i < n; ++i) {
+    if (!apply[i] || !state.flying(i)) continue;
+    if (!in_conflict_[i]) {
+      error_[i] = Vec3::Zero();
+      actions[i] = routeFollowAction(world, state, i);
+      continue;
+    }
+    const AgentSpec& a = world.agents[i];
+    const Vec3 to_wp = (a.route.empty() ? a.goal : a.route[state.waypoint[i]]) - state.pos[i];
+    const Vec3 v_route = to_wp.norm() > 1e-9 ? Vec3(to_wp.normalized() * speed) : Vec3::Zero();
+    Vec3 step = (v_route + dv_[i]) * world.sim.dt;
+    if (step.norm() > delta) step *= delta / step.norm();
+    const Vec3 want = error_[i] + step;
+    const ActionFrame frame =
+        makeActionFrame(referenceDirection(world, state, i), state.heading[i]);
+    const auto moves = actionDisplacements(frame, delta);
+    int best = 0;
+    double best_d = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < kNumActions; ++k) {
+      const double dd = (want - moves[k]).squaredNorm();
+      if (dd < best_d - 1e-12) {
+        best_d = dd;
+        best = k;
+      }
+    }
+    actions[i] = best;
+    Vec3 e = want - moves[best];
+    if (e.norm() > delta) e *= delta / e.norm();
+    error_[i] = e;
+  }
+}
+
+}  // namespace utm::policy

@@ -1,0 +1,30 @@
+// Corridor manager: turns a validated corridor scenario (scenarios/corridor.proto) and a seed
+// into a Fleet (utm/fleet_step.h): vertiport-to-vertiport flights with OMPL routes inside the
+// corridor, staggered departures from the demand, the traffic mix (cooperative Hero+Friend
+// formation pairs, non-cooperative flights) and adversarial interceptors spawned to meet flights
+// with the three-agent template's geometry. Algorithm and distributions: docs/corridors.md.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "scenarios/corridor.pb.h"
+#include "utm/fleet_step.h"
+
+namespace utm::scenario {
+
+/// Build-time overrides (sweeps vary the demand without editing the file).
+struct CorridorOptions {
+  /// > 0: replaces the demand by `concurrent { flights: N }` (keeping the file's departure
+  /// window when it has one, else 10 s). <= 0: the file's demand.
+  int flights = 0;
+};
+
+/// Generates the fleet. Same (corridor, seed, options) -> identical fleet (routes are planned
+/// with seeds derived from `seed`; OMPL is deterministic per seed). `display_name` prefixes
+/// errors. Throws ScenarioError when a vertiport-to-vertiport route cannot be planned.
+Fleet buildCorridorFleet(const CorridorScenario& corridor, std::uint64_t seed,
+                         const CorridorOptions& options = {},
+                         const std::string& display_name = "<corridor>");
+
+}  // namespace utm::scenario

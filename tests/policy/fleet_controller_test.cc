@@ -1,0 +1,114 @@
+#include "policy/fleet_controller.h"
+
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "policy/mlp.h"
+#include "policy/normalizer.h"
+#include "tests/utm/fleet_worlds.h"
+#include "utm/actions.h"
+#include "utm/feature_schema.h"
+#include "utm/observation.h"
+
+namespace utm::policy {
+namespace {
+
+using utm::testing::addCruiser;
+using utm::testing::emptyFleet;
+
+std::unique_ptr<Actor> freshHero(std::uint64_t seed) {
+  return std::make_unique<Actor>(
+      Mlp<float>::orthogonal(paperSizes(kHeroObsDim, kNumActions), 1.414, 1.0, seed),
+      Normalizer(kHeroObsDim));
+}
+
+TEST(SelectIntruderTest, PicksSmallestTtcNotTheNearestAndSkipsThePartner) {
+  Fleet f = emptyFleet();
+  const int own = addCruiser(f, "own", FlightKind::kCooperative, Vec3(0, 0, 20), Vec3(100, 0, 20));
+  const int near = addCruiser(f, "near", FlightKind::kNonCooperative, Vec3(0, 8, 20),
+                              Vec3(100, 8, 20));  // parallel, no collision course
+  const int threat = addCruiser(f, "threat", FlightKind::kNonCooperative, Vec3(30, 0, 20),
+                                Vec3(-100, 0, 20));  // head-on, 30 m
+  const int partner =
+      addCruiser(f, "partner", FlightKind::kCooperative, Vec3(0, -3, 20), Vec3(100, -3, 20));
+  addCruiser(f, "far", FlightKind::kNonCooperative, Vec3(80, 0, 20), Vec3(-100, 0, 20));
+  f.partner[own] = partner;
+  f.partner[partner] = own;
+  FleetSim sim(f, 1);
+  std::vector<int> actions(f.size(), 1);
+  sim.sense();
+  sim.advance(actions);  // velocities now set
+  sim.sense();
+  SpatialGrid grid;
+  grid.Build(sim.state().pos, sim.activeMask(), 50.0);
+  std::vector<std::int32_t> scratch;
+  EXPECT_EQ(selectIntruder(f.world, sim.state(), grid, own, partner, scratch), threat);
+  // Without the threat, every TTC is capped: the highest risk, then the nearest, wins.
+  EXPECT_NE(selectIntruder(f.world, sim.state(), grid, near, -1, scratch), -1);
+  // "far" (80 m) is beyond the 50 m camera range of "partner"... but "own" is not excluded
+  // for it: partner's own partner is own.
+  EXPECT_NE(selectIntruder(f.world, sim.state(), grid, partner, own, scratch), own);
+}
+
+TEST(FleetControllerTest, BatchedHeroDecisionsEqualSingleDecisions) {
+  Fleet f = emptyFleet();
+  for (int k = 0; k < 12; ++k) {
+    addCruiser(f, "c" + std::to_string(k), FlightKind::kCooperative,
+               Vec3(-50 + 9 * k, (k % 4) * 7.0, 20 + k % 3), Vec3(60 - 4 * k, 30 - 5 * k, 20));
+  }
+  addCruiser(f, "nc", FlightKind::kNonCooperative, Vec3(0, -20, 20), Vec3(0, 80, 20));
+  FleetSim sim(f, 1);
+  FleetController c(f, AvoidanceMode::kHero, freshHero(5));
+  Actor single(Mlp<float>::orthogonal(paperSizes(kHeroObsDim, kNumActions), 1.414, 1.0, 5),
+               Normalizer(kHeroObsDim));
+  std::vector<int> actions(f.size(), 1);
+  std::vector<float> obs(kHeroObsDim);
+  for (int step = 0; step < 20; ++step) {
+    sim.sense();
+    c.decide(sim, actions);
+    ASSERT_EQ(c.lastCooperative().size(), 12u);
+    for (std::size_t k = 0; k < c.lastCooperative().size(); ++k) {
+      const int i = c.lastCooperative()[k];
+      buildHeroObservation(f.world, sim.state(), i, c.lastIntruder(i), -1, obs);
+      for (int d = 0; d < kHeroObsDim; ++d) {
+        ASSERT_EQ(obs[d], c.lastObservations()(d, static_cast<Eigen::Index>(k)));
+      }
+      EXPECT_EQ(actions[i], single.greedy(obs)) << "step " << step << " drone " << i;
+    }
+    EXPECT_EQ(actions[12], routeFollowAction(f.world, sim.state(), 12));
+    sim.advance(actions);
+  }
+}
+
+TEST(FleetControllerTest, HeroModeNeedsAPolicyAndParsesNames) {
+  Fleet f = emptyFleet();
+  addCruiser(f, "a", FlightKind::kCooperative, Vec3(0, 0, 20), Vec3(50, 0, 20));
+  EXPECT_THROW(FleetController(f, AvoidanceMode::kHero), std::invalid_argument);
+  EXPECT_EQ(parseAvoidanceMode("mvp"), AvoidanceMode::kMvp);
+  EXPECT_EQ(std::string(avoidanceModeName(parseAvoidanceMode("hero"))), "hero");
+  EXPECT_THROW(parseAvoidanceMode("orca"), std::invalid_argument);
+}
+
+TEST(FleetControllerTest, InterceptorPursuesItsTarget) {
+  Fleet f = emptyFleet();
+  const int t = addCruiser(f, "t", FlightKind::kNonCooperative, Vec3(0, 0, 20), Vec3(100, 0, 20));
+  const int i = addCruiser(f, "i", FlightKind::kInterceptor, Vec3(40, -20, 20), Vec3(40, 0, 20));
+  f.target[i] = t;
+  FleetSim sim(f, 1);
+  FleetController c(f, AvoidanceMode::kNone);
+  std::vector<int> actions(f.size(), 1);
+  double closest = 1e9;
+  for (int k = 0; k < 80 && !sim.done(); ++k) {
+    sim.sense();
+    c.decide(sim, actions);
+    if (sim.state().flying(i)) {
+      closest = std::min(closest, (sim.state().pos[i] - sim.state().pos[t]).norm());
+    }
+    sim.advance(actions);
+  }
+  EXPECT_LT(closest, 4.0);  // came within the pass radius
+}
+
+}  // namespace
+}  // namespace utm::policy

@@ -1,0 +1,144 @@
+#include "policy/mvp_controller.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "policy/fleet_controller.h"
+#include "tests/utm/fleet_worlds.h"
+#include "utm/actions.h"
+
+namespace utm::policy {
+namespace {
+
+using utm::testing::addCruiser;
+using utm::testing::emptyFleet;
+
+TEST(MvpResolutionTest, HeadOnSidestepsToTheLeft) {
+  const ConflictParams p;
+  MvpOptions o;
+  o.vertical = false;
+  // Own flies east at 7.5 m/s, intruder 40 m ahead flying west: relative velocity -15 m/s.
+  const Vec3 dv = mvpResolution(p, o, Vec3(40, 0, 0), Vec3(-15, 0, 0));
+  EXPECT_NEAR(dv.x(), 0.0, 1e-9);
+  EXPECT_GT(dv.y(), 0.0);  // north = left of an east heading
+  EXPECT_DOUBLE_EQ(dv.z(), 0.0);
+  // The intruder, seen from its own side, also turns to its left (south, heading west).
+  const Vec3 dv2 = mvpResolution(p, o, Vec3(-40, 0, 0), Vec3(15, 0, 0));
+  EXPECT_LT(dv2.y(), 0.0);
+  // Magnitude: the tangent-line push over t_cpa = 40 / 15 s.
+  const double r = 11.0, t = 40.0 / 15.0;
+  const double erratum = std::cos(std::asin(r / 40.0) - std::asin(1e-3 * r / 40.0));
+  EXPECT_NEAR(dv.y(), (r / erratum - 1e-3 * r) / t, 1e-9);
+}
+
+TEST(MvpResolutionTest, OffsetEncounterPushesTheCpaOutward) {
+  const ConflictParams p;
+  MvpOptions o;
+  // Intruder passes 4 m to the north of the ownship at CPA: push south, away from it.
+  const Vec3 dv = mvpResolution(p, o, Vec3(30, 4, 0), Vec3(-15, 0, 0));
+  EXPECT_LT(dv.y(), 0.0);
+  EXPECT_NEAR(dv.x(), 0.0, 1e-9);
+  // Vertical: intruder 2 m above -> descend.
+  const Vec3 dvz = mvpResolution(p, o, Vec3(30, 4, 2), Vec3(-15, 0, 0));
+  EXPECT_LT(dvz.z(), 0.0);
+  // Diverging pair: t clamps to min_tcpa_s; CPA outside the zone -> no horizontal change.
+  const Vec3 far = mvpResolution(p, o, Vec3(30, 20, 0), Vec3(15, 0, 0));
+  EXPECT_DOUBLE_EQ(far.x(), 0.0);
+  EXPECT_DOUBLE_EQ(far.y(), 0.0);
+}
+
+// Flies two drones closed loop with the given mode; returns the smallest horizontal distance
+// and counts each drone's strafe-left (3) and strafe-right (4) actions.
+struct Outcome {
+  double min_distance = 1e9;
+  int left[2] = {0, 0};
+  int right[2] = {0, 0};
+  int first_avoidance[2] = {-1, -1};  // first action other than forward-level
+  RunMetrics metrics;
+};
+
+Outcome fly(const Fleet& f, AvoidanceMode mode) {
+  FleetSim sim(f, 1);
+  FleetController c(f, mode);
+  std::vector<int> actions(f.size(), 1);
+  Outcome out;
+  while (!sim.done()) {
+    sim.sense();
+    c.decide(sim, actions);
+    const SimState& s = sim.state();
+    if (s.flying(0) && s.flying(1)) {
+      out.min_distance = std::min(out.min_distance, (s.pos[0] - s.pos[1]).norm());
+      for (int k = 0; k < 2; ++k) {
+        out.left[k] += actions[k] == static_cast<int>(Action::kStrafeLeft);
+        out.right[k] += actions[k] == static_cast<int>(Action::kStrafeRight);
+        if (out.first_avoidance[k] < 0 && actions[k] != static_cast<int>(Action::kForwardLevel)) {
+          out.first_avoidance[k] = actions[k];
+        }
+      }
+    }
+    sim.advance(actions);
+  }
+  sim.finish();
+  out.metrics = sim.metrics().Summary();
+  return out;
+}
+
+TEST(MvpControllerTest, ResolvesAHeadOnEncounterBySidesteppingLeft) {
+  Fleet f = emptyFleet();
+  addCruiser(f, "east", FlightKind::kCooperative, Vec3(-60, 0, 20), Vec3(100, 0, 20));
+  addCruiser(f, "west", FlightKind::kCooperative, Vec3(60, 0, 20), Vec3(-100, 0, 20));
+  const Outcome none = fly(f, AvoidanceMode::kNone);
+  EXPECT_EQ(none.metrics.collisions, 1);
+  const Outcome mvp = fly(f, AvoidanceMode::kMvp);
+  EXPECT_EQ(mvp.metrics.collisions, 0);
+  EXPECT_EQ(mvp.metrics.nmac_events, 0);
+  EXPECT_GT(mvp.min_distance, ConflictParams{}.nmac_radius_m);
+  // The manoeuvre: both sidestep to their own left, never to the right.
+  EXPECT_GT(mvp.left[0], 0);
+  EXPECT_GT(mvp.left[1], 0);
+  EXPECT_EQ(mvp.right[0], 0);
+  EXPECT_EQ(mvp.right[1], 0);
+  EXPECT_EQ(mvp.metrics.goals_reached, 2);
+}
+
+TEST(MvpControllerTest, ResolvesACrossingEncounterByPassingBehind) {
+  Fleet f = emptyFleet();
+  // Own flies east; a non-cooperative intruder comes from the south (own's right) flying north
+  // and reaches the crossing point (0, 0) 1 s before the ownship: without avoidance they pass
+  // within 7.5 m (LoS). The whole resolution is the ownship's.
+  addCruiser(f, "east", FlightKind::kCooperative, Vec3(-60, 0, 20), Vec3(100, 0, 20));
+  addCruiser(f, "north", FlightKind::kNonCooperative, Vec3(0, -52.5, 20), Vec3(0, 100, 20));
+  const Outcome none = fly(f, AvoidanceMode::kNone);
+  EXPECT_EQ(none.metrics.loss_events, 1);
+  const Outcome mvp = fly(f, AvoidanceMode::kMvp);
+  EXPECT_EQ(mvp.metrics.collisions, 0);
+  EXPECT_EQ(mvp.metrics.nmac_events, 0);
+  EXPECT_GT(mvp.min_distance, none.min_distance);
+  // Expected MVP manoeuvre: the CPA lies ahead-left (the intruder crosses first), so the
+  // ownship is pushed to its right, behind the intruder's tail.
+  EXPECT_EQ(mvp.first_avoidance[0], static_cast<int>(Action::kStrafeRight));
+  EXPECT_GT(mvp.right[0], mvp.left[0]);
+  EXPECT_EQ(mvp.left[1] + mvp.right[1], 0);  // the non-cooperative drone never avoids
+  EXPECT_EQ(mvp.metrics.goals_reached, 2);
+}
+
+TEST(MvpControllerTest, WithoutConflictsFollowsTheRoute) {
+  Fleet f = emptyFleet();
+  addCruiser(f, "a", FlightKind::kCooperative, Vec3(0, 0, 20), Vec3(50, 0, 20));
+  addCruiser(f, "b", FlightKind::kCooperative, Vec3(0, 150, 20), Vec3(50, 150, 20));
+  FleetSim sim(f, 1);
+  sim.sense();
+  MvpController mvp(f.conflict);
+  std::vector<int> actions(2, -1);
+  const std::vector<std::uint8_t> apply(2, 1);
+  mvp.decide(f.world, sim.state(), sim.encounters(), apply, f.partner, actions);
+  EXPECT_EQ(actions[0], routeFollowAction(f.world, sim.state(), 0));
+  EXPECT_EQ(actions[1], routeFollowAction(f.world, sim.state(), 1));
+  EXPECT_EQ(mvp.lastResolution(0), Vec3::Zero());
+}
+
+}  // namespace
+}  // namespace utm::policy

@@ -1,0 +1,170 @@
+#include "utm/fleet_step.h"
+
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "tests/utm/fleet_worlds.h"
+
+namespace utm {
+namespace {
+
+using testing::addCruiser;
+using testing::addDrone;
+using testing::emptyFleet;
+
+// Runs the fleet with every drone flying forward-level (action 1) until done.
+SeparationMetrics runForward(const Fleet& f, FleetSim& sim) {
+  std::vector<int> actions(f.size(), 1);
+  while (!sim.done()) {
+    sim.sense();
+    sim.advance(actions);
+  }
+  sim.finish();
+  return sim.metrics();
+}
+
+TEST(FleetStepTest, SingleFlightDepartsLateAndLandsWithExactLengths) {
+  Fleet f = emptyFleet();
+  // Takeoff to 10 m (vertical), 30 m cruise east, vertical landing: 50 m nominal.
+  addDrone(f, "a", FlightKind::kNonCooperative, Vec3(0, 0, 0), {Vec3(0, 0, 10), Vec3(30, 0, 10)},
+           Vec3(30, 0, 0), /*depart=*/5);
+  f.world.sim.goal_radius = 0.5;
+  FleetSim sim(f, 1);
+  std::vector<int> actions(1, 0);
+  for (int k = 0; k < 5; ++k) {
+    sim.sense();
+    EXPECT_EQ(sim.state().status[0], AgentStatus::kScheduled) << k;
+    EXPECT_EQ(sim.airborne(), 0);
+    sim.advance(actions);
+  }
+  sim.sense();
+  EXPECT_EQ(sim.state().status[0], AgentStatus::kFlying);
+  // Route follower by hand: climb (0) on the takeoff leg, level (1) cruise, descend (2).
+  int guard = 0;
+  while (!sim.done() && guard++ < 1000) {
+    const SimState& s = sim.state();
+    const int wp = s.waypoint[0];
+    actions[0] = wp == 0 ? 0 : (wp == 1 ? 1 : 2);
+    sim.advance(actions);
+    sim.sense();
+  }
+  sim.finish();
+  const RunMetrics m = sim.metrics().Summary();
+  EXPECT_EQ(sim.state().status[0], AgentStatus::kLanded);
+  EXPECT_EQ(m.flights_ended, 1);
+  EXPECT_EQ(m.goals_reached, 1);
+  EXPECT_DOUBLE_EQ(m.goal_rate, 1.0);
+  // 50 m at 0.75 m per step: flown within one step of nominal, efficiency ~ 1.
+  EXPECT_NEAR(sim.metrics().flight(0).flown_length_m, 50.0, 0.76);
+  EXPECT_NEAR(m.mean_path_efficiency, 1.0, 0.02);
+  EXPECT_EQ(m.collisions, 0);
+  EXPECT_EQ(m.loss_events, 0);
+}
+
+TEST(FleetStepTest, HeadOnWithoutAvoidanceCollidesAndBothCrash) {
+  Fleet f = emptyFleet();
+  addCruiser(f, "east", FlightKind::kCooperative, Vec3(0, 0, 20), Vec3(100, 0, 20));
+  addCruiser(f, "west", FlightKind::kCooperative, Vec3(60, 0, 20), Vec3(-40, 0, 20));
+  FleetSim sim(f, 1);
+  const RunMetrics m = runForward(f, sim).Summary();
+  EXPECT_EQ(m.collisions, 1);
+  EXPECT_EQ(m.nmac_events, 1);
+  EXPECT_EQ(m.loss_events, 1);
+  EXPECT_EQ(m.conflicts, 1);
+  EXPECT_EQ(sim.state().status[0], AgentStatus::kCrashed);
+  EXPECT_EQ(sim.state().status[1], AgentStatus::kCrashed);
+  EXPECT_EQ(m.goals_reached, 0);
+  EXPECT_EQ(m.flights_ended, 2);
+  EXPECT_DOUBLE_EQ(m.intrusion_prevention_rate, 0.0);
+  EXPECT_GT(m.max_severity, 0.8);
+}
+
+TEST(FleetStepTest, FormationPairIsNotALossOfSeparation) {
+  Fleet f = emptyFleet();
+  const int a = addCruiser(f, "lead", FlightKind::kCooperative, Vec3(0, 0, 20), Vec3(60, 0, 20));
+  const int b = addCruiser(f, "wing", FlightKind::kCooperative, Vec3(0, 3, 20), Vec3(60, 3, 20));
+  f.partner[a] = b;
+  f.partner[b] = a;
+  FleetSim sim(f, 1);
+  const RunMetrics m = runForward(f, sim).Summary();
+  EXPECT_EQ(m.loss_events, 0);
+  EXPECT_EQ(m.conflicts, 0);
+  EXPECT_EQ(m.goals_reached, 2);
+  // The same geometry without the partner link is one LoS event lasting the whole flight.
+  Fleet g = f;
+  g.partner = {-1, -1};
+  FleetSim sim2(g, 1);
+  const RunMetrics m2 = runForward(g, sim2).Summary();
+  EXPECT_EQ(m2.loss_events, 1);
+  EXPECT_GT(m2.los_pair_time_s, 7.0);
+}
+
+TEST(FleetStepTest, GeofenceClampIsAViolationEvent) {
+  Fleet f = emptyFleet(Aabb{Vec3(-10, -10, 0), Vec3(50, 10, 30)});
+  // Route leaves the box at x = 50: every step at the wall is clamped.
+  addCruiser(f, "out", FlightKind::kNonCooperative, Vec3(40, 0, 20), Vec3(45, 0, 20));
+  f.world.agents[0].route = {Vec3(80, 0, 20)};
+  f.world.agents[0].goal = Vec3(80, 0, 20);
+  f.max_steps = 30;
+  FleetSim sim(f, 1);
+  const RunMetrics m = runForward(f, sim).Summary();
+  EXPECT_EQ(m.geofence_violations, 1);  // one event: the flag stays on while clamped
+  EXPECT_EQ(m.goals_reached, 0);
+  EXPECT_EQ(m.flights_ended, 1);  // ended by finish()
+}
+
+TEST(FleetStepTest, InterceptorDeactivatesAfterOnePass) {
+  Fleet f = emptyFleet();
+  const int t =
+      addCruiser(f, "target", FlightKind::kNonCooperative, Vec3(0, 0, 20), Vec3(150, 0, 20));
+  // Interceptor flying west along the target's track, 1 m to the side: one close pass.
+  const int i =
+      addCruiser(f, "int", FlightKind::kInterceptor, Vec3(60, 1.6, 20), Vec3(-100, 1.6, 20));
+  f.kind[i] = FlightKind::kInterceptor;
+  f.target[i] = t;
+  FleetSim sim(f, 1);
+  std::vector<int> actions(2, 1);
+  int inactive_at = -1;
+  for (int k = 0; k < 100 && !sim.done(); ++k) {
+    sim.sense();
+    sim.advance(actions);
+    if (inactive_at < 0 && sim.state().status[i] == AgentStatus::kInactive) inactive_at = k;
+  }
+  EXPECT_GT(inactive_at, 30);
+  EXPECT_LT(inactive_at, 50);
+  EXPECT_EQ(sim.state().passes[i], 1);
+  EXPECT_EQ(sim.state().status[t], AgentStatus::kFlying);
+  sim.finish();
+  // Interceptors are not flights: only the target counts in flights_ended.
+  EXPECT_EQ(sim.metrics().Summary().flights_ended, 1);
+}
+
+TEST(FleetStepTest, GridAndBruteForceRunsAreIdentical) {
+  Fleet f = emptyFleet();
+  for (int k = 0; k < 30; ++k) {
+    addCruiser(f, "d" + std::to_string(k), FlightKind::kNonCooperative,
+               Vec3(-100 + 7 * k, (k % 5) * 6.0 - 12, 20 + (k % 3)),
+               Vec3(100 - 5 * k, 15 - (k % 7) * 5.0, 20), k % 4);
+  }
+  FleetSim a(f, 3, DetectionMode::kGrid), b(f, 3, DetectionMode::kBruteForce);
+  const RunMetrics ma = runForward(f, a).Summary(), mb = runForward(f, b).Summary();
+  EXPECT_EQ(ma.conflicts, mb.conflicts);
+  EXPECT_EQ(ma.loss_events, mb.loss_events);
+  EXPECT_EQ(ma.collisions, mb.collisions);
+  EXPECT_DOUBLE_EQ(ma.los_pair_time_s, mb.los_pair_time_s);
+  EXPECT_GT(ma.conflicts, 0);
+}
+
+TEST(FleetStepTest, ValidateRejectsInconsistentFleets) {
+  Fleet f = emptyFleet();
+  addCruiser(f, "a", FlightKind::kInterceptor, Vec3(0, 0, 20), Vec3(10, 0, 20));
+  EXPECT_THROW(f.validate(), std::invalid_argument);  // interceptor without target
+  f.kind[0] = FlightKind::kCooperative;
+  f.validate();
+  f.partner[0] = 0;
+  EXPECT_THROW(FleetSim(f, 1), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace utm
