@@ -534,7 +534,7 @@ class Validator {
   void checkPlanning() {
     const FieldPath at = root()("planning");
     const Planning& planning = s_.planning();
-    nonNegative(planning, at, "clearance_margin_m");
+    positive(planning, at, "clearance_margin_m");
     positive(planning, at, "time_limit_s");
     positive(planning, at, "octree_resolution_m");
   }

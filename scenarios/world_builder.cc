@@ -105,7 +105,13 @@ World buildWorld(const Scenario& s, const std::string& display_name) {
       req.clearance_margin_m = s.planning().clearance_margin_m();
       req.time_limit_s = s.planning().time_limit_s();
       req.seed = deriveSeed(w.seed, static_cast<std::uint64_t>(i));
-      RouteResult route = planNominalRoute(req);
+      RouteResult route;
+      try {
+        route = planNominalRoute(req);
+      } catch (const std::invalid_argument& e) {
+        throw ScenarioError(display_name, 0, 0, fmt::format("agent[{}]", i),
+                            fmt::format("agent '{}': cannot plan a route: {}", spec.id, e.what()));
+      }
       if (route.status != RouteResult::Status::kOk) {
         throw ScenarioError(
             display_name, 0, 0, fmt::format("agent[{}]", i),

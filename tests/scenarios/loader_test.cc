@@ -141,7 +141,7 @@ const BadCase kBadCases[] = {
     {"negative_start_jitter", 13, 3, "randomization.start_jitter_m",
      "randomization.start_jitter_m = -2: must be >= 0"},
     {"negative_clearance_margin", 13, 3, "planning.clearance_margin_m",
-     "planning.clearance_margin_m = -1: must be >= 0"},
+     "planning.clearance_margin_m = -1: must be > 0"},
     {"zero_time_limit", 13, 3, "planning.time_limit_s", "planning.time_limit_s = 0: must be > 0"},
     {"zero_octree_resolution", 13, 3, "planning.octree_resolution_m",
      "planning.octree_resolution_m = 0: must be > 0"},
