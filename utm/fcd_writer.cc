@@ -38,7 +38,11 @@ void FcdWriter::writeStep(const World& world, const SimState& state, double time
                           const std::vector<std::string>* extra_attributes) {
   if (closed_) return;
   if (last_status_.size() != state.status.size()) {
+    // First step: drones not yet departed (kScheduled) are not written.
     last_status_.assign(state.status.size(), AgentStatus::kFlying);
+    for (std::size_t i = 0; i < state.status.size(); ++i) {
+      if (state.status[i] == AgentStatus::kScheduled) last_status_[i] = AgentStatus::kScheduled;
+    }
   }
   out_ << fmt::format("    <timestep time=\"{:.2f}\">\n", time);
   for (int i = 0; i < world.size(); ++i) {
