@@ -21,15 +21,16 @@ import traci  # noqa: E402
 
 
 def write_scenario(path, drones):
-    """`drones` Friends on parallel 2 km legs 5 m apart (no Hero: the episode does not end)."""
+    """`drones` drones on parallel 2 km legs 5 m apart: d0 is the Hero (the scenario format needs
+    one), the others Friends; the episode lasts ~2,700 steps (the Hero's goal)."""
     with open(path, "w") as f:
         f.write('name: "bench%d"\n' % drones)
         f.write('airspace { min { x: -10 y: -10 z: 0 } max { x: 2010 y: %d z: 30 } }\n'
                 % (5 * drones + 10))
         for i in range(drones):
-            f.write('agent { id: "d%d" role: FRIEND start { x: 0 y: %d z: 0 } '
+            f.write('agent { id: "d%d" role: %s start { x: 0 y: %d z: 0 } '
                     'goal { x: 2000 y: %d z: 0 } controller { route_follower {} } }\n'
-                    % (i, 5 * i, 5 * i))
+                    % (i, "HERO" if i == 0 else "FRIEND", 5 * i, 5 * i))
         f.write("simulation { max_steps: 100000 }\nseed: 1\n")
 
 

@@ -76,7 +76,7 @@ def compare(ref, observed, label):
     return n
 
 
-def python_session1(port, ref):
+def python_session1(port, ref, min_positions):
     conn = traci.connect(port, host="127.0.0.1")
     check(conn.getVersion()[0] == 20, "TraCI version 20")
     dt = conn.simulation.getDeltaT()
@@ -124,8 +124,8 @@ def python_session1(port, ref):
             pass
     n = compare(ref, observed, "getters")
     m = compare(ref, sub_observed, "subscription")
-    check(n >= STEPS, "at least %d positions compared (got %d)" % (STEPS, n))
-    check(m >= 10, "subscription positions compared (got %d)" % m)
+    check(n >= min_positions, "at least %d positions compared (got %d)" % (min_positions, n))
+    check(m >= min(STEPS, 30), "subscription positions compared (got %d)" % m)
     conn.close()
     print("python session 1: %d getter and %d subscription positions match the FCD" % (n, m))
 
@@ -198,13 +198,40 @@ def main():
     ap.add_argument("--libtraci-client")
     args = ap.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
+        run_scenario(args, args.scenario, tmp, True)
+        # The stock episodes end within 35-65 steps; a generated 12-drone scenario whose episode
+        # outlasts the 100 steps checks the reproduction over all of them.
+        long_scenario = os.path.join(tmp, "long.pbtxt")
+        write_long_scenario(long_scenario)
+        run_scenario(args, long_scenario, tmp, False, min_positions=12 * STEPS)
+    if failures:
+        print("%d failure(s)" % len(failures))
+        return 1
+    print("PASS")
+    return 0
+
+
+def write_long_scenario(path):
+    """A Hero and 11 Friends on crossing-free 150 m legs, GPS noise and start jitter on."""
+    with open(path, "w") as f:
+        f.write('name: "long12"\nairspace { min { x: -10 y: -10 z: 0 } max { x: 170 y: 80 z: 30 } }\n')
+        for i in range(12):
+            f.write('agent { id: "u%d" role: %s start { x: 0 y: %d z: 0 } goal { x: 150 y: %d z: 0 } '
+                    'controller { route_follower {} } }\n'
+                    % (i, "HERO" if i == 0 else "FRIEND", 6 * i, 6 * i))
+        f.write("sensors { gps_noise_sigma_m: 0.05 }\nrandomization { start_jitter_m: 0.3 }\n"
+                "seed: 5\n")
+
+
+def run_scenario(args, scenario, tmp, interfere, min_positions=STEPS):
+    if True:
         ref_path = os.path.join(tmp, "ref.xml")
-        subprocess.run([args.utm, "run", args.scenario, "--fcd-output", ref_path], check=True,
+        subprocess.run([args.utm, "run", scenario, "--fcd-output", ref_path], check=True,
                        stdout=subprocess.DEVNULL)
         ref = read_fcd(ref_path)
         served_path = os.path.join(tmp, "served.xml")
-        s1, port1 = start_server(args.utm, args.scenario, "--fcd-output", served_path)
-        s2, port2 = start_server(args.utm, args.scenario)
+        s1, port1 = start_server(args.utm, scenario, "--fcd-output", served_path)
+        s2, port2 = (start_server(args.utm, scenario) if interfere else (None, 0))
         try:
             if args.libtraci_client:
                 csv = os.path.join(tmp, "libtraci.csv")
@@ -214,27 +241,25 @@ def main():
                 rows = read_csv(csv)
                 n = compare(ref, [r[1:] for r in rows if r[0] == "get"], "libtraci getters")
                 m = compare(ref, [r[1:] for r in rows if r[0] == "sub"], "libtraci subscription")
-                check(n >= STEPS and m >= 10, "libtraci positions compared: %d, %d" % (n, m))
+                check(n >= min_positions and m >= min(STEPS, 30),
+                      "libtraci positions compared: %d, %d" % (n, m))
                 print("libtraci: %d getter and %d subscription positions match the FCD" % (n, m))
             else:
-                python_session1(port1, ref)
-                python_session2(port2)
+                python_session1(port1, ref, min_positions)
+                if interfere:
+                    python_session2(port2)
             check(s1.wait(timeout=30) == 0, "server 1 exits 0 after close")
-            check(s2.wait(timeout=30) == 0, "server 2 exits 0 after close")
+            if s2:
+                check(s2.wait(timeout=30) == 0, "server 2 exits 0 after close")
         finally:
             for s in (s1, s2):
-                if s.poll() is None:
+                if s and s.poll() is None:
                     s.kill()
                     s.wait()
         served = read_fcd(served_path)
         check(len(served) >= min(STEPS, len(ref)), "served FCD has %d steps" % len(served))
         for t, vehicles in served.items():
             check(ref.get(t) == vehicles, "served FCD at t=%s equals the reference" % t)
-    if failures:
-        print("%d failure(s)" % len(failures))
-        return 1
-    print("PASS")
-    return 0
 
 
 if __name__ == "__main__":
