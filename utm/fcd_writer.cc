@@ -33,6 +33,43 @@ FcdWriter::FcdWriter(std::ostream& out) : out_(out) {
 
 FcdWriter::~FcdWriter() { close(); }
 
+std::string xmlEscape(std::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  for (const char c : text) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&apos;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+int timeDecimals(double dt) {
+  int k = 2;
+  double scaled = dt * 100.0;
+  while (k < 6 && std::abs(scaled - std::round(scaled)) > 1e-6 * std::max(1.0, scaled)) {
+    ++k;
+    scaled *= 10.0;
+  }
+  return k;
+}
+
 void FcdWriter::writeStep(const World& world, const SimState& state, double time,
                           std::string_view id_suffix,
                           const std::vector<std::string>* extra_attributes) {
@@ -44,7 +81,7 @@ void FcdWriter::writeStep(const World& world, const SimState& state, double time
       if (state.status[i] == AgentStatus::kScheduled) last_status_[i] = AgentStatus::kScheduled;
     }
   }
-  out_ << fmt::format("    <timestep time=\"{:.2f}\">\n", time);
+  out_ << fmt::format("    <timestep time=\"{:.{}f}\">\n", time, timeDecimals(world.sim.dt));
   for (int i = 0; i < world.size(); ++i) {
     const bool was_flying = last_status_[i] == AgentStatus::kFlying;
     last_status_[i] = state.status[i];
@@ -53,8 +90,9 @@ void FcdWriter::writeStep(const World& world, const SimState& state, double time
     out_ << fmt::format(
         "        <vehicle id=\"{}{}\" x=\"{:.3f}\" y=\"{:.3f}\" z=\"{:.3f}\" angle=\"{:.2f}\" "
         "type=\"{}\" speed=\"{:.3f}\" pos=\"{:.3f}\"",
-        world.agents[i].id, id_suffix, p.x(), p.y(), p.z(), sumoAngle(state.heading[i]),
-        roleName(world.agents[i].role), state.vel[i].norm(), state.flown[i]);
+        xmlEscape(world.agents[i].id), xmlEscape(id_suffix), p.x(), p.y(), p.z(),
+        sumoAngle(state.heading[i]), roleName(world.agents[i].role), state.vel[i].norm(),
+        state.flown[i]);
     if (extra_attributes != nullptr && i < static_cast<int>(extra_attributes->size())) {
       out_ << (*extra_attributes)[i];
     }

@@ -42,6 +42,13 @@ class FcdWriter {
   std::vector<AgentStatus> last_status_;
 };
 
+/// `text` with the five XML special characters replaced by entities (for attribute values).
+std::string xmlEscape(std::string_view text);
+
+/// Decimals used for FCD times: the fewest (>= 2, SUMO's default, at most 6) that print every
+/// multiple of `dt` [s] exactly.
+int timeDecimals(double dt);
+
 /// Role name used as FCD vehicle type ("hero", "friend", "adversary").
 const char* roleName(Role r);
 

@@ -157,5 +157,19 @@ TEST(FcdWriterTest, VehicleIdsAreXmlEscaped) {
       << out.str();
 }
 
+TEST(FcdWriterTest, TimePrecisionFollowsTheStepLength) {
+  EXPECT_EQ(timeDecimals(0.1), 2);
+  EXPECT_EQ(timeDecimals(0.25), 2);
+  EXPECT_EQ(timeDecimals(1.0), 2);
+  EXPECT_EQ(timeDecimals(0.004), 3);
+  EXPECT_EQ(timeDecimals(0.0125), 4);
+  EXPECT_EQ(timeDecimals(1.0 / 3.0), 6);
+}
+
+TEST(FcdWriterTest, XmlEscapeReplacesTheFiveSpecialCharacters) {
+  EXPECT_EQ(xmlEscape("a&b<c>d\"e'f"), "a&amp;b&lt;c&gt;d&quot;e&apos;f");
+  EXPECT_EQ(xmlEscape("hero_e3"), "hero_e3");
+}
+
 }  // namespace
 }  // namespace utm
