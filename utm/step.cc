@@ -55,16 +55,24 @@ void updateAdversary(const World& world, SimState& s, int i, StepEvents& ev) {
   s.in_pass[i] = 0;
   ++s.passes[i];
   ev.pass_completed = true;
+  const AgentSpec& hero = world.agents[h];
+  Vec3 reposition = Vec3::Zero();
+  if (rules.mode == AdversaryMode::kPersistent) {
+    reposition = pointAlongRemainingRoute(hero, s.waypoint[h], s.pos[h], rules.reposition_fraction);
+  }
+  // A reposition point inside the pass radius (the Hero is about to land) leaves no room for
+  // another pass: the adversary deactivates instead of appearing on top of the Hero.
+  const bool no_room = rules.mode == AdversaryMode::kPersistent &&
+                       (reposition - s.pos[h]).norm() < rules.pass_radius;
   const bool used_up =
-      rules.mode == AdversaryMode::kSingleAttack ||
+      rules.mode == AdversaryMode::kSingleAttack || no_room ||
       (rules.mode == AdversaryMode::kPersistent && s.passes[i] >= rules.max_passes);
   if (used_up) {
     s.status[i] = AgentStatus::kInactive;
     s.vel[i] = Vec3::Zero();
     ev.adversary_deactivated = true;
   } else if (rules.mode == AdversaryMode::kPersistent) {
-    const AgentSpec& hero = world.agents[h];
-    s.pos[i] = pointAlongRemainingRoute(hero, s.waypoint[h], s.pos[h], rules.reposition_fraction);
+    s.pos[i] = reposition;
     s.vel[i] = Vec3::Zero();
     const Vec3 to_hero = s.pos[h] - s.pos[i];
     const double n = std::hypot(to_hero.x(), to_hero.y());

@@ -26,6 +26,9 @@ Vec3 referenceDirection(const World& world, const SimState& state, int i);
 /// The building block of step() and of fleet steps. Never throws.
 void moveDrone(const World& world, SimState& state, int i, int action, StepEvents& events) noexcept;
 
+/// Persistent adversaries reposition to reposition_fraction of the Hero's remaining route after
+/// each pass; when that point lies inside the pass radius of the Hero (end of the route) the
+/// adversary deactivates instead.
 /// Advances `state` by one step of world.sim.dt with `actions[i]` (0..5) for every drone i;
 /// entries of drones that are not flying are ignored, out-of-range actions count as
 /// forward-level. Order within a step: move every flying drone (clamped to the airspace, each
