@@ -506,6 +506,31 @@ TEST(StepTest, PersistentRepositionOnTheTemplateDiagonal) {
   expectVec(s.heading[1], -diag, 1e-12);
 }
 
+TEST(StepTest, PersistentDeactivatesWhenTheRepositionPointIsOnTopOfTheHero) {
+  World w = lineWorld(kWithAdversary);
+  w.rules.mode = AdversaryMode::kPersistent;
+  w.rules.max_passes = 3;
+  w.sim.max_steps = 1000;
+  SimState s = resetState(w, 1);
+  // Hero on the landing leg 3 m above its goal (20, 0, 0); the adversary just left a pass.
+  s.pos[0] = Vec3(20, 0, 3);
+  s.waypoint[0] = 2;
+  s.heading[0] = Vec3(1, 0, 0);
+  s.pos[1] = Vec3(20, 4.5, 3);
+  s.heading[1] = Vec3(0, -1, 0);
+  s.in_pass[1] = 1;
+  // Hero descends straight down to z = 2.25: remaining route 2.25 m, 60% of it is 1.35 m away,
+  // inside the 4 m pass radius -> no room for another pass.
+  const StepEvents ev = stepWith(w, s, {2, 5});
+  expectVec(s.pos[0], Vec3(20, 0, 2.25), 1e-12);
+  EXPECT_TRUE(ev.pass_completed);
+  EXPECT_EQ(s.passes[1], 1);
+  EXPECT_FALSE(ev.adversary_repositioned);
+  EXPECT_TRUE(ev.adversary_deactivated);
+  EXPECT_EQ(s.status[1], AgentStatus::kInactive);
+  EXPECT_EQ(s.outcome, EpisodeStatus::kRunning);
+}
+
 TEST(StepTest, UnlimitedNeverDeactivates) {
   World w = lineWorld(kWithAdversary);
   w.rules.mode = AdversaryMode::kUnlimited;
