@@ -66,6 +66,7 @@ class FleetController {
   /// kHero: adversary-slot intruder chosen for slot i at the last decide() (-1 none).
   int lastIntruder(int i) const { return intruder_[i]; }
   Actor* hero() { return hero_.get(); }
+  const Actor* hero() const { return hero_.get(); }
 
  private:
   const Fleet& fleet_;

@@ -27,5 +27,11 @@ void addExplainCommand(CLI::App& app, int& exit_code);
 void addServeCommand(CLI::App& app, int& exit_code);
 /// `utm cosim SCENARIO --sumo-cfg FILE.sumocfg [--steps N]`: lockstep co-simulation with SUMO
 void addCosimCommand(CLI::App& app, int& exit_code);
+/// `utm bench-fleet [--json]`: fleet step cost at 100/1,000/10,000 drones (docs/corridors.md)
+void addFleetBenchCommand(CLI::App& app, int& exit_code);
+/// `utm sweep CORRIDOR --densities LIST ... --out DIR`: density sweep (docs/corridors.md)
+void addSweepCommand(CLI::App& app, int& exit_code);
+/// `utm regress DIR [--update]`: batch scenario regression against golden metrics
+void addRegressCommand(CLI::App& app, int& exit_code);
 
 }  // namespace utm::tools

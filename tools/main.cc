@@ -21,6 +21,9 @@ int main(int argc, char** argv) {
   utm::tools::addExplainCommand(app, exit_code);
   utm::tools::addServeCommand(app, exit_code);
   utm::tools::addCosimCommand(app, exit_code);
+  utm::tools::addFleetBenchCommand(app, exit_code);
+  utm::tools::addSweepCommand(app, exit_code);
+  utm::tools::addRegressCommand(app, exit_code);
   utm::tools::setCommandLine(argc, argv);
   try {
     app.parse(argc, argv);

@@ -1,0 +1,358 @@
+// `utm sweep CORRIDOR --densities LIST [--seeds N] [--controller hero|mvp|none]... --out DIR
+// [--json] [--threads N] [--policy FILE]`: runs every density x seed x controller of a corridor,
+// writes DIR/sweep.csv and DIR/sweep.json (every metric per density and controller, mean over
+// seeds) with the XAI scores per density, and PNG plots through tools/plot_sweep.py.
+// Results are identical at any thread count: every job's inputs depend only on (density, seed,
+// controller) and results are stored by job index.
+//
+// XAI scores (Hero only, on a deterministic sample of decisions: every 10th step, up to
+// --xai-samples per run, drones in slot order):
+//   decision transparency = 1 - mean entropy(pi(.|s)) / ln 6 (as xai/entropy_metrics.h);
+//   consistency = mean Spearman rank correlation (average ranks for ties) over the pairs of 5
+//   contiguous splits of the sample of the per-feature mean |d log pi(a*|s) / d s| (raw input).
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <numeric>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "policy/checkpoint.h"
+#include "policy/fleet_controller.h"
+#include "scenarios/corridor_builder.h"
+#include "scenarios/corridor_loader.h"
+#include "tools/commands.h"
+#include "utm/actions.h"
+#include "utm/feature_schema.h"
+
+namespace utm::tools {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct SweepOptions {
+  std::string corridor;
+  std::vector<int> densities;
+  int seeds = 1;
+  std::vector<std::string> controllers;
+  std::string out;
+  bool json = false;
+  int threads = 1;
+  std::string policy = "policy/hero_scenario2.ckpt";
+  int xai_samples = 2000;
+  bool plots = true;
+};
+
+struct XaiSample {
+  double entropy_sum = 0.0;
+  int count = 0;
+  std::vector<std::vector<double>> saliency;  // per decision, per feature |grad|
+};
+
+struct Job {
+  int density = 0;
+  int seed = 0;
+  policy::AvoidanceMode mode = policy::AvoidanceMode::kNone;
+  policy::FleetRunResult result;
+  XaiSample xai;
+};
+
+// Average ranks (1-based) with ties sharing their mean rank.
+std::vector<double> ranks(const std::vector<double>& v) {
+  std::vector<int> idx(v.size());
+  std::iota(idx.begin(), idx.end(), 0);
+  std::stable_sort(idx.begin(), idx.end(), [&](int a, int b) { return v[a] < v[b]; });
+  std::vector<double> r(v.size());
+  for (std::size_t i = 0; i < idx.size();) {
+    std::size_t j = i;
+    while (j + 1 < idx.size() && v[idx[j + 1]] == v[idx[i]]) ++j;
+    for (std::size_t k = i; k <= j; ++k) r[idx[k]] = 0.5 * (i + j) + 1.0;
+    i = j + 1;
+  }
+  return r;
+}
+
+double spearman(const std::vector<double>& a, const std::vector<double>& b) {
+  const std::vector<double> ra = ranks(a), rb = ranks(b);
+  const double n = static_cast<double>(a.size());
+  const double ma = std::accumulate(ra.begin(), ra.end(), 0.0) / n;
+  const double mb = std::accumulate(rb.begin(), rb.end(), 0.0) / n;
+  double sab = 0, saa = 0, sbb = 0;
+  for (std::size_t i = 0; i < ra.size(); ++i) {
+    sab += (ra[i] - ma) * (rb[i] - mb);
+    saa += (ra[i] - ma) * (ra[i] - ma);
+    sbb += (rb[i] - mb) * (rb[i] - mb);
+  }
+  return saa > 0 && sbb > 0 ? sab / std::sqrt(saa * sbb) : 0.0;
+}
+
+// Samples decisions of the current step into `x` (entropy and |input gradient| of log pi(a*)).
+void sampleDecisions(const policy::FleetController& c, int step, int max_samples, XaiSample& x,
+                     policy::Mlp<float>::Workspace& ws) {
+  if (step % 10 != 0 || x.count >= max_samples) return;
+  const auto obs = c.lastObservations();
+  const policy::Actor* actor = c.hero();
+  const policy::Mlp<float>& net = actor->policy();
+  const policy::Normalizer& norm = actor->normalizer();
+  std::vector<float> raw(kHeroObsDim), in(kHeroObsDim), logits(kNumActions), w(kNumActions),
+      g(kHeroObsDim), graw(kHeroObsDim);
+  for (Eigen::Index k = 0; k < obs.cols() && x.count < max_samples; ++k) {
+    for (int d = 0; d < kHeroObsDim; ++d) raw[d] = obs(d, k);
+    norm.normalize(raw, in);
+    net.forward(in, logits, ws);
+    const float mx = *std::max_element(logits.begin(), logits.end());
+    double z = 0;
+    std::vector<double> p(kNumActions);
+    for (int a = 0; a < kNumActions; ++a) z += (p[a] = std::exp(double(logits[a]) - mx));
+    double h = 0;
+    int best = 0;
+    for (int a = 0; a < kNumActions; ++a) {
+      p[a] /= z;
+      if (p[a] > 0) h -= p[a] * std::log(p[a]);
+      if (logits[a] > logits[best]) best = a;
+    }
+    for (int a = 0; a < kNumActions; ++a) w[a] = static_cast<float>((a == best) - p[a]);
+    net.inputGradient(in, w, g, ws);
+    norm.chainGradient(raw, g, graw);
+    std::vector<double> s(kHeroObsDim);
+    for (int d = 0; d < kHeroObsDim; ++d) s[d] = std::abs(double(graw[d]));
+    x.saliency.push_back(std::move(s));
+    x.entropy_sum += h;
+    ++x.count;
+  }
+}
+
+struct XaiScores {
+  double transparency = NAN, consistency = NAN;
+  int decisions = 0;
+};
+
+XaiScores score(const std::vector<const XaiSample*>& samples) {
+  XaiScores s;
+  double hsum = 0;
+  std::vector<const std::vector<double>*> rows;
+  for (const XaiSample* x : samples) {
+    hsum += x->entropy_sum;
+    s.decisions += x->count;
+    for (const auto& r : x->saliency) rows.push_back(&r);
+  }
+  if (s.decisions == 0) return s;
+  s.transparency = 1.0 - hsum / s.decisions / std::log(double(kNumActions));
+  constexpr int kSplits = 5;
+  if (static_cast<int>(rows.size()) < kSplits) return s;
+  std::vector<std::vector<double>> means(kSplits, std::vector<double>(kHeroObsDim, 0.0));
+  const std::size_t n = rows.size();
+  for (int b = 0; b < kSplits; ++b) {
+    const std::size_t lo = b * n / kSplits, hi = (b + 1) * n / kSplits;
+    for (std::size_t i = lo; i < hi; ++i) {
+      for (int d = 0; d < kHeroObsDim; ++d) means[b][d] += (*rows[i])[d] / double(hi - lo);
+    }
+  }
+  double sum = 0;
+  int pairs = 0;
+  for (int a = 0; a < kSplits; ++a) {
+    for (int b = a + 1; b < kSplits; ++b, ++pairs) sum += spearman(means[a], means[b]);
+  }
+  s.consistency = sum / pairs;
+  return s;
+}
+
+// Every metric of a run, by name, in CSV column order.
+std::vector<std::pair<std::string, double>> metricList(const policy::FleetRunResult& r) {
+  const RunMetrics& m = r.metrics;
+  return {
+      {"drones", double(r.drones)},
+      {"peak_airborne", double(r.peak_airborne)},
+      {"steps", double(r.steps)},
+      {"collisions", double(m.collisions)},
+      {"nmac_events", double(m.nmac_events)},
+      {"loss_events", double(m.loss_events)},
+      {"conflicts", double(m.conflicts)},
+      {"los_pair_time_s", m.los_pair_time_s},
+      {"los_flight_time_s", m.los_flight_time_s},
+      {"max_severity", m.max_severity},
+      {"mean_severity", m.mean_severity},
+      {"intrusion_prevention_rate", m.intrusion_prevention_rate},
+      {"geofence_violations", double(m.geofence_violations)},
+      {"flights_ended", double(m.flights_ended)},
+      {"goals_reached", double(m.goals_reached)},
+      {"goal_rate", m.goal_rate},
+      {"mean_path_efficiency", m.mean_path_efficiency},
+      {"mean_delay_s", m.mean_delay_s},
+      {"collisions_per_flight", m.flights_ended > 0 ? double(m.collisions) / m.flights_ended : 0.0},
+      {"los_per_flight", m.flights_ended > 0 ? double(m.loss_events) / m.flights_ended : 0.0}};
+}
+
+int runSweep(const SweepOptions& o) {
+  const scenario::CorridorScenario corridor = scenario::loadCorridor(o.corridor);
+  std::vector<policy::AvoidanceMode> modes;
+  for (const std::string& c : o.controllers) modes.push_back(policy::parseAvoidanceMode(c));
+  if (modes.empty()) {
+    modes = {policy::AvoidanceMode::kHero, policy::AvoidanceMode::kMvp,
+             policy::AvoidanceMode::kNone};
+  }
+  std::unique_ptr<policy::Actor> hero;
+  if (std::find(modes.begin(), modes.end(), policy::AvoidanceMode::kHero) != modes.end()) {
+    if (!fs::exists(o.policy)) {
+      std::cerr << "utm sweep: Hero policy not found: " << o.policy
+                << " (pass --policy FILE or drop --controller hero)\n";
+      return kExitBadInput;
+    }
+    policy::Checkpoint ck = policy::loadCheckpoint(o.policy);
+    hero = std::make_unique<policy::Actor>(ck.policy, ck.normalizer);
+  }
+  // Fleets per (density, seed), built once and shared read-only by the controllers' jobs.
+  const int nd = static_cast<int>(o.densities.size());
+  std::vector<Fleet> fleets(nd * o.seeds);
+  std::vector<Job> jobs;
+  for (int d = 0; d < nd; ++d) {
+    for (int s = 0; s < o.seeds; ++s) {
+      scenario::CorridorOptions co;
+      co.flights = o.densities[d];
+      fleets[d * o.seeds + s] =
+          scenario::buildCorridorFleet(corridor, corridor.seed() + s, co, o.corridor);
+      for (const auto m : modes) jobs.push_back({o.densities[d], s, m, {}, {}});
+    }
+  }
+  std::atomic<std::size_t> next{0}, done{0};
+  std::mutex io;
+  auto worker = [&] {
+    policy::Mlp<float>::Workspace ws;
+    for (std::size_t k; (k = next.fetch_add(1)) < jobs.size();) {
+      Job& j = jobs[k];
+      const int d = static_cast<int>(std::find(o.densities.begin(), o.densities.end(), j.density) -
+                                     o.densities.begin());
+      const Fleet& f = fleets[d * o.seeds + j.seed];
+      policy::FleetStepHook hook;
+      if (j.mode == policy::AvoidanceMode::kHero) {
+        hook = [&](const FleetSim& sim, const policy::FleetController& c) {
+          sampleDecisions(c, sim.state().step, o.xai_samples, j.xai, ws);
+        };
+      }
+      j.result = policy::runFleet(f, j.mode, hero.get(), deriveSeed(corridor.seed(), j.seed), hook);
+      const std::size_t n = ++done;
+      std::lock_guard<std::mutex> lock(io);
+      std::cerr << fmt::format(
+          "[{}/{}] density {} seed {} {}: {} drones, {} steps, {} LoS, {} "
+          "collisions, goal rate {:.3f}\n",
+          n, jobs.size(), j.density, j.seed, policy::avoidanceModeName(j.mode), j.result.drones,
+          j.result.steps, j.result.metrics.loss_events, j.result.metrics.collisions,
+          j.result.metrics.goal_rate);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 0; t < std::max(1, o.threads); ++t) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+
+  // Aggregate: mean over seeds per (density, controller); XAI pooled over seeds.
+  fs::create_directories(o.out);
+  nlohmann::json out;
+  out["corridor"] = o.corridor;
+  out["seeds"] = o.seeds;
+  out["policy"] = hero ? o.policy : "";
+  std::ofstream csv(fs::path(o.out) / "sweep.csv");
+  bool header = false;
+  for (int d = 0; d < nd; ++d) {
+    for (const auto m : modes) {
+      std::vector<std::pair<std::string, double>> sum;
+      std::vector<const XaiSample*> xs;
+      for (const Job& j : jobs) {
+        if (j.density != o.densities[d] || j.mode != m) continue;
+        const auto list = metricList(j.result);
+        if (sum.empty()) {
+          sum = list;
+          for (auto& [k, v] : sum) v = 0;
+        }
+        for (std::size_t i = 0; i < list.size(); ++i) sum[i].second += list[i].second / o.seeds;
+        xs.push_back(&j.xai);
+      }
+      const XaiScores x = score(xs);
+      nlohmann::json row;
+      row["density"] = o.densities[d];
+      row["controller"] = policy::avoidanceModeName(m);
+      for (const auto& [k, v] : sum) row[k] = std::isfinite(v) ? nlohmann::json(v) : nullptr;
+      if (m == policy::AvoidanceMode::kHero) {
+        row["xai_decisions"] = x.decisions;
+        row["decision_transparency"] =
+            std::isfinite(x.transparency) ? nlohmann::json(x.transparency) : nullptr;
+        row["attribution_consistency"] =
+            std::isfinite(x.consistency) ? nlohmann::json(x.consistency) : nullptr;
+      }
+      out["rows"].push_back(row);
+      if (!header) {
+        csv << "density,controller";
+        for (const auto& [k, v] : sum) csv << "," << k;
+        csv << ",xai_decisions,decision_transparency,attribution_consistency\n";
+        header = true;
+      }
+      csv << o.densities[d] << "," << policy::avoidanceModeName(m);
+      for (const auto& [k, v] : sum) csv << "," << fmt::format("{:.10g}", v);
+      if (m == policy::AvoidanceMode::kHero) {
+        csv << "," << x.decisions << "," << fmt::format("{:.6g}", x.transparency) << ","
+            << fmt::format("{:.6g}", x.consistency) << "\n";
+      } else {
+        csv << ",,,\n";
+      }
+    }
+  }
+  csv.close();
+  std::ofstream(fs::path(o.out) / "sweep.json") << out.dump(2) << "\n";
+  if (o.plots) {
+    const std::string script = std::string(UTM_SOURCE_DIR) + "/tools/plot_sweep.py";
+    const std::string cmd = fmt::format("python3 '{}' '{}' '{}' >&2", script,
+                                        (fs::path(o.out) / "sweep.csv").string(), o.out);
+    if (std::system(cmd.c_str()) != 0) std::cerr << "utm sweep: plotting failed (" << cmd << ")\n";
+  }
+  if (o.json)
+    std::cout << out.dump(2) << "\n";
+  else
+    std::cout << "wrote " << (fs::path(o.out) / "sweep.csv").string() << " and sweep.json\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+void addSweepCommand(CLI::App& app, int& exit_code) {
+  auto o = std::make_shared<SweepOptions>();
+  CLI::App* cmd = app.add_subcommand("sweep", "Density sweep of a corridor per controller");
+  cmd->add_option("corridor", o->corridor, "corridor file (.pbtxt)")->required();
+  cmd->add_option("--densities", o->densities, "flights per run (comma list)")
+      ->delimiter(',')
+      ->required();
+  cmd->add_option("--seeds", o->seeds, "seeds per density")->check(CLI::PositiveNumber);
+  cmd->add_option("--controller", o->controllers, "hero, mvp, none (repeatable; default all)");
+  cmd->add_option("--out", o->out, "output folder")->required();
+  cmd->add_flag("--json", o->json, "print the JSON table");
+  cmd->add_option("--threads", o->threads, "parallel runs")->check(CLI::PositiveNumber);
+  cmd->add_option("--policy", o->policy, "Hero checkpoint");
+  cmd->add_option("--xai-samples", o->xai_samples, "sampled Hero decisions per run");
+  cmd->add_flag("!--no-plots", o->plots, "skip the PNG plots");
+  cmd->callback([o, &exit_code] {
+    try {
+      for (int d : o->densities) {
+        if (d < 1) throw std::invalid_argument("--densities: " + std::to_string(d) + " < 1");
+      }
+      exit_code = runSweep(*o);
+    } catch (const scenario::ScenarioError& e) {
+      std::cerr << e.what() << "\n";
+      exit_code = kExitBadInput;
+    } catch (const std::invalid_argument& e) {
+      std::cerr << "utm sweep: " << e.what() << "\n";
+      exit_code = kExitBadInput;
+    } catch (const std::exception& e) {
+      std::cerr << "utm sweep: " << e.what() << "\n";
+      exit_code = kExitFailure;
+    }
+  });
+}
+
+}  // namespace utm::tools
