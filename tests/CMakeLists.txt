@@ -40,3 +40,11 @@ endforeach()
 if(TARGET utm_traci)
   utm_test_suite(utm_traci_tests tools/traci utm_traci)
 endif()
+
+# Batch scenario regression (docs/corridors.md): every scenario under scenarios/regression
+# against its golden metrics.
+if(TARGET utm)
+  add_test(NAME regression_suite
+           COMMAND utm regress ${PROJECT_SOURCE_DIR}/scenarios/regression)
+  set_tests_properties(regression_suite PROPERTIES TIMEOUT 120)
+endif()
