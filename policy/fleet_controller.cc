@@ -103,7 +103,9 @@ void FleetController::decide(const FleetSim& sim, std::span<int> actions) {
     if (coop_mask_[i] && s.flying(i)) coop_.push_back(i);
   }
   if (coop_.empty()) return;
-  grid_.Build(s.pos, sim.activeMask(), w.sensors.camera_range);
+  // Cell a hair larger than the camera range: a query of radius camera_range then scans only the
+  // 27 cells around the drone (SpatialGrid::FindNeighbours, k = 1).
+  grid_.Build(s.pos, sim.activeMask(), w.sensors.camera_range * (1.0 + 1e-6));
   const auto m = static_cast<Eigen::Index>(coop_.size());
   if (obs_.cols() < m) obs_.resize(kHeroObsDim, std::max<Eigen::Index>(m, 2 * obs_.cols()));
   for (Eigen::Index k = 0; k < m; ++k) {

@@ -308,7 +308,12 @@ int runSweep(const SweepOptions& o) {
   std::ofstream(fs::path(o.out) / "sweep.json") << out.dump(2) << "\n";
   if (o.plots) {
     const std::string script = std::string(UTM_SOURCE_DIR) + "/tools/plot_sweep.py";
-    const std::string cmd = fmt::format("python3 '{}' '{}' '{}' >&2", script,
+    // Debian's interpreter has python3-matplotlib; UTM_PYTHON overrides.
+    const char* env = std::getenv("UTM_PYTHON");
+    const std::string py = env != nullptr                   ? env
+                           : fs::exists("/usr/bin/python3") ? "/usr/bin/python3"
+                                                            : "python3";
+    const std::string cmd = fmt::format("'{}' '{}' '{}' '{}' >&2", py, script,
                                         (fs::path(o.out) / "sweep.csv").string(), o.out);
     if (std::system(cmd.c_str()) != 0) std::cerr << "utm sweep: plotting failed (" << cmd << ")\n";
   }
