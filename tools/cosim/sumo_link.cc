@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <stdexcept>
@@ -65,6 +66,10 @@ SumoLink::SumoLink(const SumoLinkOptions& options) : options_(options) {
   }
   // A vanished SUMO must surface as an exception, not kill us with SIGPIPE.
   ::signal(SIGPIPE, SIG_IGN);
+  // SUMO warns about XML validation without SUMO_HOME; Debian installs it here.
+  if (std::getenv("SUMO_HOME") == nullptr && std::filesystem::is_directory("/usr/share/sumo")) {
+    ::setenv("SUMO_HOME", "/usr/share/sumo", 0);
+  }
   port_ = freePort();
   std::vector<std::string> argv = {options_.binary,
                                    "-c",
