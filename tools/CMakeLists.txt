@@ -1,6 +1,6 @@
 file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 add_executable(utm ${srcs})
-target_link_libraries(utm PRIVATE utm_training CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(utm PRIVATE utm_training utm_xai CLI11::CLI11 nlohmann_json::nlohmann_json)
 add_subdirectory(traci)
 add_subdirectory(cosim)
 target_link_libraries(utm PRIVATE utm_traci)
