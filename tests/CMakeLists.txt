@@ -25,6 +25,8 @@ if(TARGET utm_tools_tests)
   # tests/tools/cli_test.cc runs the real `utm` program.
   target_compile_definitions(utm_tools_tests PRIVATE UTM_BINARY="$<TARGET_FILE:utm>")
   add_dependencies(utm_tools_tests utm)
+  # Unit-tested pieces of the utm program itself.
+  target_sources(utm_tools_tests PRIVATE ${PROJECT_SOURCE_DIR}/tools/fcd_explainer.cc)
 endif()
 
 # Google Benchmark programs: one per file under tests/bench (not in sanitizer builds).

@@ -3,17 +3,21 @@
 #include <cmath>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 
+#include "policy/checkpoint.h"
 #include "policy/controller_factory.h"
 #include "policy/episode_runner.h"
 #include "policy/episode_stats.h"
+#include "policy/policy_controller.h"
 #include "scenarios/loader.h"
 #include "scenarios/world_builder.h"
 #include "tools/commands.h"
+#include "tools/fcd_explainer.h"
 #include "tools/progress.h"
 #include "utm/fcd_writer.h"
 
@@ -28,6 +32,7 @@ struct RunOptions {
   std::string fcd_output;
   std::string summary_json;
   bool json = false;
+  bool fcd_explain = false;
 };
 
 /// JSON number, or null for infinities (no drone of that kind was present).
@@ -77,6 +82,24 @@ void printSummary(const World& world, std::uint64_t seed, const policy::EpisodeS
                            st.meanSteps(), st.geofence_hits, st.passes);
 }
 
+/// Wraps every policy-flown drone's controller so that it reports its decisions into
+/// `attributes` (see tools/fcd_explainer.h). Throws when a checkpoint cannot be loaded.
+void explainPolicyDrones(const scenario::Scenario& s,
+                         std::vector<std::unique_ptr<policy::Controller>>& controllers,
+                         std::vector<std::string>& attributes) {
+  std::map<std::string, policy::Checkpoint> cache;
+  for (int i = 0; i < s.agent_size(); ++i) {
+    const scenario::Controller& c = s.agent(i).controller();
+    if (!c.has_policy()) continue;
+    const std::string& path = c.policy().checkpoint();
+    auto it = cache.find(path);
+    if (it == cache.end()) it = cache.emplace(path, policy::loadCheckpoint(path)).first;
+    controllers[i] = std::make_unique<ExplainingController>(
+        std::make_unique<policy::PolicyController>(it->second, c.policy().greedy()), it->second,
+        attributes);
+  }
+}
+
 int runScenario(const RunOptions& opt) {
   scenario::Scenario s;
   World world;
@@ -95,6 +118,16 @@ int runScenario(const RunOptions& opt) {
   if (opt.episodes < 1) {
     std::cerr << "--episodes must be >= 1 (got " << opt.episodes << ")\n";
     return kExitBadInput;
+  }
+  // --fcd-explain: policy-flown drones report their decision and its top-3 salient features.
+  std::vector<std::string> attributes(world.size());
+  if (opt.fcd_explain) {
+    try {
+      explainPolicyDrones(s, controllers, attributes);
+    } catch (const std::exception& e) {
+      std::cerr << opt.file << ": error: " << e.what() << "\n";
+      return kExitBadInput;
+    }
   }
   const std::uint64_t seed = opt.seed.value_or(world.seed);
   const std::string fcd_path = !opt.fcd_output.empty() ? opt.fcd_output : s.outputs().fcd_output();
@@ -121,8 +154,10 @@ int runScenario(const RunOptions& opt) {
     double last_time = 0.0;
     policy::StepCallback on_step;
     if (fcd) {
+      std::fill(attributes.begin(), attributes.end(), std::string());
       on_step = [&](const SimState& st) {
-        fcd->writeStep(world, st, time_offset + st.time, suffix);
+        fcd->writeStep(world, st, time_offset + st.time, suffix,
+                       opt.fcd_explain ? &attributes : nullptr);
         last_time = st.time;
       };
     }
@@ -162,6 +197,9 @@ void addRunCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--summary-json", opt->summary_json,
                   "Write the JSON summary to this file (default: the scenario's outputs)");
   cmd->add_flag("--json", opt->json, "Print the summary as JSON on stdout");
+  cmd->add_flag("--fcd-explain", opt->fcd_explain,
+                "Add xai_action and xai_top1..3 (most salient features of the decision that led "
+                "to each position) to policy-flown drones in the FCD output");
   cmd->callback([opt, &exit_code] { exit_code = runScenario(*opt); });
 }
 
