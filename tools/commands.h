@@ -29,6 +29,9 @@ void addServeCommand(CLI::App& app, int& exit_code);
 void addCosimCommand(CLI::App& app, int& exit_code);
 /// `utm bench-fleet [--json]`: fleet step cost at 100/1,000/10,000 drones (docs/corridors.md)
 void addFleetBenchCommand(CLI::App& app, int& exit_code);
+/// The default fleet benchmark (100/1,000/10,000 drones), for a `utm bench --fleet` hook;
+/// prints the table (or JSON with fleet.<N>.step_ms / bruteforce_step_ms) and returns the exit code.
+int runFleetBenchDefault(bool json);
 /// `utm sweep CORRIDOR --densities LIST ... --out DIR`: density sweep (docs/corridors.md)
 void addSweepCommand(CLI::App& app, int& exit_code);
 /// `utm regress DIR [--update]`: batch scenario regression against golden metrics

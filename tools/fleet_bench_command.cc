@@ -171,6 +171,12 @@ int runFleetBench(const FleetBenchOptions& o) {
 
 }  // namespace
 
+int runFleetBenchDefault(bool json) {
+  FleetBenchOptions o;
+  o.json = json;
+  return runFleetBench(o);
+}
+
 void addFleetBenchCommand(CLI::App& app, int& exit_code) {
   auto o = std::make_shared<FleetBenchOptions>();
   CLI::App* cmd = app.add_subcommand(
