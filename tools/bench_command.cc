@@ -27,6 +27,7 @@ using Clock = std::chrono::steady_clock;
 
 struct BenchOptions {
   bool json = false;
+  bool fleet = false;
   int trials = 1000;
   int warmup = 100;
   int batch = 1024;
@@ -168,6 +169,9 @@ void addBenchCommand(CLI::App& app, int& exit_code) {
   auto* cmd =
       app.add_subcommand("bench", "Table II: policy decision latency and batched throughput");
   cmd->add_flag("--json", o->json, "Print JSON (scenario1.mean_us, scenario1.std_us, ...)");
+  cmd->add_flag("--fleet", o->fleet,
+                "Fleet step benchmark instead: 100/1,000/10,000 drones, spatial index vs "
+                "brute force (JSON: fleet.<N>.step_ms, fleet.<N>.bruteforce_step_ms)");
   cmd->add_option("--trials", o->trials, "Timed decisions per policy")->capture_default_str();
   cmd->add_option("--warmup", o->warmup, "Untimed warm-up decisions")->capture_default_str();
   cmd->add_option("--batch", o->batch, "Batch size of the throughput test")->capture_default_str();
@@ -176,6 +180,10 @@ void addBenchCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--policy-dir", o->policy_dir, "Folder of the trained checkpoints")
       ->capture_default_str();
   cmd->callback([o, &exit_code] {
+    if (o->fleet) {
+      exit_code = runFleetBenchDefault(o->json);
+      return;
+    }
     if (o->trials < 2 || o->warmup < 0 || o->batch < 1) {
       std::cerr << "utm bench: need --trials >= 2, --warmup >= 0, --batch >= 1\n";
       exit_code = kExitBadInput;
