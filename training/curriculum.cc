@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <cmath>
 #include <deque>
 #include <filesystem>
 #include <fstream>
@@ -75,6 +76,7 @@ std::vector<policy::FeatureInfo> schemaOf(const World& world, Phase phase) {
   const auto features =
       phase == Phase::kPhase2 ? adversaryFeatureSchema(world) : heroFeatureSchema(world);
   std::vector<policy::FeatureInfo> out;
+  out.reserve(features.size());
   for (const Feature& f : features) out.push_back({f.name, f.group, f.unit, f.lo, f.hi});
   return out;
 }
@@ -104,7 +106,7 @@ void prepareLog(const std::string& path, std::uint64_t rows, Window& window) {
     std::vector<std::string> f;
     std::stringstream ss(l);
     for (std::string cell; std::getline(ss, cell, ',');) f.push_back(cell);
-    if (f.size() < 8) throw std::runtime_error(path + ": malformed row: " + l);
+    if (f.size() < 8) throw std::runtime_error(fmt::format("{}: malformed row: {}", path, l));
     window.add({f[2] == "1", f[3] == "1", f[4] == "1", f[5] == "1", std::stod(f[7])});
   }
   std::ofstream out(path, std::ios::trunc);
@@ -118,7 +120,7 @@ void prepareLog(const std::string& path, std::uint64_t rows, Window& window) {
 std::vector<PhaseSpec> stockCurriculum(const std::string& scenario_dir,
                                        const std::string& policy_dir, double episode_scale) {
   auto scaled = [&](std::uint64_t n) {
-    return std::max<std::uint64_t>(1, static_cast<std::uint64_t>(n * episode_scale + 0.5));
+    return std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(n * episode_scale)));
   };
   const std::string p1 = policy_dir + "/hero_phase1.ckpt";
   const std::string p2 = policy_dir + "/adversary_phase2.ckpt";
