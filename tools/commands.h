@@ -8,8 +8,8 @@ namespace utm::tools {
 
 /// Exit codes shared by every sub-command.
 inline constexpr int kExitOk = 0;
-inline constexpr int kExitFailure = 1;     ///< runtime failure (I/O, missing checkpoint...)
-inline constexpr int kExitBadInput = 2;    ///< invalid scenario/config: nothing was written
+inline constexpr int kExitFailure = 1;   ///< runtime failure (I/O, missing checkpoint...)
+inline constexpr int kExitBadInput = 2;  ///< invalid scenario/config: nothing was written
 
 /// `utm validate FILE...`
 void addValidateCommand(CLI::App& app, int& exit_code);
@@ -30,7 +30,8 @@ void addCosimCommand(CLI::App& app, int& exit_code);
 /// `utm bench-fleet [--json]`: fleet step cost at 100/1,000/10,000 drones (docs/corridors.md)
 void addFleetBenchCommand(CLI::App& app, int& exit_code);
 /// The default fleet benchmark (100/1,000/10,000 drones), for a `utm bench --fleet` hook;
-/// prints the table (or JSON with fleet.<N>.step_ms / bruteforce_step_ms) and returns the exit code.
+/// prints the table (or JSON with fleet.<N>.step_ms / bruteforce_step_ms) and returns the exit
+/// code.
 int runFleetBenchDefault(bool json);
 /// `utm sweep CORRIDOR --densities LIST ... --out DIR`: density sweep (docs/corridors.md)
 void addSweepCommand(CLI::App& app, int& exit_code);

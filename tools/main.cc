@@ -1,6 +1,5 @@
 // `utm`: the UTM corridor simulator's command-line program.
 #include <CLI/CLI.hpp>
-
 #include <iostream>
 
 #include "tools/commands.h"

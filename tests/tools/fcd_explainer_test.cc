@@ -31,15 +31,14 @@ std::string runToFcd(const std::string& extra, const std::string& fcd) {
 }
 
 int count(const std::string& text, const std::regex& re) {
-  return static_cast<int>(std::distance(std::sregex_iterator(text.begin(), text.end(), re),
-                                        std::sregex_iterator()));
+  return static_cast<int>(
+      std::distance(std::sregex_iterator(text.begin(), text.end(), re), std::sregex_iterator()));
 }
 
 TEST(FcdExplainerTest, RunWritesDecisionAttributesOnlyWhenAsked) {
   const auto dir = std::filesystem::temp_directory_path();
   const std::string plain = runToFcd("", (dir / "utm_plain.fcd.xml").string());
-  const std::string explained =
-      runToFcd("--fcd-explain", (dir / "utm_explained.fcd.xml").string());
+  const std::string explained = runToFcd("--fcd-explain", (dir / "utm_explained.fcd.xml").string());
   EXPECT_EQ(plain.find("xai_"), std::string::npos);
   const int vehicles = count(explained, std::regex("<vehicle "));
   const int first_step = 3;  // hero, friend, adversary at t = 0 have made no decision yet
