@@ -132,13 +132,15 @@ int runExplain(const ExplainCliOptions& o) {
   // 2. The ten methods, Table III and the sanity checks.
   xai::MlpPolicyModel hero(hero_ck);
   xai::MlpPolicyModel baseline(baseline_ck);
+  // The cascade (its last stage is one full draw) plus four more fully randomised networks.
   auto randomised = xai::cascadingRandomisation(hero, o.seed);
+  for (auto& r : xai::fullRandomisations(hero, o.seed, 4)) randomised.push_back(std::move(r));
   xai::ExplainInput in;
   in.policy = &hero;
   in.policy_name = fmt::format("hero_{}", name);
   in.scenario = o.scenario;
   in.baseline = &baseline;
-  for (auto& r : randomised) in.randomised.push_back({r.name, &r.model});
+  for (auto& r : randomised) in.randomised.push_back({r.name, &r.model, r.full});
   in.features = xai::checkpointFeatures(hero_ck);
   for (int a = 0; a < kNumActions; ++a) {
     std::string n(actionName(static_cast<Action>(a)));

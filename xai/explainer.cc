@@ -65,10 +65,9 @@ ExplainReport explain(const ExplainInput& input, const ExplainOptions& options_i
   r.raw_mean_abs = sal.columnMeans();
   r.feature_std = featureStd(decisions, model.obsDim());
   std::vector<double> scale;  // empty = raw
-  if (options.saliency_scale == AttributionScale::kFeatureStd) {
-    scale = r.feature_std;
-    scaleColumns(sal, scale);
-  }
+  if (options.saliency_scale == AttributionScale::kFeatureStd) scale = r.feature_std;
+  if (options.saliency_scale == AttributionScale::kInputScale) scale = model.inputScale();
+  if (!scale.empty()) scaleColumns(sal, scale);
   r.saliency = summariseSaliency(sal);
   r.groups = groupSaliency(r.features, r.saliency.mean_abs);
   // (3) action vs distance.

@@ -34,7 +34,7 @@ struct ExplainOptions {
   AttributionTarget target = AttributionTarget::kChosenLogit;  ///< saliency / IG target
   /// Saliency scaling used by every saliency-based result (ranking, groups, consistency,
   /// deletion order, randomisation, agreement statistics); see saliency.h.
-  AttributionScale saliency_scale = AttributionScale::kFeatureStd;
+  AttributionScale saliency_scale = AttributionScale::kInputScale;
   int num_splits = 5;                                         ///< consistency episode splits
   double confidence_threshold = kDefaultConfidenceThreshold;  ///< Table III confident ratio
   std::vector<double> confidence_thresholds = defaultConfidenceThresholds();
@@ -77,7 +77,7 @@ struct ExplainReport {
   std::vector<FeatureInfo> features;
   std::vector<std::string> action_names;
   AttributionTarget target = AttributionTarget::kChosenLogit;
-  AttributionScale saliency_scale = AttributionScale::kFeatureStd;
+  AttributionScale saliency_scale = AttributionScale::kInputScale;
   int episodes = 0;
   int decisions = 0;
   std::map<std::string, int> outcomes;

@@ -1,5 +1,6 @@
 #include "xai/mlp_policy_model.h"
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -23,6 +24,12 @@ MlpPolicyModel::MlpPolicyModel(policy::Mlp<float> net, policy::Normalizer normal
 
 MlpPolicyModel::MlpPolicyModel(const policy::Checkpoint& checkpoint)
     : MlpPolicyModel(checkpoint.policy, checkpoint.normalizer) {}
+
+std::vector<double> MlpPolicyModel::inputScale() const {
+  std::vector<double> s = normalizer_.variance();
+  for (double& v : s) v = std::sqrt(v + normalizer_.eps());
+  return s;
+}
 
 void MlpPolicyModel::logits(std::span<const float> obs, std::span<float> out) const {
   normalizer_.normalize(obs, norm_);
@@ -74,7 +81,23 @@ std::vector<RandomisedMlp> cascadingRandomisation(const MlpPolicyModel& trained,
   for (int l = net.numLayers() - 1; l >= 0; --l) {
     current.weight(l) = fresh.weight(l);
     current.bias(l) = fresh.bias(l);
-    out.push_back({"cascade:" + std::to_string(l), MlpPolicyModel(current, trained.normalizer())});
+    out.push_back(
+        {"cascade:" + std::to_string(l), MlpPolicyModel(current, trained.normalizer()), l == 0});
+  }
+  return out;
+}
+
+std::vector<RandomisedMlp> fullRandomisations(const MlpPolicyModel& trained, std::uint64_t seed,
+                                              int count, double hidden_gain, double output_gain) {
+  std::vector<RandomisedMlp> out;
+  for (int k = 1; k <= count; ++k) {
+    // Odd multiplier of the golden ratio: distinct, decorrelated seeds per copy.
+    const std::uint64_t s = seed + 0x9E3779B97F4A7C15ULL * static_cast<std::uint64_t>(k);
+    out.push_back({"full:" + std::to_string(k),
+                   MlpPolicyModel(policy::Mlp<float>::orthogonal(trained.network().sizes(),
+                                                                 hidden_gain, output_gain, s),
+                                  trained.normalizer()),
+                   true});
   }
   return out;
 }

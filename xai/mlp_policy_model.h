@@ -34,6 +34,8 @@ class MlpPolicyModel : public PolicyModel {
   /// One backward pass with output weights e_a - softmax(logits).
   void logProbGradient(std::span<const float> obs, int action,
                        std::span<float> grad) const override;
+  /// sqrt(var_j + eps) of the normaliser (the training std of each raw feature).
+  std::vector<double> inputScale() const override;
 
   const policy::Mlp<float>& network() const { return net_; }
   const policy::Normalizer& normalizer() const { return normalizer_; }
@@ -54,8 +56,9 @@ std::vector<FeatureInfo> checkpointFeatures(const policy::Checkpoint& checkpoint
 
 /// A randomised copy of a trained network with its label.
 struct RandomisedMlp {
-  std::string name;  ///< "cascade:L" (layers L.. numLayers()-1 re-initialised) or "full"
+  std::string name;  ///< "cascade:L" (layers L.. numLayers()-1 re-initialised) or "full:K"
   MlpPolicyModel model;
+  bool full = true;  ///< every layer re-initialised
 };
 
 /// Cascading randomisation (Adebayo et al. 2018): stage s = 1..numLayers() re-initialises the
@@ -66,5 +69,11 @@ struct RandomisedMlp {
 std::vector<RandomisedMlp> cascadingRandomisation(const MlpPolicyModel& trained, std::uint64_t seed,
                                                   double hidden_gain = 1.4142135623730951,
                                                   double output_gain = 1.0);
+
+/// `count` >= 0 fully re-initialised copies ("full:1".."full:count"), each with fresh orthogonal
+/// weights as above from its own seed derived from `seed`, keeping the normaliser.
+std::vector<RandomisedMlp> fullRandomisations(const MlpPolicyModel& trained, std::uint64_t seed,
+                                              int count, double hidden_gain = 1.4142135623730951,
+                                              double output_gain = 1.0);
 
 }  // namespace utm::xai

@@ -38,6 +38,12 @@ class PolicyModel {
   /// Logits of `n` observations stored row-major in `obs` (n * obsDim() floats) into `out`
   /// (n * numActions() floats, row-major). The default loops over logits().
   virtual void batchLogits(std::span<const float> obs, int n, std::span<float> out) const;
+
+  /// Optional capability: the per-feature scale s_j the model divides its input by before the
+  /// network sees it (for a standardising normaliser, z_j = (x_j - mean_j) / s_j with s_j the
+  /// training std, in feature units). Multiplying d f / d x_j by s_j gives d f / d z_j, the
+  /// gradient in the network's own input space. Empty (the default) when the model has none.
+  virtual std::vector<double> inputScale() const { return {}; }
 };
 
 /// Numerically stable softmax of `logits` into `probs` (same size, >= 1). Probabilities are

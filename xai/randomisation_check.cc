@@ -1,5 +1,6 @@
 #include "xai/randomisation_check.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -40,6 +41,7 @@ RandomisationCheck randomisationCheck(const PolicyModel& trained,
     if (scaled) scaleColumns(sr, feature_scale);
     RandomisationStage s;
     s.name = nm.name;
+    s.full = nm.full;
     s.mean_abs = sr.columnMeans();
     const double nan = std::numeric_limits<double>::quiet_NaN();
     s.spearman = mt.size() >= 2 ? spearman(mt, s.mean_abs) : nan;
@@ -56,6 +58,17 @@ RandomisationCheck randomisationCheck(const PolicyModel& trained,
     s.mean_per_decision = used > 0 ? acc / used : nan;
     r.stages.push_back(std::move(s));
   }
+  double sum = 0.0;
+  double max_abs = 0.0;
+  for (const auto& s : r.stages) {
+    if (!s.full) continue;
+    ++r.full_models;
+    sum += s.spearman;
+    max_abs = std::max(max_abs, std::abs(s.spearman));
+  }
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  r.full_spearman_mean = r.full_models > 0 ? sum / r.full_models : nan;
+  r.full_spearman_max_abs = r.full_models > 0 ? max_abs : nan;
   return r;
 }
 

@@ -8,6 +8,9 @@
 //                     a meaningful explanation gives |rho| well below 1, ideally near 0)
 //   kendall           Kendall tau-b of the same vectors
 //   mean_per_decision mean over decisions of the Spearman of the per-decision |saliency| rows
+// One random draw of 36 features gives a Spearman with a null spread of about 1/sqrt(35) = 0.17,
+// so the verdict uses every fully randomised model supplied (independent seeds): the mean and the
+// largest |rho| over them.
 #pragma once
 
 #include <cstdint>
@@ -25,6 +28,7 @@ namespace utm::xai {
 struct NamedModel {
   std::string name;
   const PolicyModel* model = nullptr;  ///< not owned; same shape as the trained model
+  bool full = true;                    ///< every layer re-initialised (false: partial cascade)
 };
 
 struct RandomisationStage {
@@ -33,11 +37,15 @@ struct RandomisationStage {
   double kendall = 0.0;
   double mean_per_decision = 0.0;  ///< NaN if no decision row had non-constant saliency
   std::vector<double> mean_abs;    ///< mean |saliency| of the randomised model per feature
+  bool full = true;                ///< copied from NamedModel::full
 };
 
 struct RandomisationCheck {
   int decisions = 0;
   std::vector<RandomisationStage> stages;  ///< in the order given
+  int full_models = 0;                     ///< stages with full == true
+  double full_spearman_mean = 0.0;         ///< mean Spearman over full stages (NaN if none)
+  double full_spearman_max_abs = 0.0;      ///< largest |Spearman| over full stages (NaN if none)
 };
 
 /// Compares saliency of `trained` with each randomised model over a sample of `decisions`

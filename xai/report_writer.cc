@@ -33,12 +33,16 @@ double finalIgError(const ExplainReport& r) {
                              : r.ig.errors.back().pooled_error;
 }
 
-// Spearman of the last randomisation stage (the fully randomised network), or NaN.
+// Mean Spearman over the fully randomised networks, or NaN.
 double randomisationSpearman(const ExplainReport& r) {
-  if (!r.randomisation || r.randomisation->stages.empty()) {
-    return std::numeric_limits<double>::quiet_NaN();
-  }
-  return r.randomisation->stages.back().spearman;
+  return r.randomisation ? r.randomisation->full_spearman_mean
+                         : std::numeric_limits<double>::quiet_NaN();
+}
+
+// Largest |Spearman| over the fully randomised networks, or NaN.
+double randomisationMaxAbs(const ExplainReport& r) {
+  return r.randomisation ? r.randomisation->full_spearman_max_abs
+                         : std::numeric_limits<double>::quiet_NaN();
 }
 
 nlohmann::json numberOrNull(double v) {
@@ -191,9 +195,14 @@ nlohmann::json reportJson(const ExplainReport& r) {
       st.push_back({{"name", s.name},
                     {"spearman", numberOrNull(s.spearman)},
                     {"kendall", numberOrNull(s.kendall)},
-                    {"mean_per_decision", numberOrNull(s.mean_per_decision)}});
+                    {"mean_per_decision", numberOrNull(s.mean_per_decision)},
+                    {"full", s.full}});
     }
-    j["randomisation"] = {{"decisions", r.randomisation->decisions}, {"stages", st}};
+    j["randomisation"] = {{"decisions", r.randomisation->decisions},
+                          {"stages", st},
+                          {"full_models", r.randomisation->full_models},
+                          {"full_spearman_mean", numberOrNull(randomisationSpearman(r))},
+                          {"full_spearman_max_abs", numberOrNull(randomisationMaxAbs(r))}};
   } else {
     j["randomisation"] = nullptr;
   }
@@ -223,6 +232,7 @@ nlohmann::json summaryJson(const ExplainReport& r) {
           {"confidence_threshold", r.confidence_threshold},
           {"ig_completeness_error", numberOrNull(finalIgError(r))},
           {"randomisation_spearman", numberOrNull(randomisationSpearman(r))},
+          {"randomisation_spearman_max_abs", numberOrNull(randomisationMaxAbs(r))},
           {"deletion_auc_saliency", r.deletion.auc_saliency},
           {"deletion_auc_random", r.deletion.auc_random},
           {"permutation_kendall", numberOrNull(r.permutation.kendall_vs_saliency)},
@@ -583,15 +593,16 @@ void writeHtmlReport(const ExplainReport& r, const std::string& dir) {
     << (r.ig.errors.empty() ? 0 : r.ig.errors.back().steps) << " steps)</td><td>" << pctSig(ig_err)
     << "</td><td>&lt; 5%</td>" << verdict(ig_err < 0.05) << "</tr>\n";
   if (r.randomisation) {
-    const auto& stages = r.randomisation->stages;
-    for (std::size_t i = 0; i < stages.size(); ++i) {
-      const auto& s = stages[i];
-      const bool last = i + 1 == stages.size();
+    for (const auto& s : r.randomisation->stages) {
       h << "<tr><td>Randomisation (" << esc(s.name) << "): Spearman of mean |saliency| "
         << "(per-decision mean " << num(s.mean_per_decision) << ")</td><td>" << num(s.spearman)
-        << "</td><td>" << (last ? "|&rho;| &lt; 0.3" : "informative") << "</td>"
-        << (last ? verdict(std::abs(s.spearman) < 0.3) : "<td></td>") << "</tr>\n";
+        << "</td><td>" << (s.full ? "full draw" : "informative") << "</td><td></td></tr>\n";
     }
+    const double max_abs = randomisationMaxAbs(r);
+    h << "<tr><td>Randomisation: " << r.randomisation->full_models
+      << " fully randomised networks, mean Spearman (max |&rho;| " << num(max_abs) << ")</td><td>"
+      << num(randomisationSpearman(r)) << "</td><td>max |&rho;| &lt; 0.3</td>"
+      << verdict(std::abs(max_abs) < 0.3) << "</tr>\n";
   } else {
     h << "<tr><td>Randomisation</td><td>not run (no randomised model supplied)</td><td></td>"
       << "<td></td></tr>\n";

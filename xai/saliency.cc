@@ -7,7 +7,15 @@
 namespace utm::xai {
 
 std::string scaleName(AttributionScale scale) {
-  return scale == AttributionScale::kFeatureStd ? "feature_std" : "raw";
+  switch (scale) {
+    case AttributionScale::kFeatureStd:
+      return "feature_std";
+    case AttributionScale::kInputScale:
+      return "input_scale";
+    case AttributionScale::kRaw:
+      break;
+  }
+  return "raw";
 }
 
 std::vector<double> featureStd(std::span<const Decision> decisions, int obs_dim) {

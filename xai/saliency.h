@@ -6,12 +6,17 @@
 // the mean over decisions, mean_i S_ij ("mean |gradient|"). Gradients are taken with respect to
 // the observation exactly as the policy receives it.
 //
-// Optional scaling (AttributionScale::kFeatureStd, the pipeline default): S_ij is multiplied by
-// sigma_j, the sample standard deviation of feature j over the evaluation decisions. This makes
-// saliency "change of the target per one-standard-deviation change of the feature", comparable
-// across features with different units (m, m/s, flags) and independent of the observation
-// normaliser's per-feature scale (which would otherwise dominate the ranking of any network,
-// trained or random, that shares the normaliser). Features that never vary get saliency 0.
+// Optional scaling (AttributionScale), which makes saliency comparable across features with
+// different units (m, m/s, flags):
+//  - kInputScale (the pipeline default): S_ij is multiplied by s_j, the model's own input scale
+//    (PolicyModel::inputScale(), the training std of the normaliser), so S_ij = |d f / d z_ij|,
+//    the gradient in the standardised space the network computes in. It depends only on the
+//    model, which is what the parameter-randomisation sanity check requires of an explanation.
+//  - kFeatureStd: S_ij is multiplied by sigma_j, the sample std of feature j over the
+//    evaluation decisions ("change of the target per one-standard-deviation change of the
+//    feature in this data"). The factor sigma_j / s_j is shared by every network behind the same
+//    normaliser, trained or random, so this variant fails the randomisation check by
+//    construction more easily; it is kept for comparison. Features that never vary get 0.
 #pragma once
 
 #include <span>
@@ -28,9 +33,10 @@ namespace utm::xai {
 enum class AttributionScale {
   kRaw,         ///< |d f / d x_j| in target units per feature unit
   kFeatureStd,  ///< |d f / d x_j| * sigma_j (sample std of feature j over the decisions)
+  kInputScale,  ///< |d f / d x_j| * s_j (the model's input scale; raw if it has none)
 };
 
-/// "raw" or "feature_std".
+/// "raw", "feature_std" or "input_scale".
 std::string scaleName(AttributionScale scale);
 
 /// Sample standard deviation of every feature over `decisions` (obs_dim values; 0 if < 2).

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -292,6 +293,25 @@ TEST_F(CliTest, SumoTraceExporterReadsTheFcd) {
     EXPECT_NEAR(got[k].y, want[k].y, 1e-3) << k;
     EXPECT_NEAR(got[k].z, want[k].z, 1e-3) << k;
     EXPECT_NEAR(got[k].angle, want[k].angle, 1e-2) << k;
+  }
+}
+
+// Issue 4's targets for the shipped Phase 3 policies, on the full 200-episode evaluation:
+// attribution consistency, and the three sanity checks (randomisation, deletion, IG).
+TEST_F(CliTest, ExplainShippedPoliciesPassTheSanityChecks) {
+  for (int scenario : {1, 2}) {
+    const fs::path out = path("explain" + std::to_string(scenario));
+    const Result r = utm("explain --scenario " + std::to_string(scenario) + " --out " +
+                         quote(out.string()) + " --json --no-plots");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["episodes"].get<int>(), 200);
+    EXPECT_GE(j["spearman_mean"].get<double>(), 0.995) << scenario;
+    EXPECT_LT(std::abs(j["randomisation_spearman_max_abs"].get<double>()), 0.3) << scenario;
+    EXPECT_LT(j["deletion_auc_saliency"].get<double>(), j["deletion_auc_random"].get<double>());
+    EXPECT_LT(j["ig_completeness_error"].get<double>(), 0.05) << scenario;
+    EXPECT_TRUE(fs::exists(out / "report.html"));
+    EXPECT_TRUE(fs::exists(out / "randomisation.csv"));
   }
 }
 

@@ -84,6 +84,43 @@ TEST(MlpPolicyModelTest, CascadingRandomisationReplacesLayersTopDown) {
   const auto r = randomisationCheck(m, named, decisions, AttributionTarget::kChosenLogit);
   ASSERT_EQ(r.stages.size(), 3u);
   for (const auto& s : r.stages) EXPECT_LT(s.spearman, 0.999) << s.name;
+  EXPECT_FALSE(stages[0].full);
+  EXPECT_TRUE(stages[2].full);
+}
+
+TEST(MlpPolicyModelTest, InputScaleTurnsRawGradientIntoNormalisedSpaceGradient) {
+  const MlpPolicyModel m = makeModel(4);
+  const std::vector<double> s = m.inputScale();
+  ASSERT_EQ(s.size(), 6u);
+  // makeModel's feature j has std 1 + j; the scale is the normaliser's fitted std.
+  for (int j = 0; j < 6; ++j) EXPECT_NEAR(s[j], 1.0 + j, 0.15 * (1.0 + j)) << j;
+  const std::vector<float> obs{0.3f, 1.5f, 1.0f, 4.0f, 2.0f, 6.5f};
+  std::vector<double> raw(6);
+  saliency(m, obs, 1, AttributionTarget::kChosenLogit, raw);
+  // d logit / d z straight from the network at the normalised input.
+  std::vector<float> z(6), gz(6), w(4, 0.0f);
+  w[1] = 1.0f;
+  m.normalizer().normalize(obs, z);
+  policy::Mlp<float>::Workspace ws;
+  m.network().inputGradient(z, w, gz, ws);
+  for (int j = 0; j < 6; ++j) EXPECT_NEAR(raw[j] * s[j], std::abs(gz[j]), 1e-5) << j;
+}
+
+TEST(MlpPolicyModelTest, FullRandomisationsAreDistinctFullCopies) {
+  const MlpPolicyModel m = makeModel(5);
+  const auto copies = fullRandomisations(m, 7, 3);
+  ASSERT_EQ(copies.size(), 3u);
+  EXPECT_EQ(copies[0].name, "full:1");
+  EXPECT_EQ(copies[2].name, "full:3");
+  for (const auto& c : copies) {
+    EXPECT_TRUE(c.full);
+    EXPECT_EQ(c.model.network().sizes(), m.network().sizes());
+    EXPECT_FALSE(c.model.network().weight(0).isApprox(m.network().weight(0)));
+  }
+  EXPECT_FALSE(copies[0].model.network().weight(0).isApprox(copies[1].model.network().weight(0)));
+  EXPECT_TRUE(fullRandomisations(m, 7, 1)[0].model.network().weight(1).isApprox(
+      copies[0].model.network().weight(1)));
+  EXPECT_TRUE(fullRandomisations(m, 7, 0).empty());
 }
 
 TEST(MlpPolicyModelTest, RejectsMismatchedNormaliser) {

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "tests/xai/test_models.h"
@@ -21,7 +22,7 @@ TEST(RandomisationCheckTest, SameModelCorrelatesPerfectlyRandomModelDoesNot) {
   const testing::TanhMlp random_b(d, 32, 6, 2002);
   const auto decisions = testing::syntheticDecisions(trained, 10, 30, 4);
   const std::vector<NamedModel> models{
-      {"identity", &trained}, {"full:1001", &random_a}, {"full:2002", &random_b}};
+      {"identity", &trained, false}, {"full:1001", &random_a}, {"full:2002", &random_b}};
   const auto r = randomisationCheck(trained, models, decisions, AttributionTarget::kChosenLogit);
   ASSERT_EQ(r.stages.size(), 3u);
   EXPECT_EQ(r.decisions, 300);
@@ -31,6 +32,21 @@ TEST(RandomisationCheckTest, SameModelCorrelatesPerfectlyRandomModelDoesNot) {
     EXPECT_LT(std::abs(r.stages[s].spearman), 0.4) << r.stages[s].name;
     EXPECT_LT(std::abs(r.stages[s].mean_per_decision), 0.3) << r.stages[s].name;
   }
+  // The verdict summarises the two full draws only, not the identity stage.
+  EXPECT_EQ(r.full_models, 2);
+  EXPECT_DOUBLE_EQ(r.full_spearman_mean, (r.stages[1].spearman + r.stages[2].spearman) / 2.0);
+  EXPECT_DOUBLE_EQ(r.full_spearman_max_abs,
+                   std::max(std::abs(r.stages[1].spearman), std::abs(r.stages[2].spearman)));
+}
+
+TEST(RandomisationCheckTest, NoFullModelGivesNaNSummary) {
+  const testing::LinearModel m(2, 2, {1, 0, 0, 1});
+  const auto decisions = testing::syntheticDecisions(m, 2, 5, 1);
+  const std::vector<NamedModel> partial{{"cascade:1", &m, false}};
+  const auto r = randomisationCheck(m, partial, decisions, AttributionTarget::kChosenLogit);
+  EXPECT_EQ(r.full_models, 0);
+  EXPECT_TRUE(std::isnan(r.full_spearman_mean));
+  EXPECT_TRUE(std::isnan(r.full_spearman_max_abs));
 }
 
 TEST(RandomisationCheckTest, RejectsBadModels) {
