@@ -8,6 +8,7 @@
 #include "utm/encounter.h"
 #include "utm/feature_schema.h"
 #include "utm/observation.h"
+#include "utm/template_frame.h"
 
 namespace utm::policy {
 
@@ -113,8 +114,9 @@ void FleetController::decide(const FleetSim& sim, std::span<int> actions) {
     const int p = fleet_.partner[i];
     const int partner = (p >= 0 && s.flying(p)) ? p : -1;
     intruder_[i] = selectIntruder(w, s, grid_, i, p, scratch_);
-    buildHeroObservation(w, s, i, intruder_[i], partner,
-                         std::span<float>(obs_.col(k).data(), kHeroObsDim));
+    const std::span<float> obs(obs_.col(k).data(), kHeroObsDim);
+    buildHeroObservation(w, s, i, intruder_[i], partner, obs);
+    toTemplateFrame(w, s, i, template_, obs);
   }
   batch_actions_.resize(coop_.size());
   hero_->greedyBatch(obs_.leftCols(m), batch_actions_);

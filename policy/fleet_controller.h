@@ -1,7 +1,8 @@
 // Fleet control for corridor runs: one action per flying drone per step.
 //
 // - Cooperative drones run the chosen avoidance mode:
-//   * kHero: the Hero policy on the drone's own 36-D observation (utm::buildHeroObservation).
+//   * kHero: the Hero policy on the drone's own 36-D observation (utm::buildHeroObservation),
+//     presented in the training template's frame (utm::toTemplateFrame).
 //     Adversary slot = the most threatening intruder within camera range (see selectIntruder),
 //     friend slot = the formation partner while it flies. All cooperative decisions of a step
 //     are ONE batched forward pass (policy::Actor::greedyBatch).
@@ -25,6 +26,7 @@
 #include "policy/mvp_controller.h"
 #include "utm/fleet_step.h"
 #include "utm/spatial_grid.h"
+#include "utm/template_frame.h"
 
 namespace utm::policy {
 
@@ -79,6 +81,7 @@ class FleetController {
   std::vector<int> intruder_;
   std::vector<int> batch_actions_;
   std::vector<std::int32_t> scratch_;
+  TemplateGeometry template_;
   Eigen::MatrixXf obs_;
 };
 

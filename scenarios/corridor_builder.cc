@@ -45,6 +45,45 @@ bool routeClear(const utm::Vec3& start, const std::vector<utm::Vec3>& route,
   return true;
 }
 
+/// Parallel copy of the polyline start, route[0..] shifted `offset` [m] to the left of the
+/// direction of travel (horizontally; offset < 0 shifts to the right). Each point moves along the
+/// bisector of the left normals of its neighbouring horizontal legs (vertical legs take the normal
+/// of the adjacent horizontal leg), by offset / cos(half the turn angle), capped at twice the
+/// offset, so the copy keeps the offset from every leg and never crosses the original. Element 0 of
+/// the result is the shifted start, then one point per route point.
+std::vector<utm::Vec3> offsetPolyline(const utm::Vec3& start, const std::vector<utm::Vec3>& route,
+                                      double offset) {
+  std::vector<utm::Vec3> pts{start};
+  pts.insert(pts.end(), route.begin(), route.end());
+  const int n = static_cast<int>(pts.size());
+  // Left normal of each horizontal leg k (pts[k] -> pts[k + 1]); zero for vertical legs.
+  std::vector<utm::Vec3> normal(std::max(0, n - 1), utm::Vec3::Zero());
+  for (int k = 0; k + 1 < n; ++k) {
+    utm::Vec3 d = pts[k + 1] - pts[k];
+    d.z() = 0.0;
+    if (d.norm() > 1e-6) normal[k] = utm::Vec3(-d.y(), d.x(), 0.0).normalized();
+  }
+  std::vector<utm::Vec3> out(n);
+  for (int k = 0; k < n; ++k) {
+    utm::Vec3 in = utm::Vec3::Zero(), next = utm::Vec3::Zero();
+    for (int m = k - 1; m >= 0 && in.isZero(); --m) in = normal[m];
+    for (int m = k; m + 1 < n && next.isZero(); ++m) next = normal[m];
+    if (in.isZero()) in = next;
+    if (next.isZero()) next = in;
+    utm::Vec3 shift = utm::Vec3::Zero();
+    const utm::Vec3 bis = in + next;
+    if (bis.norm() > 1e-9) {
+      const utm::Vec3 b = bis.normalized();
+      const double len = std::min(2.0, 1.0 / std::max(b.dot(in), 1e-9)) * std::abs(offset);
+      shift = b * std::copysign(len, offset);
+    } else if (!in.isZero()) {
+      shift = in * offset;  // a U-turn: keep the incoming side
+    }
+    out[k] = pts[k] + shift;
+  }
+  return out;
+}
+
 }  // namespace
 
 Fleet buildCorridorFleet(const CorridorScenario& c, std::uint64_t seed,
@@ -202,21 +241,27 @@ Fleet buildCorridorFleet(const CorridorScenario& c, std::uint64_t seed,
     leaders.push_back(lead);
     longest = std::max(longest, w.agents[lead].nominal_length);
     if (coop) {
-      utm::Vec3 dir = goal - start;
-      dir.z() = 0.0;
-      dir = dir.norm() > 1e-9 ? dir.normalized() : utm::Vec3::UnitX();
-      const utm::Vec3 off = utm::Vec3(-dir.y(), dir.x(), 0.0) * mix.formation_offset_m();
+      // The Friend flies the leader's route shifted sideways (template: +3 m), on the left, or
+      // on the right when the left copy passes too close to a building. When neither is clear
+      // the leader flies alone: an independently planned Friend route would cross the leader's.
       auto inside = [&](const utm::Vec3& p) {
         return p.cwiseMax(w.airspace.lo).cwiseMin(w.airspace.hi);
       };
       AgentSpec f;
       f.id = spec.id + "-friend";
       f.role = utm::Role::kFriend;
-      f.start = inside(start + off);
-      f.goal = inside(goal + off);
-      for (const utm::Vec3& p : spec.route) f.route.push_back(inside(p + off));
-      f.route.back() = f.goal;
-      if (!routeClear(f.start, f.route, w.obstacles, margin)) planOwn(f, 5000001 + 2 * k);
+      bool clear = false;
+      for (const double side : {1.0, -1.0}) {
+        const std::vector<utm::Vec3> shifted =
+            offsetPolyline(spec.start, spec.route, side * mix.formation_offset_m());
+        f.start = inside(shifted.front());
+        f.route.clear();
+        for (std::size_t m = 1; m < shifted.size(); ++m) f.route.push_back(inside(shifted[m]));
+        f.goal = f.route.back();
+        clear = routeClear(f.start, f.route, w.obstacles, margin);
+        if (clear) break;
+      }
+      if (!clear) continue;
       const int fi = push(f, FlightKind::kCooperative, depart, lead);
       fleet.partner[lead] = fi;
       longest = std::max(longest, w.agents[fi].nominal_length);

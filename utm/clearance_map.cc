@@ -326,18 +326,6 @@ void ClearanceMap::mergeBtFile(const std::string& path) {
   }
 }
 
-double ClearanceMap::boundaryDistance(const Vec3& p, const Vec3& d) const noexcept {
-  double t = std::numeric_limits<double>::infinity();
-  for (int i = 0; i < 3; ++i) {
-    if (d[i] > 0.0) {
-      t = std::min(t, (airspace_.hi[i] - p[i]) / d[i]);
-    } else if (d[i] < 0.0) {
-      t = std::min(t, (airspace_.lo[i] - p[i]) / d[i]);
-    }
-  }
-  return std::max(0.0, t);
-}
-
 double ClearanceMap::obstacleDistance(const Vec3& p, const Vec3& d, double range) const noexcept {
   const double res = resolution_;
   // Clip the ray [0, range] to the grid box: outside it there is nothing to hit.
@@ -402,7 +390,7 @@ double ClearanceMap::clearance(const Vec3& p, const Vec3& unit_dir,
   if (!(n > 0.0)) return 0.0;
   const Vec3 d = unit_dir / n;
   if (!airspace_.contains(p)) return 0.0;
-  const double cap = std::min(max_range_m, boundaryDistance(p, d));
+  const double cap = std::min(max_range_m, airspace_.exitDistance(p, d));
   if (!has_occupied_) return cap;
   return obstacleDistance(p, d, cap);
 }

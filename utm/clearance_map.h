@@ -95,7 +95,6 @@ class ClearanceMap {
   void insertBox(const Aabb& box, const std::string& what);
   void insertCylinder(const Obstacle& cyl);
   void mergeBtFile(const std::string& path);
-  double boundaryDistance(const Vec3& p, const Vec3& d) const noexcept;
   void buildDistanceGrid();
   double obstacleDistance(const Vec3& p, const Vec3& d, double range) const noexcept;
   std::size_t cell(long x, long y, long z) const {

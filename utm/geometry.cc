@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace utm {
 
@@ -12,6 +13,18 @@ bool Aabb::contains(const Vec3& p, double margin) const {
 double Aabb::distance(const Vec3& p) const {
   const Vec3 d = (lo - p).cwiseMax(p - hi).cwiseMax(0.0);
   return d.norm();
+}
+
+double Aabb::exitDistance(const Vec3& p, const Vec3& d) const {
+  double t = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < 3; ++i) {
+    if (d[i] > 0.0) {
+      t = std::min(t, (hi[i] - p[i]) / d[i]);
+    } else if (d[i] < 0.0) {
+      t = std::min(t, (lo[i] - p[i]) / d[i]);
+    }
+  }
+  return std::max(0.0, t);
 }
 
 bool Obstacle::contains(const Vec3& p, double margin) const {

@@ -20,6 +20,9 @@ struct Aabb {
   bool contains(const Vec3& p, double margin = 0.0) const;
   /// Euclidean distance [m] from p to the box surface; 0 inside.
   double distance(const Vec3& p) const;
+  /// Distance [m] from p along unit direction d to where the ray leaves the box (>= 0; 0 when
+  /// p is outside and moving away; +inf for a zero direction).
+  double exitDistance(const Vec3& p, const Vec3& d) const;
   /// Box extent hi - lo [m].
   Vec3 size() const { return hi - lo; }
 };

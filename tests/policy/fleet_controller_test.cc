@@ -2,14 +2,17 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
 #include <vector>
 
+#include "policy/checkpoint.h"
 #include "policy/mlp.h"
 #include "policy/normalizer.h"
 #include "tests/utm/fleet_worlds.h"
 #include "utm/actions.h"
 #include "utm/feature_schema.h"
 #include "utm/observation.h"
+#include "utm/template_frame.h"
 
 namespace utm::policy {
 namespace {
@@ -71,6 +74,7 @@ TEST(FleetControllerTest, BatchedHeroDecisionsEqualSingleDecisions) {
     for (std::size_t k = 0; k < c.lastCooperative().size(); ++k) {
       const int i = c.lastCooperative()[k];
       buildHeroObservation(f.world, sim.state(), i, c.lastIntruder(i), -1, obs);
+      toTemplateFrame(f.world, sim.state(), i, TemplateGeometry{}, obs);
       for (int d = 0; d < kHeroObsDim; ++d) {
         ASSERT_EQ(obs[d], c.lastObservations()(d, static_cast<Eigen::Index>(k)));
       }
@@ -79,6 +83,27 @@ TEST(FleetControllerTest, BatchedHeroDecisionsEqualSingleDecisions) {
     EXPECT_EQ(actions[12], routeFollowAction(f.world, sim.state(), 12));
     sim.advance(actions);
   }
+}
+
+// The shipped Hero policy, trained in the 40 m template, flies corridor-length routes in any
+// direction through the template frame: take-off, 300 m of cruise at 30 m, landing.
+TEST(FleetControllerTest, ShippedHeroFliesLongCorridorRoutesToTheirGoals) {
+  const Checkpoint ck = loadCheckpoint(std::string(UTM_SOURCE_DIR) + "/policy/hero_scenario2.ckpt");
+  const Actor hero(ck.policy, ck.normalizer);
+  Fleet f = emptyFleet(Aabb{Vec3(-400, -400, 0), Vec3(400, 400, 60)}, 1200);
+  const Vec3 starts[] = {Vec3(-150, 0, 0), Vec3(150, 40, 0), Vec3(0, -200, 0)};
+  const Vec3 goals[] = {Vec3(150, 0, 0), Vec3(-150, 40, 0), Vec3(100, 80, 0)};
+  for (int k = 0; k < 3; ++k) {
+    const Vec3& a = starts[k];
+    const Vec3& b = goals[k];
+    utm::testing::addDrone(f, "h" + std::to_string(k), FlightKind::kCooperative, a,
+                           {Vec3(a.x(), a.y(), 30), Vec3(b.x(), b.y(), 30)}, b, 10 * k);
+  }
+  const FleetRunResult r = runFleet(f, AvoidanceMode::kHero, &hero, 1);
+  EXPECT_EQ(r.metrics.flights_ended, 3);
+  EXPECT_EQ(r.metrics.goals_reached, 3);
+  EXPECT_EQ(r.metrics.collisions, 0);
+  EXPECT_LT(r.metrics.mean_path_efficiency, 1.1);
 }
 
 TEST(FleetControllerTest, HeroModeNeedsAPolicyAndParsesNames) {

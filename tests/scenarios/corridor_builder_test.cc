@@ -2,8 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <set>
 #include <string>
+#include <vector>
 
 #include "scenarios/corridor_loader.h"
 
@@ -81,7 +83,9 @@ TEST(CorridorBuilderTest, FlightsRespectTheCorridorAndTheMix) {
     EXPECT_DOUBLE_EQ(a.start.z(), 0.0);
   }
   EXPECT_EQ(flights, 40);
-  EXPECT_EQ(partners, coop);
+  // A leader flies alone when neither shifted copy of its route clears the building.
+  EXPECT_LE(partners, coop);
+  EXPECT_GT(partners, coop / 2);
   EXPECT_GT(coop, 10);
   EXPECT_GT(noncoop, 10);
   EXPECT_GT(interceptors, 8);
@@ -91,6 +95,54 @@ TEST(CorridorBuilderTest, FlightsRespectTheCorridorAndTheMix) {
   for (const AgentSpec& a : f.world.agents) {
     for (const utm::Vec3& p : a.route) EXPECT_FALSE(f.world.obstacles[0].contains(p)) << a.id;
   }
+}
+
+// Horizontal distance [m] from q to the polyline start, route[0..].
+double horizontalDistanceToPath(const utm::Vec3& q, const utm::Vec3& start,
+                                const std::vector<utm::Vec3>& route) {
+  const auto flat = [](utm::Vec3 v) {
+    v.z() = 0.0;
+    return v;
+  };
+  double best = (flat(q) - flat(start)).norm();
+  utm::Vec3 prev = start;
+  for (const utm::Vec3& p : route) {
+    const utm::Vec3 a = flat(prev), b = flat(p), d = b - a;
+    const double t =
+        d.squaredNorm() > 0 ? std::clamp((flat(q) - a).dot(d) / d.squaredNorm(), 0.0, 1.0) : 0.0;
+    best = std::min(best, (flat(q) - (a + t * d)).norm());
+    prev = p;
+  }
+  return best;
+}
+
+// The Friend flies the leader's route shifted sideways by the formation offset (3 m), so the two
+// paths never cross, also where OMPL bends the leader's route around a building.
+TEST(CorridorBuilderTest, FriendsFlyAParallelCopyOfTheLeaderRoute) {
+  const CorridorScenario c = parseCorridor(kCorridor, "t.pbtxt");
+  int pairs = 0, bent = 0;
+  for (std::uint64_t seed : {3u, 4u, 5u}) {
+    const Fleet f = buildCorridorFleet(c, seed);
+    for (int i = 0; i < f.size(); ++i) {
+      const int j = f.partner[i];
+      if (j < 0 || j < i) continue;  // i leads, j is its Friend
+      ++pairs;
+      const AgentSpec& lead = f.world.agents[i];
+      const AgentSpec& fr = f.world.agents[j];
+      ASSERT_EQ(fr.route.size(), lead.route.size()) << fr.id;
+      bent += lead.route.size() > 3;
+      for (const utm::Vec3& p : fr.route) {
+        const double d = horizontalDistanceToPath(p, lead.start, lead.route);
+        EXPECT_GE(d, 3.0 - 1e-6) << fr.id;
+        EXPECT_LE(d, 6.0 + 1e-6) << fr.id;
+      }
+      for (std::size_t k = 0; k < fr.route.size(); ++k) {
+        EXPECT_DOUBLE_EQ(fr.route[k].z(), lead.route[k].z()) << fr.id;
+      }
+    }
+  }
+  EXPECT_GT(pairs, 20);
+  EXPECT_GT(bent, 0);  // some routes bend around the building
 }
 
 TEST(CorridorBuilderTest, DensityOverrideAndFlowDemand) {
