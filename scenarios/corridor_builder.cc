@@ -6,8 +6,10 @@
 #include <cmath>
 #include <map>
 #include <numbers>
+#include <optional>
 #include <tuple>
 
+#include "scenarios/build_helpers.h"
 #include "scenarios/obstacles.h"
 #include "scenarios/scenario_error.h"
 #include "utm/rng.h"
@@ -15,16 +17,6 @@
 
 namespace utm::scenario {
 namespace {
-
-double polylineLength(const utm::Vec3& start, const std::vector<utm::Vec3>& route) {
-  double length = 0.0;
-  utm::Vec3 prev = start;
-  for (const utm::Vec3& w : route) {
-    length += (w - prev).norm();
-    prev = w;
-  }
-  return length;
-}
 
 utm::Vec3 padPoint(const Vertiport& v, Rng& rng) {
   const double r = v.pad_radius_m() * std::sqrt(rng.uniform());
@@ -45,6 +37,66 @@ bool routeClear(const utm::Vec3& start, const std::vector<utm::Vec3>& route,
   return true;
 }
 
+// True when every segment of start -> route lies inside the tube (PolylineTube::containsSegment).
+bool routeInside(const utm::Vec3& start, const std::vector<utm::Vec3>& route,
+                 const utm::PolylineTube& tube) {
+  utm::Vec3 prev = start;
+  for (const utm::Vec3& p : route) {
+    if (!tube.containsSegment(prev, p)) return false;
+    prev = p;
+  }
+  return true;
+}
+
+// Moves p horizontally onto the tube wall when it lies outside the tube (z unchanged).
+utm::Vec3 clampToTube(const utm::Vec3& p, const utm::PolylineTube& tube) {
+  const utm::PolylineTube::Nearest n = tube.nearest(p);
+  if (n.distance <= tube.halfWidth()) return p;
+  const utm::Vec2 xy = n.point + (p.head<2>() - n.point) * (tube.halfWidth() / n.distance);
+  return utm::Vec3(xy.x(), xy.y(), p.z());
+}
+
+// Tube corridors: the takeoff-cruise-landing route from `start` to `goal` (both inside the
+// tube) that follows the centreline at altitude `alt` (docs/corridors.md, "Polyline-tube
+// corridors"). Waypoints after the start, like RouteResult::waypoints: takeoff top, cruise
+// points, cruise end, goal. The chain top -> nearest centreline point -> centreline vertices ->
+// nearest centreline point -> cruise end lies inside the tube by construction (each link lies in
+// one capsule); a greedy, deterministic shortcut then skips chain points while the straight
+// segment stays inside the tube and keeps `margin` from every obstacle.
+std::vector<utm::Vec3> tubeRoute(const utm::PolylineTube& tube, const utm::Vec3& start,
+                                 const utm::Vec3& goal, double alt,
+                                 const std::vector<utm::Obstacle>& obstacles, double margin) {
+  const utm::Vec3 top(start.x(), start.y(), alt), end(goal.x(), goal.y(), alt);
+  const utm::PolylineTube::Nearest a = tube.nearest(top), b = tube.nearest(end);
+  const std::vector<utm::Vec2>& cl = tube.centreline();
+  auto at = [alt](const utm::Vec2& xy) { return utm::Vec3(xy.x(), xy.y(), alt); };
+  std::vector<utm::Vec3> chain{top, at(a.point)};
+  for (int k = a.segment; k < b.segment; ++k) chain.push_back(at(cl[k + 1]));
+  for (int k = a.segment; k > b.segment; --k) chain.push_back(at(cl[k]));
+  chain.push_back(at(b.point));
+  chain.push_back(end);
+  std::vector<utm::Vec3> unique{chain.front()};
+  for (const utm::Vec3& p : chain) {
+    if ((p - unique.back()).norm() > 1e-9) unique.push_back(p);
+  }
+  auto clear = [&](const utm::Vec3& p, const utm::Vec3& q) {
+    return std::all_of(obstacles.begin(), obstacles.end(), [&](const utm::Obstacle& o) {
+      return segmentObstacleDistance(p, q, o) >= margin;
+    });
+  };
+  std::vector<utm::Vec3> route{unique.front()};
+  for (std::size_t i = 0; i + 1 < unique.size();) {
+    std::size_t j = unique.size() - 1;
+    while (j > i + 1 &&
+           !(tube.containsSegment(unique[i], unique[j]) && clear(unique[i], unique[j])))
+      --j;
+    route.push_back(unique[j]);
+    i = j;
+  }
+  route.push_back(goal);
+  return route;
+}
+
 }  // namespace
 
 Fleet buildCorridorFleet(const CorridorScenario& c, std::uint64_t seed,
@@ -52,21 +104,16 @@ Fleet buildCorridorFleet(const CorridorScenario& c, std::uint64_t seed,
   Fleet fleet;
   World& w = fleet.world;
   w.name = c.name();
-  w.airspace = utm::Aabb{toVec3(c.volume().min()), toVec3(c.volume().max())};
+  if (c.has_tube()) {
+    fleet.tube.emplace(toTube(c));
+    w.airspace = fleet.tube->bounds();
+  } else {
+    w.airspace = utm::Aabb{toVec3(c.volume().min()), toVec3(c.volume().max())};
+  }
+  const std::optional<utm::PolylineTube>& tube = fleet.tube;
   for (const Obstacle& o : c.obstacle()) w.obstacles.push_back(toObstacle(o));
-  const Simulation& sim = c.simulation();
-  w.sim.dt = sim.dt_s();
-  w.sim.move_delta = sim.move_delta_m();
-  w.sim.collision_radius = sim.collision_radius_m();
-  w.sim.evasion_range = sim.evasion_range_m();
-  w.sim.goal_radius = sim.goal_radius_m();
-  w.sim.separation_shaping = sim.separation_shaping_m();
+  applySimulation(c.simulation(), c.sensors(), w);
   w.sim.cruise_altitude = 0.5 * (c.altitude_min_m() + c.altitude_max_m());
-  w.sensors.camera_range = c.sensors().camera_range_m();
-  w.sensors.lidar_range = c.sensors().lidar_range_m();
-  w.sensors.gps_sigma = c.sensors().gps_noise_sigma_m();
-  w.sensors.v2v = c.sensors().v2v();
-  w.sensors.ttc_cap = c.sensors().ttc_cap_s();
   w.rules.mode = AdversaryMode::kSingleAttack;
   w.seed = seed;
   w.clearance = std::make_shared<const ClearanceMap>(w.airspace, w.obstacles,
@@ -111,12 +158,8 @@ Fleet buildCorridorFleet(const CorridorScenario& c, std::uint64_t seed,
 
   // 2. Flights. Cruise routes are planned once per (origin, destination, layer) between the pad
   // centres and shared by every flight of that triple (offset to the flight's own pad points).
+  // Tube corridors plan every flight along the centreline instead (tubeRoute, no cache).
   const int layers = c.altitude_layers();
-  auto layerAltitude = [&](int l) {
-    return layers == 1
-               ? 0.5 * (c.altitude_min_m() + c.altitude_max_m())
-               : c.altitude_min_m() + (c.altitude_max_m() - c.altitude_min_m()) * l / (layers - 1);
-  };
   std::map<std::tuple<int, int, int>, std::vector<utm::Vec3>> cruise_cache;
   auto cruise = [&](int o, int dst, int l) -> const std::vector<utm::Vec3>& {
     auto key = std::make_tuple(o, dst, l);
@@ -125,7 +168,7 @@ Fleet buildCorridorFleet(const CorridorScenario& c, std::uint64_t seed,
     RouteRequest req;
     req.start = toVec3(c.vertiport(o).position());
     req.goal = toVec3(c.vertiport(dst).position());
-    req.cruise_altitude_m = layerAltitude(l);
+    req.cruise_altitude_m = layerAltitude(c, l);
     req.airspace = w.airspace;
     req.obstacles = &w.obstacles;
     req.clearance_margin_m = c.planning().clearance_margin_m();
@@ -164,17 +207,35 @@ Fleet buildCorridorFleet(const CorridorScenario& c, std::uint64_t seed,
     const bool coop = rng_flight.uniform() < coop_share;
     const utm::Vec3 start = padPoint(c.vertiport(o), rng_flight);
     const utm::Vec3 goal = padPoint(c.vertiport(dst), rng_flight);
-    const std::vector<utm::Vec3>& base = cruise(o, dst, l);
-    const double alt = layerAltitude(l);
+    const double alt = layerAltitude(c, l);
+    const double margin = 0.5 * c.planning().clearance_margin_m();
     AgentSpec spec;
     spec.id = fmt::format("f{}-{}-{}", k, c.vertiport(o).id(), c.vertiport(dst).id());
     spec.role = utm::Role::kHero;
     spec.start = start;
     spec.goal = goal;
-    spec.route.push_back(utm::Vec3(start.x(), start.y(), alt));
-    for (std::size_t m = 1; m + 2 < base.size(); ++m) spec.route.push_back(base[m]);
-    spec.route.push_back(utm::Vec3(goal.x(), goal.y(), alt));
-    spec.route.push_back(goal);
+    // Tube routes: along the centreline, then verified (a pad next to a building can still make
+    // the takeoff column or the link to the centreline pass too close to it).
+    auto planTube = [&](AgentSpec& a) {
+      a.route =
+          tubeRoute(*tube, a.start, a.goal, alt, w.obstacles, c.planning().clearance_margin_m());
+      if (!routeClear(a.start, a.route, w.obstacles, margin)) {
+        throw ScenarioError(display_name, 0, 0, "tube",
+                            fmt::format("no route for flight '{}' inside the tube: it passes "
+                                        "within {} m of a building between its pad and the "
+                                        "centreline",
+                                        a.id, margin));
+      }
+    };
+    if (tube) {
+      planTube(spec);
+    } else {
+      const std::vector<utm::Vec3>& base = cruise(o, dst, l);
+      spec.route.push_back(utm::Vec3(start.x(), start.y(), alt));
+      for (std::size_t m = 1; m + 2 < base.size(); ++m) spec.route.push_back(base[m]);
+      spec.route.push_back(utm::Vec3(goal.x(), goal.y(), alt));
+      spec.route.push_back(goal);
+    }
     auto planOwn = [&](AgentSpec& a, std::uint64_t stream) {
       RouteRequest req;
       req.start = a.start;
@@ -192,10 +253,11 @@ Fleet buildCorridorFleet(const CorridorScenario& c, std::uint64_t seed,
       }
       a.route = std::move(r.waypoints);
     };
-    const double margin = 0.5 * c.planning().clearance_margin_m();
     // The shared cruise was planned from the pad centres: re-plan a flight whose own pad points
     // make it pass closer than half the margin to a building.
-    if (!routeClear(spec.start, spec.route, w.obstacles, margin)) planOwn(spec, 5000000 + 2 * k);
+    if (!tube && !routeClear(spec.start, spec.route, w.obstacles, margin)) {
+      planOwn(spec, 5000000 + 2 * k);
+    }
     const int depart = steps(departs[k]);
     const int lead =
         push(spec, coop ? FlightKind::kCooperative : FlightKind::kNonCooperative, depart, -1);
@@ -207,7 +269,8 @@ Fleet buildCorridorFleet(const CorridorScenario& c, std::uint64_t seed,
       dir = dir.norm() > 1e-9 ? dir.normalized() : utm::Vec3::UnitX();
       const utm::Vec3 off = utm::Vec3(-dir.y(), dir.x(), 0.0) * mix.formation_offset_m();
       auto inside = [&](const utm::Vec3& p) {
-        return p.cwiseMax(w.airspace.lo).cwiseMin(w.airspace.hi);
+        const utm::Vec3 q = p.cwiseMax(w.airspace.lo).cwiseMin(w.airspace.hi);
+        return tube ? clampToTube(q, *tube) : q;
       };
       AgentSpec f;
       f.id = spec.id + "-friend";
@@ -216,7 +279,14 @@ Fleet buildCorridorFleet(const CorridorScenario& c, std::uint64_t seed,
       f.goal = inside(goal + off);
       for (const utm::Vec3& p : spec.route) f.route.push_back(inside(p + off));
       f.route.back() = f.goal;
-      if (!routeClear(f.start, f.route, w.obstacles, margin)) planOwn(f, 5000001 + 2 * k);
+      if (tube) {
+        if (!routeClear(f.start, f.route, w.obstacles, margin) ||
+            !routeInside(f.start, f.route, *tube)) {
+          planTube(f);
+        }
+      } else if (!routeClear(f.start, f.route, w.obstacles, margin)) {
+        planOwn(f, 5000001 + 2 * k);
+      }
       const int fi = push(f, FlightKind::kCooperative, depart, lead);
       fleet.partner[lead] = fi;
       longest = std::max(longest, w.agents[fi].nominal_length);
@@ -266,6 +336,7 @@ Fleet buildCorridorFleet(const CorridorScenario& c, std::uint64_t seed,
       utm::Vec3 spawn = enc + dist * (std::cos(bearing) * th + std::sin(bearing) * left);
       spawn.z() += dz;
       spawn = spawn.cwiseMax(w.airspace.lo).cwiseMin(w.airspace.hi);
+      if (tube) spawn = clampToTube(spawn, *tube);
       bool blocked = false;
       for (const utm::Obstacle& ob : w.obstacles) blocked = blocked || ob.contains(spawn, 0.5);
       if (blocked) continue;

@@ -1,6 +1,7 @@
 // Corridor manager: turns a validated corridor scenario (scenarios/corridor.proto) and a seed
 // into a Fleet (utm/fleet_step.h): vertiport-to-vertiport flights with OMPL routes inside the
-// corridor, staggered departures from the demand, the traffic mix (cooperative Hero+Friend
+// corridor box (polyline tubes: routes along the tube's centreline, Fleet::tube set as the
+// geofence), staggered departures from the demand, the traffic mix (cooperative Hero+Friend
 // formation pairs, non-cooperative flights) and adversarial interceptors spawned to meet flights
 // with the three-agent template's geometry. Algorithm and distributions: docs/corridors.md.
 #pragma once
@@ -22,7 +23,8 @@ struct CorridorOptions {
 
 /// Generates the fleet. Same (corridor, seed, options) -> identical fleet (routes are planned
 /// with seeds derived from `seed`; OMPL is deterministic per seed). `display_name` prefixes
-/// errors. Throws ScenarioError when a vertiport-to-vertiport route cannot be planned.
+/// errors. Throws ScenarioError when a vertiport-to-vertiport route cannot be planned (tubes: when
+/// a flight's route along the centreline passes within half the planning margin of a building).
 Fleet buildCorridorFleet(const CorridorScenario& corridor, std::uint64_t seed,
                          const CorridorOptions& options = {},
                          const std::string& display_name = "<corridor>");

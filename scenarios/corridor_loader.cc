@@ -7,12 +7,15 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <utility>
 #include <vector>
 
+#include "scenarios/build_helpers.h"
 #include "scenarios/obstacles.h"
+#include "utm/route_planner.h"
 
 namespace utm::scenario {
 namespace {
@@ -73,6 +76,7 @@ class Checker {
   void run() {
     checkVolume();
     checkObstacles();
+    checkTubeClearance();
     checkVertiports();
     checkDemand();
     checkMix();
@@ -130,41 +134,116 @@ class Checker {
   }
 
   void checkVolume() {
-    const Path at = Path()("volume");
-    if (!c_.has_volume() || !c_.volume().has_min() || !c_.volume().has_max()) {
-      complain(at, "missing (the corridor needs volume { min {...} max {...} })");
-      return;
-    }
-    vec(at("min"), c_.volume().min());
-    vec(at("max"), c_.volume().max());
-    const utm::Vec3 lo = toVec3(c_.volume().min()), hi = toVec3(c_.volume().max());
-    static constexpr const char* kAxes[] = {"x", "y", "z"};
-    for (int k = 0; k < 3; ++k) {
-      if (!(lo[k] < hi[k])) {
-        fail(at("max")(kAxes[k]), num(hi[k]),
-             std::string("must be greater than volume.min.") + kAxes[k] + " = " + num(lo[k]));
+    double lo_z = 0.0, hi_z = 0.0;
+    std::string what;
+    if (c_.has_tube()) {
+      if (!checkTube()) return;
+      lo_z = 0.0;
+      hi_z = c_.altitude_max_m() + c_.tube().headroom_m();
+      what = "the tube";
+    } else {
+      const Path at = Path()("volume");
+      if (!c_.has_volume() || !c_.volume().has_min() || !c_.volume().has_max()) {
+        complain(at,
+                 "missing (the corridor needs volume { min {...} max {...} } or tube { "
+                 "centreline {...} centreline {...} width_m: W })");
         return;
       }
+      vec(at("min"), c_.volume().min());
+      vec(at("max"), c_.volume().max());
+      const utm::Vec3 lo = toVec3(c_.volume().min()), hi = toVec3(c_.volume().max());
+      static constexpr const char* kAxes[] = {"x", "y", "z"};
+      for (int k = 0; k < 3; ++k) {
+        if (!(lo[k] < hi[k])) {
+          fail(at("max")(kAxes[k]), num(hi[k]),
+               std::string("must be greater than volume.min.") + kAxes[k] + " = " + num(lo[k]));
+          return;
+        }
+      }
+      box_ = utm::Aabb{lo, hi};
+      has_box_ = true;
+      lo_z = lo.z();
+      hi_z = hi.z();
+      what = "the volume";
     }
-    box_ = utm::Aabb{lo, hi};
-    has_box_ = true;
     const Path amin = Path()("altitude_min_m"), amax = Path()("altitude_max_m");
     if (!c_.has_altitude_min_m()) complain(amin, "missing (lower edge of the cruise band)");
     if (!c_.has_altitude_max_m()) complain(amax, "missing (upper edge of the cruise band)");
     const double a = c_.altitude_min_m(), b = c_.altitude_max_m();
-    if (c_.has_altitude_min_m() && !(a > lo.z() && a < hi.z())) {
-      fail(amin, num(a),
-           "outside the open z range of the volume (" + num(lo.z()) + ", " + num(hi.z()) + ")");
-    }
-    if (c_.has_altitude_max_m() && !(b > lo.z() && b < hi.z())) {
-      fail(amax, num(b),
-           "outside the open z range of the volume (" + num(lo.z()) + ", " + num(hi.z()) + ")");
-    }
+    const std::string range =
+        "outside the open z range of " + what + " (" + num(lo_z) + ", " + num(hi_z) + ")";
+    if (c_.has_altitude_min_m() && !(a > lo_z && a < hi_z)) fail(amin, num(a), range);
+    if (c_.has_altitude_max_m() && !(b > lo_z && b < hi_z)) fail(amax, num(b), range);
     if (c_.has_altitude_min_m() && c_.has_altitude_max_m() && b < a) {
       fail(amax, num(b), "must be >= altitude_min_m = " + num(a));
     }
     if (c_.altitude_layers() < 1) {
       fail(Path()("altitude_layers"), std::to_string(c_.altitude_layers()), "must be >= 1");
+    }
+  }
+
+  // Checks the tube's own fields (true when valid); stores the tube in tube_ when the cruise
+  // band's top is valid too.
+  bool checkTube() {
+    const Path at = Path()("tube");
+    const Tube& t = c_.tube();
+    const std::size_t before = findings_.size();
+    if (t.centreline_size() < 2) {
+      complain(at("centreline"),
+               "needs at least 2 points, found " + std::to_string(t.centreline_size()));
+    }
+    for (int k = 0; k < t.centreline_size(); ++k) {
+      const Point2& p = t.centreline(k);
+      const Path pk = at("centreline", k);
+      if (!p.has_x()) complain(pk("x"), "missing");
+      if (!p.has_y()) complain(pk("y"), "missing");
+      finite(pk("x"), p.x());
+      finite(pk("y"), p.y());
+      if (k > 0 && p.x() == t.centreline(k - 1).x() && p.y() == t.centreline(k - 1).y()) {
+        fail(pk, "(" + num(p.x()) + ", " + num(p.y()) + ")",
+             "repeats tube.centreline[" + std::to_string(k - 1) +
+                 "] (consecutive points must differ)");
+      }
+    }
+    if (!t.has_width_m()) {
+      complain(at("width_m"), "missing (full tube width [m])");
+    } else {
+      finite(at("width_m"), t.width_m());
+      positive(at("width_m"), t.width_m());
+    }
+    finite(at("headroom_m"), t.headroom_m());
+    positive(at("headroom_m"), t.headroom_m());
+    if (findings_.size() != before) return false;
+    // The ceiling needs the band's top (checkVolume reports it when missing or out of range).
+    if (c_.has_altitude_max_m() && c_.altitude_max_m() > 0.0 &&
+        std::isfinite(c_.altitude_max_m())) {
+      tube_.emplace(toTube(c_));
+    }
+    return true;
+  }
+
+  // Tube routes fly along the centreline: every segment must keep the planning margin from
+  // every obstacle at every cruise level.
+  void checkTubeClearance() {
+    if (!tube_ || !findings_.empty()) return;
+    const double margin = c_.planning().clearance_margin_m();
+    const std::vector<utm::Vec2>& cl = tube_->centreline();
+    for (int l = 0; l < c_.altitude_layers(); ++l) {
+      const double z = layerAltitude(c_, l);
+      for (std::size_t k = 0; k + 1 < cl.size(); ++k) {
+        const utm::Vec3 a(cl[k].x(), cl[k].y(), z), b(cl[k + 1].x(), cl[k + 1].y(), z);
+        for (const utm::Obstacle& o : obstacles_) {
+          const double d = utm::segmentObstacleDistance(a, b, o);
+          if (d >= margin) continue;
+          fail(Path()("tube")("centreline", static_cast<int>(k + 1)),
+               "(" + num(b.x()) + ", " + num(b.y()) + ")",
+               "the centreline segment from tube.centreline[" + std::to_string(k) + "] passes " +
+                   num(d) + " m from obstacle \"" + o.id + "\" at cruise altitude " + num(z) +
+                   " m (routes follow the centreline; keep planning.clearance_margin_m = " +
+                   num(margin) + " m)");
+          return;
+        }
+      }
     }
   }
 
@@ -219,6 +298,16 @@ class Checker {
       vec(at("position"), v.position());
       nonNegative(at("pad_radius_m"), v.pad_radius_m());
       const utm::Vec3 p = toVec3(v.position());
+      if (tube_) {
+        const double d = tube_->distance(p);
+        if (!(d + v.pad_radius_m() <= tube_->halfWidth()) || p.z() < tube_->floor() ||
+            p.z() > tube_->ceiling()) {
+          fail(at("position"), "(" + num(p.x()) + ", " + num(p.y()) + ", " + num(p.z()) + ")",
+               "the pad (radius " + num(v.pad_radius_m()) + " m) is not inside the tube (centre " +
+                   num(d) + " m from the centreline, half-width " + num(tube_->halfWidth()) +
+                   " m, z range [" + num(tube_->floor()) + ", " + num(tube_->ceiling()) + "])");
+        }
+      }
       if (has_box_) {
         utm::Aabb pad = box_;
         pad.lo.head<2>().array() += v.pad_radius_m();
@@ -337,6 +426,7 @@ class Checker {
   std::vector<Finding> findings_;
   utm::Aabb box_;
   bool has_box_ = false;
+  std::optional<utm::PolylineTube> tube_;  // set once the tube's fields are valid
   std::vector<utm::Obstacle> obstacles_;
 };
 

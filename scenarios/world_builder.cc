@@ -4,6 +4,7 @@
 
 #include <stdexcept>
 
+#include "scenarios/build_helpers.h"
 #include "scenarios/obstacles.h"
 #include "scenarios/scenario_error.h"
 #include "utm/rng.h"
@@ -22,16 +23,6 @@ AdversaryMode toMode(AdversaryRules::Mode mode) {
     default:
       return AdversaryMode::kUnlimited;
   }
-}
-
-double polylineLength(const utm::Vec3& start, const std::vector<utm::Vec3>& route) {
-  double length = 0.0;
-  utm::Vec3 prev = start;
-  for (const utm::Vec3& w : route) {
-    length += (w - prev).norm();
-    prev = w;
-  }
-  return length;
 }
 
 }  // namespace
@@ -53,22 +44,7 @@ World buildWorld(const Scenario& s, const std::string& display_name) {
   w.airspace = Aabb{toVec3(s.airspace().min()), toVec3(s.airspace().max())};
   w.obstacles = toObstacles(s);
 
-  const Simulation& sim = s.simulation();
-  w.sim.dt = sim.dt_s();
-  w.sim.move_delta = sim.move_delta_m();
-  w.sim.collision_radius = sim.collision_radius_m();
-  w.sim.max_steps = sim.max_steps();
-  w.sim.evasion_range = sim.evasion_range_m();
-  w.sim.goal_radius = sim.goal_radius_m();
-  w.sim.separation_shaping = sim.separation_shaping_m();
-  w.sim.cruise_altitude = sim.cruise_altitude_m();
-
-  const Sensors& sensors = s.sensors();
-  w.sensors.camera_range = sensors.camera_range_m();
-  w.sensors.lidar_range = sensors.lidar_range_m();
-  w.sensors.gps_sigma = sensors.gps_noise_sigma_m();
-  w.sensors.v2v = sensors.v2v();
-  w.sensors.ttc_cap = sensors.ttc_cap_s();
+  applySimulation(s.simulation(), s.sensors(), w);
 
   const AdversaryRules& rules = s.adversary();
   w.rules.mode = toMode(rules.mode());

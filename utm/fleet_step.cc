@@ -123,7 +123,8 @@ void FleetSim::advance(std::span<const int> actions) {
     if (!state_.flying(i)) continue;
     const int hits = state_.geofence_hits[i];
     moveDrone(w, state_, i, i < static_cast<int>(actions.size()) ? actions[i] : -1, ev);
-    geofence_[i] = state_.geofence_hits[i] != hits ? 1 : 0;
+    const bool outside = fleet_.tube && !fleet_.tube->contains(state_.pos[i]);
+    geofence_[i] = state_.geofence_hits[i] != hits || outside ? 1 : 0;
     if (state_.status[i] == AgentStatus::kCrashed) {
       state_.vel[i] = Vec3::Zero();
       endFlight(i, false);

@@ -6,7 +6,8 @@
 //   sense()   departures due at this step take off; the conflict detector runs on the current
 //             state (active = flying drones); the metrics account this step (formation pairs
 //             are excluded except for collisions); drones in a collision pair crash.
-//   advance() every flying drone moves by its action (utm::moveDrone), routes advance,
+//   advance() every flying drone moves by its action (utm::moveDrone; a move clamped at the
+//             airspace or ending outside Fleet::tube flags the geofence), routes advance,
 //             flights within the goal radius of their goal on the last leg land, interceptors
 //             are deactivated after one pass, when their target is gone or when their life ends;
 //             GPS errors are redrawn; the step counter advances.
@@ -15,10 +16,12 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <vector>
 
 #include "utm/conflict_detector.h"
+#include "utm/polyline_tube.h"
 #include "utm/separation_metrics.h"
 #include "utm/sim_state.h"
 #include "utm/world.h"
@@ -48,6 +51,11 @@ struct Fleet {
   ConflictParams conflict;       ///< separation thresholds of the detector and metrics
   int max_steps = 1000;          ///< run length [steps], >= 1
   double pursuit_lead_s = 0.5;   ///< interceptor pursuit lead time [s], >= 0
+  /// Polyline-tube corridors: the geofence. world.airspace is then the tube's bounding box
+  /// (moves are clamped to it, clearances see its faces) and a drone also violates the geofence
+  /// while it is outside the tube (horizontal distance from the centreline > width / 2).
+  /// Empty for box corridors (geofence = world.airspace).
+  std::optional<PolylineTube> tube;
 
   int size() const { return world.size(); }
   /// True for slots that are flights (count in goal rate, path efficiency, delay).
@@ -94,7 +102,7 @@ class FleetSim {
   std::vector<int> departure_order_;  // slots by (depart_step, slot)
   std::size_t next_departure_ = 0;
   std::vector<std::uint8_t> active_;
-  std::vector<std::uint8_t> geofence_;  // clamped during the last advance()
+  std::vector<std::uint8_t> geofence_;  // clamped or outside Fleet::tube at the last advance()
   std::vector<std::uint8_t> ended_;
   std::vector<PairEncounter> filtered_;
   int airborne_ = 0;

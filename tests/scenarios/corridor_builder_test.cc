@@ -2,10 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdint>
 #include <set>
 #include <string>
 
 #include "scenarios/corridor_loader.h"
+#include "utm/route_planner.h"
 
 namespace utm::scenario {
 namespace {
@@ -24,10 +27,8 @@ mix { cooperative: 1 noncooperative: 1 interceptor_rate: 0.5 }
 planning { octree_resolution_m: 1 }
 )";
 
-TEST(CorridorBuilderTest, SameSeedSameFleetOtherSeedOtherFleet) {
-  const CorridorScenario c = parseCorridor(kCorridor, "t.pbtxt");
-  const Fleet a = buildCorridorFleet(c, 7), b = buildCorridorFleet(c, 7),
-              d = buildCorridorFleet(c, 8);
+// Expects two fleets built from the same file and seed to be identical.
+void expectSameFleet(const Fleet& a, const Fleet& b) {
   ASSERT_EQ(a.size(), b.size());
   for (int i = 0; i < a.size(); ++i) {
     EXPECT_EQ(a.world.agents[i].id, b.world.agents[i].id);
@@ -39,11 +40,22 @@ TEST(CorridorBuilderTest, SameSeedSameFleetOtherSeedOtherFleet) {
     EXPECT_EQ(a.target[i], b.target[i]);
   }
   EXPECT_EQ(a.max_steps, b.max_steps);
+}
+
+// True when the fleets differ in size or in some drone's start or route.
+bool fleetsDiffer(const Fleet& a, const Fleet& d) {
   bool differs = a.size() != d.size();
   for (int i = 0; !differs && i < a.size(); ++i) {
-    differs = a.world.agents[i].start != d.world.agents[i].start;
+    differs = a.world.agents[i].start != d.world.agents[i].start ||
+              a.world.agents[i].route != d.world.agents[i].route;
   }
-  EXPECT_TRUE(differs);
+  return differs;
+}
+
+TEST(CorridorBuilderTest, SameSeedSameFleetOtherSeedOtherFleet) {
+  const CorridorScenario c = parseCorridor(kCorridor, "t.pbtxt");
+  expectSameFleet(buildCorridorFleet(c, 7), buildCorridorFleet(c, 7));
+  EXPECT_TRUE(fleetsDiffer(buildCorridorFleet(c, 7), buildCorridorFleet(c, 8)));
 }
 
 TEST(CorridorBuilderTest, FlightsRespectTheCorridorAndTheMix) {
@@ -115,6 +127,95 @@ TEST(CorridorBuilderTest, DensityOverrideAndFlowDemand) {
   }
   EXPECT_LE(last, 600);
   EXPECT_GT(n, 30);  // ~60 flights (+ partners) expected
+}
+
+// Z-shaped tube, 60 m wide, a post inside it next to the centreline (not on it).
+const char* kTube = R"(name: "z"
+tube {
+  centreline { x: 0 y: 0 }
+  centreline { x: 200 y: 0 }
+  centreline { x: 200 y: 150 }
+  centreline { x: 400 y: 150 }
+  width_m: 60
+}
+altitude_min_m: 20
+altitude_max_m: 40
+altitude_layers: 3
+obstacle { id: "post" cylinder { base { x: 100 y: 18 z: 0 } radius: 4 height: 70 } }
+vertiport { id: "A" position { x: 20 y: 5 z: 0 } pad_radius_m: 15 }
+vertiport { id: "B" position { x: 195 y: 75 z: 0 } pad_radius_m: 15 }
+vertiport { id: "C" position { x: 380 y: 140 z: 0 } pad_radius_m: 15 }
+demand { concurrent { flights: 40 departure_window_s: 15 } }
+mix { cooperative: 2 noncooperative: 1 interceptor_rate: 0.3 }
+planning { octree_resolution_m: 1 }
+)";
+
+// Largest horizontal distance from the centreline over the drone's whole polyline (sampled
+// every 0.1 m), in metres.
+double worstDistance(const PolylineTube& tube, const AgentSpec& a) {
+  double worst = tube.distance(a.start);
+  utm::Vec3 prev = a.start;
+  for (const utm::Vec3& p : a.route) {
+    const int n = std::max(1, static_cast<int>((p - prev).norm() / 0.1));
+    for (int k = 0; k <= n; ++k) worst = std::max(worst, tube.distance(prev + (p - prev) * k / n));
+    prev = p;
+  }
+  return worst;
+}
+
+TEST(CorridorBuilderTest, TubeRoutesStayInsideTheTubeForEverySeed) {
+  const CorridorScenario c = parseCorridor(kTube, "z.pbtxt");
+  for (const std::uint64_t seed : {1u, 2u, 3u, 4u, 5u}) {
+    const Fleet f = buildCorridorFleet(c, seed);
+    ASSERT_TRUE(f.tube.has_value());
+    const PolylineTube& tube = *f.tube;
+    EXPECT_DOUBLE_EQ(tube.halfWidth(), 30.0);
+    EXPECT_DOUBLE_EQ(tube.ceiling(), 50.0);
+    // World airspace = the tube's bounding box.
+    EXPECT_TRUE(f.world.airspace.lo.isApprox(utm::Vec3(-30, -30, 0)));
+    EXPECT_TRUE(f.world.airspace.hi.isApprox(utm::Vec3(430, 180, 50)));
+    int flights = 0;
+    for (int i = 0; i < f.size(); ++i) {
+      const AgentSpec& a = f.world.agents[i];
+      if (f.kind[i] == FlightKind::kInterceptor) {
+        EXPECT_TRUE(tube.contains(a.start)) << seed << " " << a.id;  // spawn clamped in
+        continue;
+      }
+      ++flights;
+      EXPECT_LE(worstDistance(tube, a), 30.0 + 1e-9) << seed << " " << a.id;
+      for (const utm::Vec3& p : a.route) EXPECT_TRUE(tube.contains(p)) << seed << " " << a.id;
+      // Clear of the post by half the planning margin (1 m default; the builder verifies it).
+      utm::Vec3 prev = a.start;
+      for (const utm::Vec3& p : a.route) {
+        EXPECT_GE(segmentObstacleDistance(prev, p, f.world.obstacles[0]), 0.5) << a.id;
+        prev = p;
+      }
+    }
+    EXPECT_GT(flights, 40);  // 40 flights + Friends
+  }
+}
+
+TEST(CorridorBuilderTest, TubeFleetIsDeterministicPerSeed) {
+  const CorridorScenario c = parseCorridor(kTube, "z.pbtxt");
+  expectSameFleet(buildCorridorFleet(c, 9), buildCorridorFleet(c, 9));
+  EXPECT_TRUE(fleetsDiffer(buildCorridorFleet(c, 9), buildCorridorFleet(c, 10)));
+}
+
+TEST(CorridorBuilderTest, TubeRoutesFollowTheBendsOfTheCentreline) {
+  // One flight A -> C: its cruise must pass both bends' neighbourhoods instead of the straight
+  // line from A to C (which leaves the tube).
+  std::string t = kTube;
+  t.replace(t.find("flights: 40"), 11, "flights: 60");
+  const Fleet f = buildCorridorFleet(parseCorridor(t, "z.pbtxt"), 1);
+  int long_haul = 0;
+  for (int i = 0; i < f.size(); ++i) {
+    const AgentSpec& a = f.world.agents[i];
+    if (f.kind[i] == FlightKind::kInterceptor || a.id.find("-A-C") == std::string::npos) continue;
+    ++long_haul;
+    EXPECT_GE(a.route.size(), 5u) << a.id;  // top, >= 2 bend points, cruise end, goal
+    EXPECT_FALSE(f.tube->containsSegment(a.route.front(), a.route[a.route.size() - 2]));
+  }
+  EXPECT_GT(long_haul, 0);
 }
 
 }  // namespace

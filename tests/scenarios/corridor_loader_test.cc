@@ -5,8 +5,12 @@
 #include <filesystem>
 #include <string>
 
+#include "tests/scenarios/bad_files.h"
+
 namespace utm::scenario {
 namespace {
+
+namespace fs = std::filesystem;
 
 const char* kGood = R"(name: "t"
 volume { min { x: 0 y: 0 z: 0 } max { x: 400 y: 100 z: 60 } }
@@ -77,6 +81,77 @@ TEST(CorridorLoaderTest, StockCorridorFilesLoad) {
   }
   EXPECT_GE(n, 3);
   EXPECT_THROW(loadCorridor("/nonexistent/c.pbtxt"), ScenarioError);
+}
+
+const char* kTube = R"(name: "t"
+tube {
+  centreline { x: 0 y: 0 }
+  centreline { x: 300 y: 0 }
+  centreline { x: 300 y: 200 }
+  width_m: 60
+}
+altitude_min_m: 20
+altitude_max_m: 40
+vertiport { id: "A" position { x: 20 y: 0 z: 0 } pad_radius_m: 10 }
+vertiport { id: "B" position { x: 300 y: 180 z: 0 } pad_radius_m: 10 }
+demand { concurrent { flights: 10 } }
+)";
+
+TEST(CorridorLoaderTest, AcceptsATubeWithDefaults) {
+  const CorridorScenario c = parseCorridor(kTube, "t.pbtxt");
+  ASSERT_TRUE(c.has_tube());
+  EXPECT_FALSE(c.has_volume());
+  EXPECT_EQ(c.tube().centreline_size(), 3);
+  EXPECT_DOUBLE_EQ(c.tube().width_m(), 60.0);
+  EXPECT_DOUBLE_EQ(c.tube().headroom_m(), 10.0);
+  // A pad touching the wall from inside is accepted (20 m off the centreline + 10 m = 30 m).
+  std::string t = kTube;
+  t.replace(t.find("x: 300 y: 180"), 13, "x: 280 y: 180");
+  EXPECT_NO_THROW(parseCorridor(t, "t.pbtxt"));
+}
+
+// Malformed corridor files: every file in tests/data/scenarios/bad_corridor has one row here.
+using testing::BadCase;
+
+const BadCase kBadCases[] = {
+    {"tube_one_point", 4, 3, "tube.centreline",
+     "tube.centreline: needs at least 2 points, found 1"},
+    {"tube_zero_width", 6, 3, "tube.width_m", "tube.width_m = 0: must be > 0"},
+    {"tube_negative_width", 6, 3, "tube.width_m", "tube.width_m = -40: must be > 0"},
+    {"tube_width_missing", 3, 1, "tube.width_m", "tube.width_m: missing (full tube width [m])"},
+    {"tube_zero_headroom", 7, 3, "tube.headroom_m", "tube.headroom_m = 0: must be > 0"},
+    {"tube_repeated_point", 6, 3, "tube.centreline[2]",
+     "tube.centreline[2] = (300, 0): repeats tube.centreline[1] (consecutive points must "
+     "differ)"},
+    {"tube_point_missing_y", 5, 3, "tube.centreline[1].y", "tube.centreline[1].y: missing"},
+    {"tube_vertiport_outside", 11, 21, "vertiport[1].position",
+     "vertiport[1].position = (280, 15, 0): the pad (radius 10 m) is not inside the tube (centre "
+     "15 m from the centreline, half-width 20 m, z range [0, 50])"},
+    {"tube_and_volume", 4, 6, "",
+     "Field \"tube\" is specified along with field \"volume\", another member of oneof "
+     "\"shape\"."},
+    {"tube_centreline_through_obstacle", 5, 3, "tube.centreline[1]",
+     "tube.centreline[1] = (300, 0): the centreline segment from tube.centreline[0] passes 0 m "
+     "from obstacle \"tower\" at cruise altitude 20 m"},
+    {"tube_altitude_on_ground", 8, 1, "altitude_min_m",
+     "altitude_min_m = 0: outside the open z range of the tube (0, 50)"},
+    {"volume_and_tube_missing", 1, 1, "volume", "volume: missing (the corridor needs volume"},
+};
+
+const fs::path kBadDir = fs::path(UTM_TEST_DATA) / "scenarios" / "bad_corridor";
+
+class BadCorridorTest : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(BadCorridorTest, ReportsLocatedError) {
+  testing::expectLocatedError(kBadDir, GetParam(),
+                              [](const fs::path& file) { loadCorridor(file); });
+}
+
+INSTANTIATE_TEST_SUITE_P(Files, BadCorridorTest, ::testing::ValuesIn(kBadCases),
+                         testing::badCaseName);
+
+TEST(BadCorridorFiles, EveryFileHasAnExpectation) {
+  EXPECT_GE(testing::expectOneRowPerFile(kBadDir, kBadCases), 10u);
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "scenarios/obstacles.h"
+#include "tests/scenarios/bad_files.h"
 
 namespace utm::scenario {
 namespace {
@@ -59,13 +60,7 @@ agent {
 // ---------------------------------------------------------------------------------------------
 // Malformed files: every file in tests/data/scenarios/bad has one row here.
 
-struct BadCase {
-  const char* name;  // file name without .pbtxt
-  int line;          // expected 1-based location
-  int column;
-  const char* path;    // expected field path ("" for syntax errors)
-  const char* detail;  // expected start of the message after "error: "
-};
+using testing::BadCase;
 
 const BadCase kBadCases[] = {
     // Syntax errors: the text-format parser's messages, located at the offending token.
@@ -215,38 +210,18 @@ const BadCase kBadCases[] = {
      "outputs.fcd_output = \"\": empty output path"},
 };
 
-class BadScenarioTest : public testing::TestWithParam<BadCase> {};
+class BadScenarioTest : public ::testing::TestWithParam<BadCase> {};
 
 TEST_P(BadScenarioTest, ReportsLocatedError) {
-  const BadCase& c = GetParam();
-  const fs::path file = kData / "bad" / (std::string(c.name) + ".pbtxt");
-  ASSERT_TRUE(fs::exists(file)) << file;
-  const ScenarioError e = expectError([&] { loadScenario(file); });
-  EXPECT_EQ(e.file(), file.string());
-  EXPECT_EQ(e.line(), c.line);
-  EXPECT_EQ(e.column(), c.column);
-  EXPECT_EQ(e.field_path(), c.path);
-  const std::string prefix = file.string() + ":" + std::to_string(c.line) + ":" +
-                             std::to_string(c.column) + ": error: " + c.detail;
-  EXPECT_EQ(std::string(e.what()).substr(0, prefix.size()), prefix) << e.what();
-  EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos);
+  testing::expectLocatedError(kData / "bad", GetParam(),
+                              [](const fs::path& file) { loadScenario(file); });
 }
 
-INSTANTIATE_TEST_SUITE_P(Files, BadScenarioTest, testing::ValuesIn(kBadCases),
-                         [](const testing::TestParamInfo<BadCase>& info) {
-                           return std::string(info.param.name);
-                         });
+INSTANTIATE_TEST_SUITE_P(Files, BadScenarioTest, ::testing::ValuesIn(kBadCases),
+                         testing::badCaseName);
 
 TEST(BadScenarioFiles, EveryFileHasAnExpectation) {
-  std::set<std::string> expected;
-  for (const BadCase& c : kBadCases) expected.insert(c.name);
-  EXPECT_EQ(expected.size(), std::size(kBadCases)) << "duplicate rows";
-  std::set<std::string> on_disk;
-  for (const auto& entry : fs::directory_iterator(kData / "bad")) {
-    if (entry.path().extension() == ".pbtxt") on_disk.insert(entry.path().stem().string());
-  }
-  EXPECT_EQ(on_disk, expected);
-  EXPECT_GE(on_disk.size(), 20u);
+  EXPECT_GE(testing::expectOneRowPerFile(kData / "bad", kBadCases), 20u);
 }
 
 TEST(BadScenarioFiles, MissingPathsNameTheResolvedFile) {

@@ -114,6 +114,25 @@ TEST(FleetStepTest, GeofenceClampIsAViolationEvent) {
   EXPECT_EQ(m.flights_ended, 1);  // ended by finish()
 }
 
+TEST(FleetStepTest, LeavingATubeIsAViolationEventWithoutClamping) {
+  // L-shaped tube, 20 m wide; the airspace is its bounding box (y up to 90), so a drone flying
+  // north off the first leg leaves the tube at y > 10 without touching a box face.
+  const PolylineTube tube({Vec2(0, 0), Vec2(60, 0), Vec2(60, 80)}, 20.0, 0.0, 30.0);
+  Fleet f = emptyFleet(tube.bounds());
+  f.tube = tube;
+  addCruiser(f, "out", FlightKind::kNonCooperative, Vec3(30, 0, 20), Vec3(30, 16, 20));
+  addCruiser(f, "in", FlightKind::kNonCooperative, Vec3(60, 10, 20), Vec3(60, 70, 20));
+  f.max_steps = 200;
+  FleetSim sim(f, 1);
+  const SeparationMetrics m = runForward(f, sim);
+  EXPECT_EQ(m.Summary().geofence_violations, 1);
+  EXPECT_EQ(m.flight(0).geofence_violations, 1);  // one event: flagged while outside
+  EXPECT_GT(m.flight(0).geofence_time_s, 0.3);    // y = 10.5 .. 15 at 0.75 m per 0.1 s step
+  EXPECT_EQ(m.flight(1).geofence_violations, 0);
+  EXPECT_EQ(sim.state().geofence_hits[0], 0);  // never clamped at the bounding box
+  EXPECT_EQ(m.Summary().goals_reached, 2);
+}
+
 TEST(FleetStepTest, InterceptorDeactivatesAfterOnePass) {
   Fleet f = emptyFleet();
   const int t =

@@ -1,0 +1,47 @@
+#include "scenarios/build_helpers.h"
+
+#include <utility>
+
+namespace utm::scenario {
+
+double polylineLength(const utm::Vec3& start, const std::vector<utm::Vec3>& route) {
+  double length = 0.0;
+  utm::Vec3 prev = start;
+  for (const utm::Vec3& w : route) {
+    length += (w - prev).norm();
+    prev = w;
+  }
+  return length;
+}
+
+void applySimulation(const Simulation& sim, const Sensors& sensors, utm::World& world) {
+  world.sim.dt = sim.dt_s();
+  world.sim.move_delta = sim.move_delta_m();
+  world.sim.collision_radius = sim.collision_radius_m();
+  world.sim.max_steps = sim.max_steps();
+  world.sim.evasion_range = sim.evasion_range_m();
+  world.sim.goal_radius = sim.goal_radius_m();
+  world.sim.separation_shaping = sim.separation_shaping_m();
+  world.sim.cruise_altitude = sim.cruise_altitude_m();
+  world.sensors.camera_range = sensors.camera_range_m();
+  world.sensors.lidar_range = sensors.lidar_range_m();
+  world.sensors.gps_sigma = sensors.gps_noise_sigma_m();
+  world.sensors.v2v = sensors.v2v();
+  world.sensors.ttc_cap = sensors.ttc_cap_s();
+}
+
+double layerAltitude(const CorridorScenario& c, int layer) {
+  const int layers = c.altitude_layers();
+  return layers == 1 ? 0.5 * (c.altitude_min_m() + c.altitude_max_m())
+                     : c.altitude_min_m() +
+                           (c.altitude_max_m() - c.altitude_min_m()) * layer / (layers - 1);
+}
+
+utm::PolylineTube toTube(const CorridorScenario& c) {
+  std::vector<utm::Vec2> centreline;
+  for (const Point2& p : c.tube().centreline()) centreline.emplace_back(p.x(), p.y());
+  return utm::PolylineTube(std::move(centreline), c.tube().width_m(), 0.0,
+                           c.altitude_max_m() + c.tube().headroom_m());
+}
+
+}  // namespace utm::scenario

@@ -1,0 +1,29 @@
+// Internal helpers shared by the scenario builders (world_builder.cc, corridor_builder.cc) and
+// the corridor loader, so that each conversion is written once. Not part of the public facade.
+#pragma once
+
+#include <vector>
+
+#include "scenarios/corridor.pb.h"
+#include "scenarios/scenario.pb.h"
+#include "utm/polyline_tube.h"
+#include "utm/world.h"
+
+namespace utm::scenario {
+
+/// Length [m] of the polyline start -> route[0] -> ... -> route.back() (0 for an empty route).
+double polylineLength(const utm::Vec3& start, const std::vector<utm::Vec3>& route);
+
+/// Copies the simulation constants (every Simulation field) and the sensor models into `world`.
+void applySimulation(const Simulation& sim, const Sensors& sensors, utm::World& world);
+
+/// Altitude [m] of cruise level `layer` in [0, altitude_layers): evenly spread from
+/// altitude_min_m to altitude_max_m; the band's middle when there is one layer.
+double layerAltitude(const CorridorScenario& corridor, int layer);
+
+/// The polyline tube of a corridor with a `tube` (floor z = 0, ceiling altitude_max_m +
+/// tube.headroom_m). Throws std::invalid_argument (utm::PolylineTube) on an invalid tube; call
+/// it on validated files or after checking the tube's fields (the loader does).
+utm::PolylineTube toTube(const CorridorScenario& corridor);
+
+}  // namespace utm::scenario
