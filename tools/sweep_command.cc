@@ -6,10 +6,10 @@
 // controller) and results are stored by job index.
 //
 // XAI scores (Hero only, on a deterministic sample of decisions: every 10th step, up to
-// --xai-samples per run, drones in slot order):
-//   decision transparency = 1 - mean entropy(pi(.|s)) / ln 6 (as xai/entropy_metrics.h);
-//   consistency = mean Spearman rank correlation (average ranks for ties) over the pairs of 5
-//   contiguous splits of the sample of the per-feature mean |d log pi(a*|s) / d s| (raw input).
+// --xai-samples per run, drones in slot order), computed by the xai/ library as `utm explain`
+// does: decision transparency = 1 - mean entropy(pi(.|s)) / ln 6; attribution consistency = mean
+// Spearman correlation over the pairs of 5 splits of whole flights of the per-feature mean
+// |d logit_a* / d z| (z = the policy's normalised input).
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -21,7 +21,7 @@
 #include <iostream>
 #include <mutex>
 #include <nlohmann/json.hpp>
-#include <numeric>
+#include <set>
 #include <string>
 #include <thread>
 #include <vector>
@@ -33,6 +33,11 @@
 #include "tools/commands.h"
 #include "utm/actions.h"
 #include "utm/feature_schema.h"
+#include "xai/consistency.h"
+#include "xai/decision.h"
+#include "xai/entropy_metrics.h"
+#include "xai/mlp_policy_model.h"
+#include "xai/saliency.h"
 
 namespace utm::tools {
 namespace {
@@ -52,82 +57,28 @@ struct SweepOptions {
   bool plots = true;
 };
 
-struct XaiSample {
-  double entropy_sum = 0.0;
-  int count = 0;
-  std::vector<std::vector<double>> saliency;  // per decision, per feature |grad|
-};
-
 struct Job {
   int density = 0;
   int seed = 0;
   policy::AvoidanceMode mode = policy::AvoidanceMode::kNone;
   policy::FleetRunResult result;
-  XaiSample xai;
+  std::vector<xai::Decision> decisions;  ///< sampled Hero decisions (episode = flight slot)
 };
 
-// Average ranks (1-based) with ties sharing their mean rank.
-std::vector<double> ranks(const std::vector<double>& v) {
-  std::vector<int> idx(v.size());
-  std::iota(idx.begin(), idx.end(), 0);
-  std::stable_sort(idx.begin(), idx.end(), [&](int a, int b) { return v[a] < v[b]; });
-  std::vector<double> r(v.size());
-  for (std::size_t i = 0; i < idx.size();) {
-    std::size_t j = i;
-    while (j + 1 < idx.size() && v[idx[j + 1]] == v[idx[i]]) ++j;
-    for (std::size_t k = i; k <= j; ++k) r[idx[k]] = 0.5 * (i + j) + 1.0;
-    i = j + 1;
-  }
-  return r;
-}
-
-double spearman(const std::vector<double>& a, const std::vector<double>& b) {
-  const std::vector<double> ra = ranks(a), rb = ranks(b);
-  const double n = static_cast<double>(a.size());
-  const double ma = std::accumulate(ra.begin(), ra.end(), 0.0) / n;
-  const double mb = std::accumulate(rb.begin(), rb.end(), 0.0) / n;
-  double sab = 0, saa = 0, sbb = 0;
-  for (std::size_t i = 0; i < ra.size(); ++i) {
-    sab += (ra[i] - ma) * (rb[i] - mb);
-    saa += (ra[i] - ma) * (ra[i] - ma);
-    sbb += (rb[i] - mb) * (rb[i] - mb);
-  }
-  return saa > 0 && sbb > 0 ? sab / std::sqrt(saa * sbb) : 0.0;
-}
-
-// Samples decisions of the current step into `x` (entropy and |input gradient| of log pi(a*)).
-void sampleDecisions(const policy::FleetController& c, int step, int max_samples, XaiSample& x,
-                     policy::Mlp<float>::Workspace& ws) {
-  if (step % 10 != 0 || x.count >= max_samples) return;
+// Samples the Hero decisions of the current step (every 10th step, drones in slot order, up to
+// max_samples per run). The episode id is the flight slot plus `episode_base`, so consistency
+// splits group whole flights.
+void sampleDecisions(const policy::FleetController& c, int step, int max_samples, int episode_base,
+                     std::vector<xai::Decision>& out) {
+  if (step % 10 != 0) return;
   const auto obs = c.lastObservations();
-  const policy::Actor* actor = c.hero();
-  const policy::Mlp<float>& net = actor->policy();
-  const policy::Normalizer& norm = actor->normalizer();
-  std::vector<float> raw(kHeroObsDim), in(kHeroObsDim), logits(kNumActions), w(kNumActions),
-      g(kHeroObsDim), graw(kHeroObsDim);
-  for (Eigen::Index k = 0; k < obs.cols() && x.count < max_samples; ++k) {
-    for (int d = 0; d < kHeroObsDim; ++d) raw[d] = obs(d, k);
-    norm.normalize(raw, in);
-    net.forward(in, logits, ws);
-    const float mx = *std::max_element(logits.begin(), logits.end());
-    double z = 0;
-    std::vector<double> p(kNumActions);
-    for (int a = 0; a < kNumActions; ++a) z += (p[a] = std::exp(double(logits[a]) - mx));
-    double h = 0;
-    int best = 0;
-    for (int a = 0; a < kNumActions; ++a) {
-      p[a] /= z;
-      if (p[a] > 0) h -= p[a] * std::log(p[a]);
-      if (logits[a] > logits[best]) best = a;
-    }
-    for (int a = 0; a < kNumActions; ++a) w[a] = static_cast<float>((a == best) - p[a]);
-    net.inputGradient(in, w, g, ws);
-    norm.chainGradient(raw, g, graw);
-    std::vector<double> s(kHeroObsDim);
-    for (int d = 0; d < kHeroObsDim; ++d) s[d] = std::abs(double(graw[d]));
-    x.saliency.push_back(std::move(s));
-    x.entropy_sum += h;
-    ++x.count;
+  const auto slots = c.lastCooperative();
+  for (Eigen::Index k = 0; k < obs.cols() && static_cast<int>(out.size()) < max_samples; ++k) {
+    xai::Decision d;
+    d.episode = episode_base + slots[k];
+    d.step = step;
+    d.obs.assign(obs.col(k).data(), obs.col(k).data() + kHeroObsDim);
+    out.push_back(std::move(d));
   }
 }
 
@@ -136,33 +87,24 @@ struct XaiScores {
   int decisions = 0;
 };
 
-XaiScores score(const std::vector<const XaiSample*>& samples) {
+// Decision transparency (xai/entropy_metrics.h) and attribution consistency (xai/consistency.h,
+// 5 splits of whole flights) with the `utm explain` defaults: saliency of the chosen action's
+// logit, in the network's input space. The greedy fleet controller took argmax pi.
+XaiScores score(const xai::MlpPolicyModel& model, std::vector<xai::Decision> decisions) {
   XaiScores s;
-  double hsum = 0;
-  std::vector<const std::vector<double>*> rows;
-  for (const XaiSample* x : samples) {
-    hsum += x->entropy_sum;
-    s.decisions += x->count;
-    for (const auto& r : x->saliency) rows.push_back(&r);
-  }
-  if (s.decisions == 0) return s;
-  s.transparency = 1.0 - hsum / s.decisions / std::log(double(kNumActions));
+  s.decisions = static_cast<int>(decisions.size());
+  if (decisions.empty()) return s;
+  for (auto& d : decisions) d.action = xai::greedyAction(model, d.obs);
+  xai::fillProbabilities(model, decisions);
+  s.transparency = xai::decisionTransparency(decisions, model.numActions());
   constexpr int kSplits = 5;
-  if (static_cast<int>(rows.size()) < kSplits) return s;
-  std::vector<std::vector<double>> means(kSplits, std::vector<double>(kHeroObsDim, 0.0));
-  const std::size_t n = rows.size();
-  for (int b = 0; b < kSplits; ++b) {
-    const std::size_t lo = b * n / kSplits, hi = (b + 1) * n / kSplits;
-    for (std::size_t i = lo; i < hi; ++i) {
-      for (int d = 0; d < kHeroObsDim; ++d) means[b][d] += (*rows[i])[d] / double(hi - lo);
-    }
-  }
-  double sum = 0;
-  int pairs = 0;
-  for (int a = 0; a < kSplits; ++a) {
-    for (int b = a + 1; b < kSplits; ++b, ++pairs) sum += spearman(means[a], means[b]);
-  }
-  s.consistency = sum / pairs;
+  std::set<int> flights;
+  for (const auto& d : decisions) flights.insert(d.episode);
+  if (static_cast<int>(flights.size()) < kSplits) return s;
+  xai::AttributionMatrix sal =
+      xai::saliencyMatrix(model, decisions, xai::AttributionTarget::kChosenLogit);
+  xai::scaleColumns(sal, model.inputScale());
+  s.consistency = xai::attributionConsistency(sal, decisions, kSplits).mean;
   return s;
 }
 
@@ -201,14 +143,16 @@ int runSweep(const SweepOptions& o) {
              policy::AvoidanceMode::kNone};
   }
   std::unique_ptr<policy::Actor> hero;
+  std::unique_ptr<xai::MlpPolicyModel> hero_model;
   if (std::find(modes.begin(), modes.end(), policy::AvoidanceMode::kHero) != modes.end()) {
     if (!fs::exists(o.policy)) {
       std::cerr << "utm sweep: Hero policy not found: " << o.policy
                 << " (pass --policy FILE or drop --controller hero)\n";
       return kExitBadInput;
     }
-    policy::Checkpoint ck = policy::loadCheckpoint(o.policy);
+    const policy::Checkpoint ck = policy::loadCheckpoint(o.policy);
     hero = std::make_unique<policy::Actor>(ck.policy, ck.normalizer);
+    hero_model = std::make_unique<xai::MlpPolicyModel>(ck);
   }
   // Fleets per (density, seed), built once and shared read-only by the controllers' jobs.
   const int nd = static_cast<int>(o.densities.size());
@@ -226,7 +170,6 @@ int runSweep(const SweepOptions& o) {
   std::atomic<std::size_t> next{0}, done{0};
   std::mutex io;
   auto worker = [&] {
-    policy::Mlp<float>::Workspace ws;
     for (std::size_t k; (k = next.fetch_add(1)) < jobs.size();) {
       Job& j = jobs[k];
       const int d = static_cast<int>(std::find(o.densities.begin(), o.densities.end(), j.density) -
@@ -234,8 +177,10 @@ int runSweep(const SweepOptions& o) {
       const Fleet& f = fleets[d * o.seeds + j.seed];
       policy::FleetStepHook hook;
       if (j.mode == policy::AvoidanceMode::kHero) {
-        hook = [&](const FleetSim& sim, const policy::FleetController& c) {
-          sampleDecisions(c, sim.state().step, o.xai_samples, j.xai, ws);
+        // Episode ids unique over the jobs pooled per (density, controller).
+        const int base = static_cast<int>(k) * f.size();
+        hook = [&, base](const FleetSim& sim, const policy::FleetController& c) {
+          sampleDecisions(c, sim.state().step, o.xai_samples, base, j.decisions);
         };
       }
       j.result = policy::runFleet(f, j.mode, hero.get(), deriveSeed(corridor.seed(), j.seed), hook);
@@ -264,7 +209,7 @@ int runSweep(const SweepOptions& o) {
   for (int d = 0; d < nd; ++d) {
     for (const auto m : modes) {
       std::vector<std::pair<std::string, double>> sum;
-      std::vector<const XaiSample*> xs;
+      std::vector<xai::Decision> pooled;
       for (const Job& j : jobs) {
         if (j.density != o.densities[d] || j.mode != m) continue;
         const auto list = metricList(j.result);
@@ -273,9 +218,10 @@ int runSweep(const SweepOptions& o) {
           for (auto& [k, v] : sum) v = 0;
         }
         for (std::size_t i = 0; i < list.size(); ++i) sum[i].second += list[i].second / o.seeds;
-        xs.push_back(&j.xai);
+        pooled.insert(pooled.end(), j.decisions.begin(), j.decisions.end());
       }
-      const XaiScores x = score(xs);
+      const XaiScores x =
+          m == policy::AvoidanceMode::kHero ? score(*hero_model, std::move(pooled)) : XaiScores{};
       nlohmann::json row;
       row["density"] = o.densities[d];
       row["controller"] = policy::avoidanceModeName(m);
