@@ -26,7 +26,8 @@ if(TARGET utm_tools_tests)
   target_compile_definitions(utm_tools_tests PRIVATE UTM_BINARY="$<TARGET_FILE:utm>")
   add_dependencies(utm_tools_tests utm)
   # Unit-tested pieces of the utm program itself.
-  target_sources(utm_tools_tests PRIVATE ${PROJECT_SOURCE_DIR}/tools/fcd_explainer.cc)
+  target_sources(utm_tools_tests PRIVATE ${PROJECT_SOURCE_DIR}/tools/fcd_explainer.cc
+                                         ${PROJECT_SOURCE_DIR}/tools/loaded_scenario.cc)
 endif()
 
 # Google Benchmark programs: one per file under tests/bench (not in sanitizer builds).

@@ -14,10 +14,9 @@
 #include "policy/episode_runner.h"
 #include "policy/episode_stats.h"
 #include "policy/policy_controller.h"
-#include "scenarios/loader.h"
-#include "scenarios/world_builder.h"
 #include "tools/commands.h"
 #include "tools/fcd_explainer.h"
+#include "tools/loaded_scenario.h"
 #include "tools/progress.h"
 #include "utm/fcd_writer.h"
 
@@ -101,20 +100,11 @@ void explainPolicyDrones(const scenario::Scenario& s,
 }
 
 int runScenario(const RunOptions& opt) {
-  scenario::Scenario s;
-  World world;
-  std::vector<std::unique_ptr<policy::Controller>> controllers;
-  try {
-    s = scenario::loadScenario(opt.file);
-    world = scenario::buildWorld(s, opt.file);
-    controllers = policy::makeControllers(s, world);
-  } catch (const scenario::ScenarioError& e) {
-    std::cerr << e.what() << "\n";
-    return kExitBadInput;
-  } catch (const std::exception& e) {
-    std::cerr << opt.file << ": error: " << e.what() << "\n";
-    return kExitBadInput;
-  }
+  std::optional<LoadedScenario> loaded = loadForSimulation(opt.file);
+  if (!loaded) return kExitBadInput;
+  const scenario::Scenario& s = loaded->file;
+  World& world = loaded->world;
+  std::vector<std::unique_ptr<policy::Controller>>& controllers = loaded->controllers;
   if (opt.episodes < 1) {
     std::cerr << "--episodes must be >= 1 (got " << opt.episodes << ")\n";
     return kExitBadInput;

@@ -6,11 +6,8 @@
 #include <optional>
 #include <string>
 
-#include "policy/controller_factory.h"
-#include "scenarios/loader.h"
-#include "scenarios/scenario_error.h"
-#include "scenarios/world_builder.h"
 #include "tools/commands.h"
+#include "tools/loaded_scenario.h"
 #include "tools/traci/server.h"
 #include "tools/traci/sim_backend.h"
 #include "utm/fcd_writer.h"
@@ -30,20 +27,10 @@ struct ServeOptions {
 };
 
 int serveScenario(const ServeOptions& opt) {
-  scenario::Scenario s;
-  World world;
-  std::vector<std::unique_ptr<policy::Controller>> controllers;
-  try {
-    s = scenario::loadScenario(opt.file);
-    world = scenario::buildWorld(s, opt.file);
-    controllers = policy::makeControllers(s, world);
-  } catch (const scenario::ScenarioError& e) {
-    std::cerr << e.what() << "\n";
-    return kExitBadInput;
-  } catch (const std::exception& e) {
-    std::cerr << opt.file << ": error: " << e.what() << "\n";
-    return kExitBadInput;
-  }
+  std::optional<LoadedScenario> loaded = loadForSimulation(opt.file);
+  if (!loaded) return kExitBadInput;
+  World& world = loaded->world;
+  std::vector<std::unique_ptr<policy::Controller>>& controllers = loaded->controllers;
   const std::uint64_t seed = opt.seed.value_or(world.seed);
   std::ofstream fcd_file;
   std::unique_ptr<FcdWriter> fcd;

@@ -1,0 +1,27 @@
+// A three-agent scenario file made ready to simulate, shared by `utm run` and `utm serve`.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "policy/controller.h"
+#include "scenarios/scenario.pb.h"
+#include "utm/world.h"
+
+namespace utm::tools {
+
+/// The parsed file, the World built from it and one controller per agent (index = agent).
+struct LoadedScenario {
+  scenario::Scenario file;
+  World world;
+  std::vector<std::unique_ptr<policy::Controller>> controllers;
+};
+
+/// Loads, validates and builds `path`. On failure prints the error to stderr (`file:line:col:
+/// error: ...` for scenario errors, `path: error: ...` otherwise, e.g. an unreadable
+/// checkpoint) and returns nullopt; the caller then exits with kExitBadInput.
+std::optional<LoadedScenario> loadForSimulation(const std::string& path);
+
+}  // namespace utm::tools
