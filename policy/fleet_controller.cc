@@ -1,5 +1,6 @@
 #include "policy/fleet_controller.h"
 
+#include <algorithm>
 #include <limits>
 #include <stdexcept>
 
@@ -30,6 +31,23 @@ AvoidanceMode parseAvoidanceMode(const std::string& name) {
   throw std::invalid_argument("unknown controller '" + name + "' (expected hero, mvp or none)");
 }
 
+const char* interceptorModeName(InterceptorMode m) {
+  switch (m) {
+    case InterceptorMode::kPolicy:
+      return "policy";
+    case InterceptorMode::kPursuit:
+      return "pursuit";
+  }
+  return "unknown";
+}
+
+InterceptorMode parseInterceptorMode(const std::string& name) {
+  if (name == "policy") return InterceptorMode::kPolicy;
+  if (name == "pursuit") return InterceptorMode::kPursuit;
+  throw std::invalid_argument("unknown interceptor mode '" + name +
+                              "' (expected policy or pursuit)");
+}
+
 int selectIntruder(const World& world, const SimState& state, const SpatialGrid& grid, int self,
                    int partner, std::vector<std::int32_t>& scratch) {
   const double range = world.sensors.camera_range;
@@ -56,8 +74,25 @@ int selectIntruder(const World& world, const SimState& state, const SpatialGrid&
 }
 
 FleetController::FleetController(const Fleet& fleet, AvoidanceMode mode,
-                                 std::unique_ptr<Actor> hero, const MvpOptions& mvp)
-    : fleet_(fleet), mode_(mode), hero_(std::move(hero)), mvp_(fleet.conflict, mvp) {
+                                 std::unique_ptr<Actor> hero, const MvpOptions& mvp,
+                                 InterceptorMode interceptors, std::unique_ptr<Actor> adversary)
+    : fleet_(fleet),
+      mode_(mode),
+      hero_(std::move(hero)),
+      mvp_(fleet.conflict, mvp),
+      interceptor_mode_(interceptors),
+      adversary_(std::move(adversary)) {
+  if (interceptor_mode_ == InterceptorMode::kPolicy) {
+    if (!adversary_) {
+      throw std::invalid_argument("FleetController: policy interceptors need an Adversary policy");
+    }
+    if (adversary_->obsDim() != kAdversaryObsDim || adversary_->numActions() != kNumActions) {
+      throw std::invalid_argument("FleetController: Adversary policy has " +
+                                  std::to_string(adversary_->obsDim()) + " inputs and " +
+                                  std::to_string(adversary_->numActions()) + " actions, expected " +
+                                  std::to_string(kAdversaryObsDim) + " and 6");
+    }
+  }
   if (mode_ == AvoidanceMode::kHero) {
     if (!hero_) throw std::invalid_argument("FleetController: hero mode needs a Hero policy");
     if (hero_->obsDim() != kHeroObsDim || hero_->numActions() != kNumActions) {
@@ -78,16 +113,22 @@ void FleetController::decide(const FleetSim& sim, std::span<int> actions) {
   const SimState& s = sim.state();
   const int n = fleet_.size();
   // Non-cooperative flights and interceptors.
+  interceptors_.clear();
   for (int i = 0; i < n; ++i) {
     if (!s.flying(i)) continue;
     if (fleet_.kind[i] == FlightKind::kNonCooperative) {
       actions[i] = routeFollowAction(w, s, i);
     } else if (fleet_.kind[i] == FlightKind::kInterceptor) {
-      const int t = fleet_.target[i];
+      if (interceptor_mode_ == InterceptorMode::kPolicy) {
+        interceptors_.push_back(i);
+        continue;
+      }
+      const int t = fleet_.target(i);
       const Vec3 aim = s.pos[t] + fleet_.pursuit_lead_s * s.vel[t];
       actions[i] = closestAction(w, s, i, aim);
     }
   }
+  decideInterceptors(s, actions);
   switch (mode_) {
     case AvoidanceMode::kNone:
       routeFollowAll(w, s, coop_mask_, actions);
@@ -121,16 +162,39 @@ void FleetController::decide(const FleetSim& sim, std::span<int> actions) {
   for (Eigen::Index k = 0; k < m; ++k) actions[coop_[k]] = batch_actions_[k];
 }
 
+void FleetController::decideInterceptors(const SimState& s, std::span<int> actions) {
+  if (interceptors_.empty()) return;
+  const auto m = static_cast<Eigen::Index>(interceptors_.size());
+  if (adv_obs_.cols() < m) {
+    adv_obs_.resize(kAdversaryObsDim, std::max<Eigen::Index>(m, 2 * adv_obs_.cols()));
+  }
+  for (Eigen::Index k = 0; k < m; ++k) {
+    const int i = interceptors_[k];
+    // A target that is gone (crashed at this sense()) reads as unseen; advance() then
+    // deactivates the interceptor.
+    buildAdversaryObservation(fleet_.world, s, i, fleet_.target(i),
+                              std::span<float>(adv_obs_.col(k).data(), kAdversaryObsDim));
+  }
+  adv_actions_.resize(interceptors_.size());
+  adversary_->greedyBatch(adv_obs_.leftCols(m), adv_actions_);
+  for (Eigen::Index k = 0; k < m; ++k) actions[interceptors_[k]] = adv_actions_[k];
+}
+
 }  // namespace utm::policy
 
 namespace utm::policy {
 
 FleetRunResult runFleet(const Fleet& fleet, AvoidanceMode mode, const Actor* hero,
-                        std::uint64_t seed, const FleetStepHook& hook, DetectionMode detection) {
+                        std::uint64_t seed, const FleetStepHook& hook, DetectionMode detection,
+                        InterceptorMode interceptors, const Actor* adversary) {
   FleetSim sim(fleet, seed, detection);
   FleetController controller(
       fleet, mode,
-      mode == AvoidanceMode::kHero && hero != nullptr ? std::make_unique<Actor>(*hero) : nullptr);
+      mode == AvoidanceMode::kHero && hero != nullptr ? std::make_unique<Actor>(*hero) : nullptr,
+      {}, interceptors,
+      interceptors == InterceptorMode::kPolicy && adversary != nullptr
+          ? std::make_unique<Actor>(*adversary)
+          : nullptr);
   std::vector<int> actions(fleet.size(), static_cast<int>(Action::kForwardLevel));
   FleetRunResult r;
   while (!sim.done()) {

@@ -8,9 +8,17 @@
 //   * kMvp: Modified Voltage Potential resolution (policy/mvp_controller.h).
 //   * kNone: route follower without avoidance.
 // - Non-cooperative drones follow their route.
-// - Interceptors pursue their target: closest action to target position + velocity * lead
-//   (Fleet::pursuit_lead_s). (The trained adversary policy is not used in fleets: its action
-//   frame is defined relative to the direction to World::hero, see docs/corridors.md.)
+// - Interceptors (Role::kAdversary, chasing their own AgentSpec::target) fly the chosen
+//   InterceptorMode:
+//   * kPolicy: the trained Adversary policy (e.g. policy/adversary_phase2.ckpt) on the
+//     interceptor's 18-D observation with its own target in the Hero slot
+//     (utm::buildAdversaryObservation(world, state, self, target)); the action frame faces that
+//     target (utm::referenceDirection), as the template's Adversary faces the Hero. All
+//     interceptor decisions of a step are ONE batched forward pass (Actor::greedyBatch).
+//   * kPursuit: scripted pursuit, the closest action to target position + velocity * lead
+//     (Fleet::pursuit_lead_s). The library default (no policy needed); `utm regress` uses it so
+//     that goldens never depend on retrained policies, `utm sweep` defaults to kPolicy.
+//   Interceptors are decided the same way whatever the cooperative AvoidanceMode.
 #pragma once
 
 #include <Eigen/Core>
@@ -36,6 +44,17 @@ const char* avoidanceModeName(AvoidanceMode m);
 /// Parses a name of avoidanceModeName; throws std::invalid_argument naming the value.
 AvoidanceMode parseAvoidanceMode(const std::string& name);
 
+/// How interceptors choose their actions (see the file comment).
+enum class InterceptorMode : std::uint8_t {
+  kPolicy,   ///< trained Adversary policy, one batched forward pass per step
+  kPursuit,  ///< scripted pursuit of target position + velocity * Fleet::pursuit_lead_s
+};
+
+/// "policy", "pursuit".
+const char* interceptorModeName(InterceptorMode m);
+/// Parses a name of interceptorModeName; throws std::invalid_argument naming the value.
+InterceptorMode parseInterceptorMode(const std::string& name);
+
 /// Most threatening intruder of drone `self`: among flying drones j != self, j != partner
 /// within camera_range [m] (3-D distance, true positions), the one with the smallest time to
 /// collision (utm::evaluateEncounter with the observation's collision radius, TTC cap and risk
@@ -49,9 +68,12 @@ int selectIntruder(const World& world, const SimState& state, const SpatialGrid&
 class FleetController {
  public:
   /// `hero` is required (non-null) for kHero and must take kHeroObsDim inputs and give
-  /// kNumActions outputs; throws std::invalid_argument otherwise.
+  /// kNumActions outputs; `adversary` likewise for InterceptorMode::kPolicy with
+  /// kAdversaryObsDim inputs (ignored for kPursuit); throws std::invalid_argument otherwise.
   FleetController(const Fleet& fleet, AvoidanceMode mode, std::unique_ptr<Actor> hero = nullptr,
-                  const MvpOptions& mvp = {});
+                  const MvpOptions& mvp = {},
+                  InterceptorMode interceptors = InterceptorMode::kPursuit,
+                  std::unique_ptr<Actor> adversary = nullptr);
 
   /// Writes actions (size fleet.size()) for the flying drones of `sim` after sim.sense().
   void decide(const FleetSim& sim, std::span<int> actions);
@@ -68,7 +90,19 @@ class FleetController {
   Actor* hero() { return hero_.get(); }
   const Actor* hero() const { return hero_.get(); }
 
+  InterceptorMode interceptorMode() const { return interceptor_mode_; }
+  /// kPolicy: the interceptor observations of the last decide() (kAdversaryObsDim x count, one
+  /// column per flying interceptor, in slot order) and their slots.
+  Eigen::Ref<const Eigen::MatrixXf> lastInterceptorObservations() const {
+    return adv_obs_.leftCols(static_cast<Eigen::Index>(interceptors_.size()));
+  }
+  std::span<const int> lastInterceptors() const { return interceptors_; }
+  const Actor* adversary() const { return adversary_.get(); }
+
  private:
+  /// kPolicy: batched Adversary decisions of the flying interceptors.
+  void decideInterceptors(const SimState& s, std::span<int> actions);
+
   const Fleet& fleet_;
   AvoidanceMode mode_;
   std::unique_ptr<Actor> hero_;
@@ -80,6 +114,11 @@ class FleetController {
   std::vector<int> batch_actions_;
   std::vector<std::int32_t> scratch_;
   Eigen::MatrixXf obs_;
+  InterceptorMode interceptor_mode_;
+  std::unique_ptr<Actor> adversary_;
+  std::vector<int> interceptors_;  // kPolicy: flying interceptors of the last decide()
+  std::vector<int> adv_actions_;
+  Eigen::MatrixXf adv_obs_;
 };
 
 }  // namespace utm::policy
@@ -97,11 +136,14 @@ struct FleetRunResult {
 /// Called after every decide() with the sim and the controller (e.g. to sample decisions).
 using FleetStepHook = std::function<void(const FleetSim&, const FleetController&)>;
 
-/// Runs `fleet` to the end with cooperative drones in `mode`: sense, decide, advance until
-/// done(), then finish(). `hero` (kHero only) is copied, so one prototype can serve many runs
-/// and threads. Same inputs -> identical result.
+/// Runs `fleet` to the end with cooperative drones in `mode` and interceptors in `interceptors`:
+/// sense, decide, advance until done(), then finish(). `hero` (kHero only) and `adversary`
+/// (InterceptorMode::kPolicy only) are copied, so one prototype can serve many runs and threads.
+/// Same inputs -> identical result.
 FleetRunResult runFleet(const Fleet& fleet, AvoidanceMode mode, const Actor* hero,
                         std::uint64_t seed, const FleetStepHook& hook = {},
-                        DetectionMode detection = DetectionMode::kGrid);
+                        DetectionMode detection = DetectionMode::kGrid,
+                        InterceptorMode interceptors = InterceptorMode::kPursuit,
+                        const Actor* adversary = nullptr);
 
 }  // namespace utm::policy

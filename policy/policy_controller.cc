@@ -26,7 +26,7 @@ void PolicyController::observe(const World& world, const SimState& state, int se
                                std::vector<float>& obs) const {
   if (role_ == PolicyRole::kAdversary) {
     obs.resize(kAdversaryObsDim);
-    buildAdversaryObservation(world, state, self, world.hero, obs);
+    buildAdversaryObservation(world, state, self, world.adversaryTarget(self), obs);
     return;
   }
   obs.resize(kHeroObsDim);

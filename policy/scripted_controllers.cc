@@ -30,7 +30,7 @@ int RouteFollower::act(const World& world, const SimState& state, int self, Rng&
 }
 
 int PursuitInterceptor::act(const World& world, const SimState& state, int self, Rng& /*rng*/) {
-  const int h = world.hero;
+  const int h = world.adversaryTarget(self);  // the Hero in the template
   const Vec3 target = (h >= 0 && state.flying(h)) ? Vec3(state.pos[h] + lead_time_s_ * state.vel[h])
                                                   : world.rules.target_zone;
   return closestAction(world, state, self, target);

@@ -150,7 +150,6 @@ Fleet buildCorridorFleet(const CorridorScenario& c, std::uint64_t seed,
     fleet.kind.push_back(kind);
     fleet.depart_step.push_back(depart);
     fleet.partner.push_back(partner);
-    fleet.target.push_back(-1);
     fleet.expire_step.push_back(-1);
     return static_cast<int>(w.agents.size()) - 1;
   };
@@ -273,13 +272,12 @@ Fleet buildCorridorFleet(const CorridorScenario& c, std::uint64_t seed,
       const int spawn_step = std::max(0, steps(arrive - dist / speed));
       AgentSpec spec;
       spec.id = fmt::format("i{}-{}", count++, a.id);
-      spec.role =
-          utm::Role::kFriend;  // not kAdversary: referenceDirection aims those at World::hero
+      spec.role = utm::Role::kAdversary;  // action frame faces spec.target (referenceDirection)
+      spec.target = t;
       spec.start = spawn;
       spec.goal = enc;
       spec.route = {enc};
       const int slot = push(spec, FlightKind::kInterceptor, spawn_step, -1);
-      fleet.target[slot] = t;
       fleet.expire_step[slot] = spawn_step + steps(3.0 * dist / speed + 10.0);
       last_depart = std::max(last_depart, spawn_step);
     }

@@ -1,7 +1,8 @@
 // `utm bench-fleet [--json]`: cost of one full fleet step (conflict detection + intruder
-// selection + observations + one batched Hero forward pass + kinematics) at 100, 1,000 and
-// 10,000 drones at constant density, single-threaded; the same step with brute-force all-pairs
-// conflict detection, and the ratio. Figures: docs/corridors.md.
+// selection + observations + one batched Hero forward pass + one batched Adversary forward pass
+// for the interceptors + kinematics) at 100, 1,000 and 10,000 drones at constant density,
+// single-threaded; the same step with brute-force all-pairs conflict detection, and the ratio.
+// Figures: docs/corridors.md.
 #include <fmt/format.h>
 
 #include <chrono>
@@ -11,6 +12,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <numbers>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -33,11 +35,15 @@ struct FleetBenchOptions {
   int steps = 10;
   int bruteforce_steps = 3;
   std::string policy = "policy/hero_scenario2.ckpt";
+  std::string adversary_policy = "policy/adversary_phase2.ckpt";
+  double interceptor_share = 0.05;  ///< share of the N drones that are interceptors, [0, 1)
 };
 
-/// N cooperative drones (formation pairs) cruising on straight routes at three levels over a
-/// square whose side keeps `density` drones per km^2.
-Fleet syntheticFleet(int n, double density_per_km2, std::uint64_t seed) {
+/// N drones over a square whose side keeps `density` drones per km^2: round(share x N)
+/// interceptors (Adversary policy), each spawned 30 m abeam of a cooperative drone it chases
+/// (out of the 4 m pass radius for the whole benchmark), the rest cooperative drones (formation
+/// pairs) cruising on straight routes at three levels.
+Fleet syntheticFleet(int n, double density_per_km2, double interceptor_share, std::uint64_t seed) {
   const double side = std::sqrt(n / (density_per_km2 * 1e-6));
   Fleet f;
   World& w = f.world;
@@ -46,7 +52,9 @@ Fleet syntheticFleet(int n, double density_per_km2, std::uint64_t seed) {
   w.clearance = std::make_shared<const ClearanceMap>(w.airspace, w.obstacles, 1.0);
   w.hero = w.friend_ = w.adversary = -1;
   Rng rng(seed);
-  for (int i = 0; i < n; ++i) {
+  const int interceptors = static_cast<int>(std::lround(interceptor_share * n));
+  const int coop = n - interceptors;
+  for (int i = 0; i < coop; ++i) {
     AgentSpec a;
     a.id = fmt::format("d{}", i);
     const bool wing = (i % 2 == 1);
@@ -71,8 +79,26 @@ Fleet syntheticFleet(int n, double density_per_km2, std::uint64_t seed) {
     w.agents.push_back(a);
     f.kind.push_back(FlightKind::kCooperative);
     f.depart_step.push_back(0);
-    f.partner.push_back(wing ? i - 1 : (i + 1 < n ? i + 1 : -1));
-    f.target.push_back(-1);
+    f.partner.push_back(wing ? i - 1 : (i + 1 < coop ? i + 1 : -1));
+    f.expire_step.push_back(-1);
+  }
+  for (int k = 0; k < interceptors && coop > 0; ++k) {
+    const AgentSpec& t = w.agents[(2 * k) % coop];
+    const Vec3 dir = (t.goal - t.start).normalized();
+    AgentSpec a;
+    a.id = fmt::format("i{}", k);
+    a.role = Role::kAdversary;
+    a.target = (2 * k) % coop;
+    a.start = (t.start + 30.0 * Vec3(-dir.y(), dir.x(), 0.0))
+                  .cwiseMax(w.airspace.lo)
+                  .cwiseMin(w.airspace.hi);
+    a.goal = t.start + 30.0 * dir;  // encounter point (frame only while the target is gone)
+    a.route = {a.goal};
+    a.nominal_length = (a.goal - a.start).norm();
+    w.agents.push_back(a);
+    f.kind.push_back(FlightKind::kInterceptor);
+    f.depart_step.push_back(0);
+    f.partner.push_back(-1);
     f.expire_step.push_back(-1);
   }
   f.max_steps = 1000000;
@@ -84,9 +110,12 @@ struct Timing {
   std::size_t candidates = 0, encounters = 0;
 };
 
-Timing timeSteps(const Fleet& f, const policy::Actor& hero, DetectionMode mode, int steps) {
+Timing timeSteps(const Fleet& f, const policy::Actor& hero, const policy::Actor& adversary,
+                 DetectionMode mode, int steps) {
   FleetSim sim(f, 1, mode);
-  policy::FleetController c(f, policy::AvoidanceMode::kHero, std::make_unique<policy::Actor>(hero));
+  policy::FleetController c(f, policy::AvoidanceMode::kHero, std::make_unique<policy::Actor>(hero),
+                            {}, policy::InterceptorMode::kPolicy,
+                            std::make_unique<policy::Actor>(adversary));
   std::vector<int> actions(f.size(), static_cast<int>(Action::kForwardLevel));
   for (int k = 0; k < 3; ++k) {  // warm-up: velocities set, buffers sized
     sim.sense();
@@ -117,36 +146,52 @@ Timing timeSteps(const Fleet& f, const policy::Actor& hero, DetectionMode mode, 
   return t;
 }
 
-int runFleetBench(const FleetBenchOptions& o) {
-  std::unique_ptr<policy::Actor> hero;
-  std::string policy_source = "fresh orthogonal init (no checkpoint found)";
-  if (std::filesystem::exists(o.policy)) {
-    policy::Checkpoint ck = policy::loadCheckpoint(o.policy);
-    hero = std::make_unique<policy::Actor>(ck.policy, ck.normalizer);
-    policy_source = o.policy;
-  } else {
-    hero = std::make_unique<policy::Actor>(
-        policy::Mlp<float>::orthogonal(policy::paperSizes(kHeroObsDim, kNumActions), std::sqrt(2.0),
-                                       0.01, 1),
-        policy::Normalizer(kHeroObsDim));
+/// The checkpoint at `path`, or a fresh orthogonal net with `inputs` inputs when it is missing
+/// (`source` names which).
+std::unique_ptr<policy::Actor> loadOrFresh(const std::string& path, int inputs,
+                                           std::string& source) {
+  if (std::filesystem::exists(path)) {
+    policy::Checkpoint ck = policy::loadCheckpoint(path);
+    source = path;
+    return std::make_unique<policy::Actor>(ck.policy, ck.normalizer);
   }
+  source = "fresh orthogonal init (no checkpoint found)";
+  return std::make_unique<policy::Actor>(
+      policy::Mlp<float>::orthogonal(policy::paperSizes(inputs, kNumActions), std::sqrt(2.0), 0.01,
+                                     1),
+      policy::Normalizer(inputs));
+}
+
+int runFleetBench(const FleetBenchOptions& o) {
+  if (!(o.interceptor_share >= 0.0 && o.interceptor_share < 1.0)) {
+    throw std::invalid_argument("--interceptors must be in [0, 1)");
+  }
+  std::string policy_source, adversary_source;
+  const auto hero = loadOrFresh(o.policy, kHeroObsDim, policy_source);
+  const auto adversary = loadOrFresh(o.adversary_policy, kAdversaryObsDim, adversary_source);
   nlohmann::json out;
   out["fleet"]["density_per_km2"] = o.density_per_km2;
   out["fleet"]["policy"] = policy_source;
+  out["fleet"]["adversary_policy"] = adversary_source;
+  out["fleet"]["interceptor_share"] = o.interceptor_share;
   out["fleet"]["threads"] = 1;
   if (!o.json) {
     std::cout << fmt::format(
-        "Fleet step at {} drones/km^2, single thread, policy: {}\n"
+        "Fleet step at {} drones/km^2 ({:.0f} % interceptors), single thread, policy: {}, "
+        "adversary policy: {}\n"
         "{:>7} {:>10} {:>10} {:>10} {:>10} {:>12} {:>12} {:>12} {:>8}\n",
-        o.density_per_km2, policy_source, "drones", "step_ms", "detect", "decide", "move",
-        "us/drone", "candidates", "brute_ms", "ratio");
+        o.density_per_km2, 100.0 * o.interceptor_share, policy_source, adversary_source, "drones",
+        "step_ms", "detect", "decide", "move", "us/drone", "candidates", "brute_ms", "ratio");
   }
   for (const int n : o.sizes) {
-    const Fleet f = syntheticFleet(n, o.density_per_km2, 42);
-    const Timing g = timeSteps(f, *hero, DetectionMode::kGrid, o.steps);
-    const Timing b =
-        timeSteps(f, *hero, DetectionMode::kBruteForce, n >= 10000 ? o.bruteforce_steps : o.steps);
+    const Fleet f = syntheticFleet(n, o.density_per_km2, o.interceptor_share, 42);
+    const Timing g = timeSteps(f, *hero, *adversary, DetectionMode::kGrid, o.steps);
+    const Timing b = timeSteps(f, *hero, *adversary, DetectionMode::kBruteForce,
+                               n >= 10000 ? o.bruteforce_steps : o.steps);
     nlohmann::json& j = out["fleet"][std::to_string(n)];
+    int interceptors = 0;
+    for (const FlightKind k : f.kind) interceptors += k == FlightKind::kInterceptor;
+    j["interceptors"] = interceptors;
     j["step_ms"] = g.step_ms;
     j["detect_ms"] = g.detect_ms;
     j["decide_ms"] = g.decide_ms;
@@ -187,6 +232,11 @@ void addFleetBenchCommand(CLI::App& app, int& exit_code) {
       ->check(CLI::PositiveNumber);
   cmd->add_option("--steps", o->steps, "timed steps per size")->check(CLI::PositiveNumber);
   cmd->add_option("--policy", o->policy, "Hero checkpoint (fresh net when missing)");
+  cmd->add_option("--adversary-policy", o->adversary_policy,
+                  "Adversary checkpoint for the interceptors (fresh net when missing)");
+  cmd->add_option("--interceptors", o->interceptor_share,
+                  "share of the drones that are interceptors, [0, 1)")
+      ->capture_default_str();
   cmd->callback([o, &exit_code] {
     try {
       exit_code = runFleetBench(*o);

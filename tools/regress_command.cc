@@ -2,8 +2,8 @@
 // (three-agent scenarios; corridor scenarios are named NAME.corridor.pbtxt) with a golden file
 // NAME.golden.json beside it is run and its metrics compared with the golden values:
 //   three-agent: one episode with the scenario's own (scripted) controllers and seed;
-//   corridor: the fleet from the file's seed, once with MVP and once with "none" (scripted
-//   baselines, so goldens never depend on retrained policies).
+//   corridor: the fleet from the file's seed, once with MVP and once with "none", interceptors
+//   in pursuit (scripted baselines, so goldens never depend on retrained policies).
 // A metric passes when |actual - golden| <= abs + rel * |golden| (tolerances stored in the
 // golden file, default abs 1e-9, rel 1e-6; counts are compared the same way, i.e. exactly).
 // Prints one line per scenario (PASS / FAIL / NEW with the first metric that moved) and exits 1
@@ -66,8 +66,10 @@ Metrics runCorridor(const fs::path& file) {
   Metrics out;
   out["drones"] = fleet.size();
   for (const auto mode : {policy::AvoidanceMode::kMvp, policy::AvoidanceMode::kNone}) {
+    // Scripted interceptors (pursuit), so that goldens never depend on retrained policies.
     const policy::FleetRunResult r =
-        policy::runFleet(fleet, mode, nullptr, deriveSeed(c.seed(), 0));
+        policy::runFleet(fleet, mode, nullptr, deriveSeed(c.seed(), 0), {}, DetectionMode::kGrid,
+                         policy::InterceptorMode::kPursuit);
     const RunMetrics& m = r.metrics;
     const std::string p = std::string(policy::avoidanceModeName(mode)) + ".";
     out[p + "steps"] = r.steps;

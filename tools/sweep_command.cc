@@ -1,5 +1,7 @@
 // `utm sweep CORRIDOR --densities LIST [--seeds N] [--controller hero|mvp|none]... --out DIR
-// [--json] [--threads N] [--policy FILE]`: runs every density x seed x controller of a corridor,
+// [--json] [--threads N] [--policy FILE] [--interceptor policy|pursuit] [--adversary-policy
+// FILE]`: runs every density x seed x controller of a corridor (interceptors fly the Adversary
+// policy by default, policy::InterceptorMode),
 // writes DIR/sweep.csv and DIR/sweep.json (every metric per density and controller, mean over
 // seeds) with the XAI scores per density, and PNG plots through tools/plot_sweep.py.
 // Results are identical at any thread count: every job's inputs depend only on (density, seed,
@@ -48,6 +50,8 @@ struct SweepOptions {
   bool json = false;
   int threads = 1;
   std::string policy = "policy/hero_scenario2.ckpt";
+  std::string interceptor = "policy";  ///< policy::InterceptorMode name
+  std::string adversary_policy = "policy/adversary_phase2.ckpt";
   int xai_samples = 2000;
   bool plots = true;
 };
@@ -210,6 +214,22 @@ int runSweep(const SweepOptions& o) {
     policy::Checkpoint ck = policy::loadCheckpoint(o.policy);
     hero = std::make_unique<policy::Actor>(ck.policy, ck.normalizer);
   }
+  const policy::InterceptorMode interceptors = policy::parseInterceptorMode(o.interceptor);
+  std::unique_ptr<policy::Actor> adversary;
+  if (interceptors == policy::InterceptorMode::kPolicy) {
+    if (!fs::exists(o.adversary_policy)) {
+      std::cerr << "utm sweep: Adversary policy not found: " << o.adversary_policy
+                << " (pass --adversary-policy FILE or --interceptor pursuit)\n";
+      return kExitBadInput;
+    }
+    policy::Checkpoint ck = policy::loadCheckpoint(o.adversary_policy);
+    if (ck.role != policy::PolicyRole::kAdversary) {
+      std::cerr << "utm sweep: --adversary-policy " << o.adversary_policy
+                << " is not an Adversary checkpoint\n";
+      return kExitBadInput;
+    }
+    adversary = std::make_unique<policy::Actor>(ck.policy, ck.normalizer);
+  }
   // Fleets per (density, seed), built once and shared read-only by the controllers' jobs.
   const int nd = static_cast<int>(o.densities.size());
   std::vector<Fleet> fleets(nd * o.seeds);
@@ -238,7 +258,8 @@ int runSweep(const SweepOptions& o) {
           sampleDecisions(c, sim.state().step, o.xai_samples, j.xai, ws);
         };
       }
-      j.result = policy::runFleet(f, j.mode, hero.get(), deriveSeed(corridor.seed(), j.seed), hook);
+      j.result = policy::runFleet(f, j.mode, hero.get(), deriveSeed(corridor.seed(), j.seed), hook,
+                                  DetectionMode::kGrid, interceptors, adversary.get());
       const std::size_t n = ++done;
       std::lock_guard<std::mutex> lock(io);
       std::cerr << fmt::format(
@@ -259,6 +280,8 @@ int runSweep(const SweepOptions& o) {
   out["corridor"] = o.corridor;
   out["seeds"] = o.seeds;
   out["policy"] = hero ? o.policy : "";
+  out["interceptors"] = policy::interceptorModeName(interceptors);
+  out["adversary_policy"] = adversary ? o.adversary_policy : "";
   std::ofstream csv(fs::path(o.out) / "sweep.csv");
   bool header = false;
   for (int d = 0; d < nd; ++d) {
@@ -339,6 +362,13 @@ void addSweepCommand(CLI::App& app, int& exit_code) {
   cmd->add_flag("--json", o->json, "print the JSON table");
   cmd->add_option("--threads", o->threads, "parallel runs")->check(CLI::PositiveNumber);
   cmd->add_option("--policy", o->policy, "Hero checkpoint");
+  cmd->add_option("--interceptor", o->interceptor,
+                  "interceptors fly the Adversary policy or scripted pursuit")
+      ->check(CLI::IsMember({"policy", "pursuit"}))
+      ->capture_default_str();
+  cmd->add_option("--adversary-policy", o->adversary_policy,
+                  "Adversary checkpoint (--interceptor policy)")
+      ->capture_default_str();
   cmd->add_option("--xai-samples", o->xai_samples, "sampled Hero decisions per run");
   cmd->add_flag("!--no-plots", o->plots, "skip the PNG plots");
   cmd->callback([o, &exit_code] {

@@ -36,7 +36,7 @@ void UtmEnv::setAdversaryPolicy(const policy::Actor& actor) { adversary_policy_.
 void UtmEnv::observeLearner(std::span<float> obs) const {
   const World& w = *world_;
   if (phase_ == Phase::kPhase2) {
-    buildAdversaryObservation(w, state_, w.adversary, w.hero, obs);
+    buildAdversaryObservation(w, state_, w.adversary, w.adversaryTarget(w.adversary), obs);
   } else {
     buildHeroObservation(w, state_, w.hero, w.adversary, w.friend_, obs);
   }
@@ -48,7 +48,7 @@ int UtmEnv::otherAction(int i) {
   if (role == Role::kAdversary) {
     if (!adversary_policy_) return pursuit_.act(w, state_, i, scripted_rng_);
     scratch_.resize(kAdversaryObsDim);
-    buildAdversaryObservation(w, state_, i, w.hero, scratch_);
+    buildAdversaryObservation(w, state_, i, w.adversaryTarget(i), scratch_);
     return adversary_policy_->greedy(scratch_);
   }
   // Hero (phase 2) or a Friend: the Hero observation from the drone's own point of view.

@@ -24,21 +24,27 @@ const char* flightKindName(FlightKind k) {
 
 void Fleet::validate() const {
   const std::size_t n = world.agents.size();
-  if (kind.size() != n || depart_step.size() != n || partner.size() != n || target.size() != n ||
+  if (kind.size() != n || depart_step.size() != n || partner.size() != n ||
       expire_step.size() != n) {
     throw std::invalid_argument("Fleet: per-drone vectors must have " + std::to_string(n) +
                                 " entries");
   }
   if (max_steps < 1) throw std::invalid_argument("Fleet: max_steps must be >= 1");
   for (std::size_t i = 0; i < n; ++i) {
-    const int p = partner[i], t = target[i];
+    const int p = partner[i], t = world.agents[i].target;
     if (p < -1 || p >= static_cast<int>(n) || p == static_cast<int>(i)) {
       throw std::invalid_argument("Fleet: drone " + std::to_string(i) + " has partner " +
                                   std::to_string(p));
     }
-    if (t < -1 || t >= static_cast<int>(n) || (kind[i] == FlightKind::kInterceptor && t < 0)) {
+    const bool interceptor = kind[i] == FlightKind::kInterceptor;
+    if (t < -1 || t >= static_cast<int>(n) || t == static_cast<int>(i) || interceptor != (t >= 0)) {
       throw std::invalid_argument("Fleet: drone " + std::to_string(i) + " has target " +
                                   std::to_string(t));
+    }
+    if (interceptor != (world.agents[i].role == Role::kAdversary)) {
+      throw std::invalid_argument("Fleet: drone " + std::to_string(i) +
+                                  (interceptor ? " is an interceptor without role Adversary"
+                                               : " has role Adversary but is no interceptor"));
     }
     if (depart_step[i] < 0) throw std::invalid_argument("Fleet: negative depart_step");
     if (world.agents[i].route.empty()) {
@@ -134,7 +140,7 @@ void FleetSim::advance(std::span<const int> actions) {
     if (!state_.flying(i)) continue;
     const AgentSpec& a = w.agents[i];
     if (fleet_.kind[i] == FlightKind::kInterceptor) {
-      const int t = fleet_.target[i];
+      const int t = fleet_.target(i);
       bool stop = !state_.flying(t) ||
                   (fleet_.expire_step[i] >= 0 && state_.step + 1 >= fleet_.expire_step[i]);
       const double d = (state_.pos[t] - state_.pos[i]).norm();

@@ -29,21 +29,22 @@ namespace utm {
 enum class FlightKind : std::uint8_t {
   kCooperative,     ///< runs the avoidance controller (Hero policy / MVP / none)
   kNonCooperative,  ///< flies its nominal route, ignores other traffic
-  kInterceptor,     ///< adversarial interceptor chasing Fleet::target
+  kInterceptor,     ///< adversarial interceptor (Role::kAdversary) chasing AgentSpec::target
 };
 
 /// Name of a kind ("cooperative", "noncooperative", "interceptor").
 const char* flightKindName(FlightKind k);
 
-/// A generated fleet: the World (one AgentSpec per drone, every spec has a route; interceptors
-/// have a one-point route = their planned encounter point, which only orients their action
-/// frame) plus per-drone fleet data. All vectors have world.size() entries.
+/// A generated fleet: the World (one AgentSpec per drone, every spec has a route) plus per-drone
+/// fleet data. All vectors have world.size() entries. Interceptors are Role::kAdversary agents
+/// whose AgentSpec::target is the slot they chase (so utm::referenceDirection faces their own
+/// target, as the template's Adversary faces the Hero); their one-point route = the planned
+/// encounter point orients their action frame only while the target is not flying.
 struct Fleet {
   World world;
   std::vector<FlightKind> kind;
   std::vector<int> depart_step;  ///< step at which the drone takes off, >= 0
   std::vector<int> partner;      ///< formation partner (cooperative pairs), -1 if none
-  std::vector<int> target;       ///< interceptors: drone slot they chase; -1 otherwise
   std::vector<int> expire_step;  ///< interceptors: step at which they give up; -1 otherwise
   ConflictParams conflict;       ///< separation thresholds of the detector and metrics
   int max_steps = 1000;          ///< run length [steps], >= 1
@@ -52,7 +53,10 @@ struct Fleet {
   int size() const { return world.size(); }
   /// True for slots that are flights (count in goal rate, path efficiency, delay).
   bool isFlight(int i) const { return kind[i] != FlightKind::kInterceptor; }
-  /// Throws std::invalid_argument when a vector size or an index is inconsistent.
+  /// Interceptors: the drone slot they chase (world.agents[i].target); -1 otherwise.
+  int target(int i) const { return world.agents[i].target; }
+  /// Throws std::invalid_argument when a vector size or an index is inconsistent (also: an
+  /// interceptor that is not Role::kAdversary or has no target, a target on another kind).
   void validate() const;
 };
 

@@ -52,8 +52,8 @@ SimState resetState(const World& world, std::uint64_t seed) {
   }
   for (int i = 0; i < n; ++i) {
     const AgentSpec& a = world.agents[i];
-    const Vec3 target =
-        (a.role == Role::kAdversary && world.hero >= 0) ? s.pos[world.hero] : a.goal;
+    const int chased = a.role == Role::kAdversary ? world.adversaryTarget(i) : -1;
+    const Vec3 target = chased >= 0 ? s.pos[chased] : a.goal;
     s.heading[i] = horizontalUnit(target - s.pos[i], Vec3::UnitX());
   }
   if (world.sensors.gps_sigma > 0.0) {

@@ -66,7 +66,8 @@ struct SimState {
 };
 
 /// Starts an episode: places every drone at its start (plus the world's start jitter), points
-/// headings at the goal (Hero/Friend) or the Hero (Adversary), draws the first GPS errors.
+/// headings at the goal (Hero/Friend) or the drone it chases (Adversary:
+/// World::adversaryTarget, the Hero in the template), draws the first GPS errors.
 /// Equal `seed`s give identical states.
 SimState resetState(const World& world, std::uint64_t seed);
 

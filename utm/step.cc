@@ -42,11 +42,11 @@ void moveDrone(const World& world, SimState& s, int i, int action, StepEvents& e
 namespace {
 
 void updateAdversary(const World& world, SimState& s, int i, StepEvents& ev) {
-  const int h = world.hero;
+  const int h = world.adversaryTarget(i);  // the Hero in the template
   if (h < 0 || !s.flying(h)) return;
   const AdversaryParams& rules = world.rules;
   const double d = (s.pos[i] - s.pos[h]).norm();
-  if (d <= world.sim.evasion_range) s.engaged = true;
+  if (h == world.hero && d <= world.sim.evasion_range) s.engaged = true;
   if (d < rules.pass_radius) {
     s.in_pass[i] = 1;
     return;
@@ -55,10 +55,11 @@ void updateAdversary(const World& world, SimState& s, int i, StepEvents& ev) {
   s.in_pass[i] = 0;
   ++s.passes[i];
   ev.pass_completed = true;
-  const AgentSpec& hero = world.agents[h];
+  const AgentSpec& target = world.agents[h];
   Vec3 reposition = Vec3::Zero();
   if (rules.mode == AdversaryMode::kPersistent) {
-    reposition = pointAlongRemainingRoute(hero, s.waypoint[h], s.pos[h], rules.reposition_fraction);
+    reposition =
+        pointAlongRemainingRoute(target, s.waypoint[h], s.pos[h], rules.reposition_fraction);
   }
   // A reposition point inside the pass radius (the Hero is about to land) leaves no room for
   // another pass: the adversary deactivates instead of appearing on top of the Hero.
@@ -112,7 +113,9 @@ void checkHero(const World& world, SimState& s) {
 Vec3 referenceDirection(const World& world, const SimState& state, int i) {
   const AgentSpec& a = world.agents[i];
   if (a.role == Role::kAdversary) {
-    if (world.hero >= 0 && state.flying(world.hero)) return state.pos[world.hero] - state.pos[i];
+    const int t = world.adversaryTarget(i);
+    if (t >= 0 && state.flying(t)) return state.pos[t] - state.pos[i];
+    if (!a.route.empty()) return a.route[state.waypoint[i]] - state.pos[i];  // fleet interceptor
     return world.rules.target_zone - state.pos[i];
   }
   if (a.route.empty()) return a.goal - state.pos[i];

@@ -17,7 +17,10 @@ struct StepEvents {
 };
 
 /// Reference direction of drone `i` (not normalised): toward its next waypoint (Hero/Friend) or
-/// toward the Hero (Adversary; toward the target zone when there is no flying Hero).
+/// toward the drone it chases, World::adversaryTarget(i) (Adversary: the Hero in the template,
+/// AgentSpec::target for fleet interceptors). Without a flying target: toward the adversary's
+/// next route point when it has a route (fleet interceptors: their encounter point), else
+/// toward rules.target_zone.
 Vec3 referenceDirection(const World& world, const SimState& state, int i);
 
 /// Moves flying drone `i` by `action` (out-of-range: forward-level) for one step: clamps the
@@ -26,9 +29,10 @@ Vec3 referenceDirection(const World& world, const SimState& state, int i);
 /// The building block of step() and of fleet steps. Never throws.
 void moveDrone(const World& world, SimState& state, int i, int action, StepEvents& events) noexcept;
 
-/// Persistent adversaries reposition to reposition_fraction of the Hero's remaining route after
-/// each pass; when that point lies inside the pass radius of the Hero (end of the route) the
-/// adversary deactivates instead.
+/// Adversary passes are counted against the adversary's target (World::adversaryTarget: the
+/// Hero in the template). Persistent adversaries reposition to reposition_fraction of the
+/// target's remaining route after each pass; when that point lies inside the pass radius of the
+/// target (end of the route) the adversary deactivates instead.
 /// Advances `state` by one step of world.sim.dt with `actions[i]` (0..5) for every drone i;
 /// entries of drones that are not flying are ignored, out-of-range actions count as
 /// forward-level. Order within a step: move every flying drone (clamped to the airspace, each

@@ -63,6 +63,9 @@ struct AgentSpec {
   /// Empty for the adversary.
   std::vector<Vec3> route;
   double nominal_length = 0.0;  ///< length of start + route polyline [m]
+  /// Adversary only: index of the drone it chases (its action frame and observation face it),
+  /// -1 = World::hero (the three-agent template). Fleet interceptors set their target here.
+  int target = -1;
 };
 
 /// The compiled, immutable scenario.
@@ -84,6 +87,12 @@ struct World {
 
   /// Number of drones.
   int size() const { return static_cast<int>(agents.size()); }
+  /// Drone that adversary `i` chases: agents[i].target when set (>= 0), else `hero` (the
+  /// template); -1 when there is none.
+  int adversaryTarget(int i) const {
+    const int t = agents[i].target;
+    return t >= 0 ? t : hero;
+  }
 };
 
 }  // namespace utm

@@ -2,8 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
 #include <vector>
 
+#include "policy/checkpoint.h"
 #include "policy/mlp.h"
 #include "policy/normalizer.h"
 #include "tests/utm/fleet_worlds.h"
@@ -15,12 +17,19 @@ namespace utm::policy {
 namespace {
 
 using utm::testing::addCruiser;
+using utm::testing::addInterceptor;
 using utm::testing::emptyFleet;
 
 std::unique_ptr<Actor> freshHero(std::uint64_t seed) {
   return std::make_unique<Actor>(
       Mlp<float>::orthogonal(paperSizes(kHeroObsDim, kNumActions), 1.414, 1.0, seed),
       Normalizer(kHeroObsDim));
+}
+
+std::unique_ptr<Actor> freshAdversary(std::uint64_t seed) {
+  return std::make_unique<Actor>(
+      Mlp<float>::orthogonal(paperSizes(kAdversaryObsDim, kNumActions), 1.414, 1.0, seed),
+      Normalizer(kAdversaryObsDim));
 }
 
 TEST(SelectIntruderTest, PicksSmallestTtcNotTheNearestAndSkipsThePartner) {
@@ -90,11 +99,96 @@ TEST(FleetControllerTest, HeroModeNeedsAPolicyAndParsesNames) {
   EXPECT_THROW(parseAvoidanceMode("orca"), std::invalid_argument);
 }
 
+TEST(FleetControllerTest, BatchedInterceptorDecisionsEqualSingleDecisions) {
+  Fleet f = emptyFleet();
+  std::vector<int> targets;
+  for (int k = 0; k < 6; ++k) {
+    targets.push_back(addCruiser(f, "t" + std::to_string(k), FlightKind::kNonCooperative,
+                                 Vec3(-60 + 20 * k, 10 * (k % 3), 20), Vec3(90, 10 * (k % 3), 20)));
+  }
+  for (int k = 0; k < 8; ++k) {
+    addInterceptor(f, "i" + std::to_string(k), Vec3(-40 + 13 * k, -25 + 4 * (k % 5), 18 + k % 4),
+                   targets[(k * 5) % 6], Vec3(0, 0, 20));
+  }
+  FleetSim sim(f, 1);
+  FleetController c(f, AvoidanceMode::kNone, nullptr, {}, InterceptorMode::kPolicy,
+                    freshAdversary(9));
+  Actor single(Mlp<float>::orthogonal(paperSizes(kAdversaryObsDim, kNumActions), 1.414, 1.0, 9),
+               Normalizer(kAdversaryObsDim));
+  std::vector<int> actions(f.size(), 1);
+  std::vector<float> obs(kAdversaryObsDim);
+  std::size_t decided = 0;
+  for (int step = 0; step < 30 && !sim.done(); ++step) {
+    sim.sense();
+    c.decide(sim, actions);
+    std::size_t flying = 0;
+    for (int i = 0; i < f.size(); ++i) {
+      flying += f.kind[i] == FlightKind::kInterceptor && sim.state().flying(i);
+    }
+    ASSERT_EQ(c.lastInterceptors().size(), flying);
+    for (std::size_t k = 0; k < c.lastInterceptors().size(); ++k) {
+      const int i = c.lastInterceptors()[k];
+      buildAdversaryObservation(f.world, sim.state(), i, f.target(i), obs);
+      for (int d = 0; d < kAdversaryObsDim; ++d) {
+        ASSERT_EQ(obs[d], c.lastInterceptorObservations()(d, static_cast<Eigen::Index>(k)));
+      }
+      EXPECT_EQ(actions[i], single.greedy(obs)) << "step " << step << " drone " << i;
+      ++decided;
+    }
+    sim.advance(actions);
+  }
+  EXPECT_GT(decided, 100u);
+}
+
+TEST(FleetControllerTest, InterceptorFlyingTheAdversaryPolicyClosesOnItsTarget) {
+  const Checkpoint ck =
+      loadCheckpoint(std::string(UTM_SOURCE_DIR) + "/policy/adversary_phase2.ckpt");
+  ASSERT_EQ(ck.role, PolicyRole::kAdversary);
+  // Template-like geometry: a target cruising east at 10.5 m, the interceptor 25 m away abeam
+  // of its track at 10 m. A second drone (World::hero) elsewhere must not distract it.
+  Fleet f = emptyFleet();
+  const int t =
+      addCruiser(f, "t", FlightKind::kNonCooperative, Vec3(0, 0, 10.5), Vec3(150, 0, 10.5));
+  f.world.hero =
+      addCruiser(f, "o", FlightKind::kCooperative, Vec3(0, 60, 10.5), Vec3(150, 60, 10.5));
+  const int i = addInterceptor(f, "i", Vec3(20, -20, 10), t, Vec3(20, 0, 10));
+  FleetSim sim(f, 1);
+  FleetController c(f, AvoidanceMode::kNone, nullptr, {}, InterceptorMode::kPolicy,
+                    std::make_unique<Actor>(ck.policy, ck.normalizer));
+  std::vector<int> actions(f.size(), 1);
+  const double start = (Vec3(20, -20, 10) - Vec3(0, 0, 10.5)).norm();
+  double closest = start, at10 = start;
+  for (int k = 0; k < 40; ++k) {
+    sim.sense();
+    if (!sim.state().flying(i)) break;  // pass completed (or a collision)
+    c.decide(sim, actions);
+    const double d = (sim.state().pos[i] - sim.state().pos[t]).norm();
+    closest = std::min(closest, d);
+    if (k == 10) at10 = d;
+    sim.advance(actions);
+  }
+  EXPECT_LT(at10, start - 4.0);  // closing over the first 10 steps (28.3 -> 22.9 m)
+  EXPECT_LT(closest, 6.0);       // shipped policy: 4.7 m
+}
+
+TEST(FleetControllerTest, PolicyInterceptorsNeedAnAdversaryPolicyAndParseNames) {
+  Fleet f = emptyFleet();
+  addCruiser(f, "a", FlightKind::kCooperative, Vec3(0, 0, 20), Vec3(50, 0, 20));
+  EXPECT_THROW(FleetController(f, AvoidanceMode::kNone, nullptr, {}, InterceptorMode::kPolicy),
+               std::invalid_argument);
+  EXPECT_THROW(FleetController(f, AvoidanceMode::kNone, nullptr, {}, InterceptorMode::kPolicy,
+                               freshHero(1)),  // 36 inputs, not 18
+               std::invalid_argument);
+  EXPECT_EQ(FleetController(f, AvoidanceMode::kNone).interceptorMode(), InterceptorMode::kPursuit);
+  EXPECT_EQ(parseInterceptorMode("pursuit"), InterceptorMode::kPursuit);
+  EXPECT_EQ(std::string(interceptorModeName(parseInterceptorMode("policy"))), "policy");
+  EXPECT_THROW(parseInterceptorMode("scripted"), std::invalid_argument);
+}
+
 TEST(FleetControllerTest, InterceptorPursuesItsTarget) {
   Fleet f = emptyFleet();
   const int t = addCruiser(f, "t", FlightKind::kNonCooperative, Vec3(0, 0, 20), Vec3(100, 0, 20));
-  const int i = addCruiser(f, "i", FlightKind::kInterceptor, Vec3(40, -20, 20), Vec3(40, 0, 20));
-  f.target[i] = t;
+  const int i = addInterceptor(f, "i", Vec3(40, -20, 20), t, Vec3(40, 0, 20));
   FleetSim sim(f, 1);
   FleetController c(f, AvoidanceMode::kNone);
   std::vector<int> actions(f.size(), 1);

@@ -36,7 +36,7 @@ TEST(CorridorBuilderTest, SameSeedSameFleetOtherSeedOtherFleet) {
     EXPECT_EQ(a.depart_step[i], b.depart_step[i]);
     EXPECT_EQ(a.kind[i], b.kind[i]);
     EXPECT_EQ(a.partner[i], b.partner[i]);
-    EXPECT_EQ(a.target[i], b.target[i]);
+    EXPECT_EQ(a.target(i), b.target(i));
   }
   EXPECT_EQ(a.max_steps, b.max_steps);
   bool differs = a.size() != d.size();
@@ -58,8 +58,9 @@ TEST(CorridorBuilderTest, FlightsRespectTheCorridorAndTheMix) {
     EXPECT_GE(f.depart_step[i], 0);
     if (f.kind[i] == FlightKind::kInterceptor) {
       ++interceptors;
-      ASSERT_GE(f.target[i], 0);
-      EXPECT_NE(f.kind[f.target[i]], FlightKind::kInterceptor);
+      ASSERT_GE(f.target(i), 0);
+      EXPECT_NE(f.kind[f.target(i)], FlightKind::kInterceptor);
+      EXPECT_EQ(f.world.agents[i].role, utm::Role::kAdversary);
       // Spawned 10..20 m (+ altitude jitter) from its encounter point.
       const double d = (a.start - a.route.front()).norm();
       EXPECT_GE(d, 9.9);

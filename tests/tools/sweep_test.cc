@@ -51,6 +51,13 @@ TEST(SweepCommandTest, RejectsBadInput) {
   EXPECT_NE(run("sweep " + corridor + " --densities 0 --out /tmp/x --no-plots"), 0);
   EXPECT_NE(run("sweep " + corridor + " --densities 4 --controller orca --out /tmp/x --no-plots"),
             0);
+  const std::string none = "sweep " + corridor + " --densities 4 --controller none --no-plots ";
+  EXPECT_NE(run(none + "--out /tmp/x --interceptor scripted"), 0);
+  EXPECT_NE(run(none + "--out /tmp/x --adversary-policy /nonexistent.ckpt"), 0);
+  // A Hero checkpoint is not an Adversary policy.
+  EXPECT_NE(run(none + "--out /tmp/x --adversary-policy " + std::string(UTM_SOURCE_DIR) +
+                "/policy/hero_scenario2.ckpt"),
+            0);
 }
 
 TEST(RegressCommandTest, DetectsAMovedMetricAndUpdates) {

@@ -5,12 +5,15 @@
 #include <vector>
 
 #include "tests/utm/fleet_worlds.h"
+#include "utm/actions.h"
+#include "utm/step.h"
 
 namespace utm {
 namespace {
 
 using testing::addCruiser;
 using testing::addDrone;
+using testing::addInterceptor;
 using testing::emptyFleet;
 
 // Runs the fleet with every drone flying forward-level (action 1) until done.
@@ -118,16 +121,17 @@ TEST(FleetStepTest, InterceptorDeactivatesAfterOnePass) {
   Fleet f = emptyFleet();
   const int t =
       addCruiser(f, "target", FlightKind::kNonCooperative, Vec3(0, 0, 20), Vec3(150, 0, 20));
-  // Interceptor flying west along the target's track, 1 m to the side: one close pass.
-  const int i =
-      addCruiser(f, "int", FlightKind::kInterceptor, Vec3(60, 1.6, 20), Vec3(-100, 1.6, 20));
-  f.kind[i] = FlightKind::kInterceptor;
-  f.target[i] = t;
+  // Interceptor head-on along the target's track, 2.5 m above it (its action frame faces the
+  // target, so forward-level closes horizontally), climbing away once inside the 4 m pass
+  // radius: one close pass without a collision.
+  const int i = addInterceptor(f, "int", Vec3(60, 0, 22.5), t, Vec3(-100, 0, 22.5));
   FleetSim sim(f, 1);
   std::vector<int> actions(2, 1);
   int inactive_at = -1;
   for (int k = 0; k < 100 && !sim.done(); ++k) {
     sim.sense();
+    actions[i] = sim.state().in_pass[i] ? static_cast<int>(Action::kForwardClimb)
+                                        : static_cast<int>(Action::kForwardLevel);
     sim.advance(actions);
     if (inactive_at < 0 && sim.state().status[i] == AgentStatus::kInactive) inactive_at = k;
   }
@@ -138,6 +142,30 @@ TEST(FleetStepTest, InterceptorDeactivatesAfterOnePass) {
   sim.finish();
   // Interceptors are not flights: only the target counts in flights_ended.
   EXPECT_EQ(sim.metrics().Summary().flights_ended, 1);
+}
+
+TEST(FleetStepTest, InterceptorFrameFacesItsOwnTargetNotWorldHero) {
+  Fleet f = emptyFleet();
+  const int t =
+      addCruiser(f, "target", FlightKind::kNonCooperative, Vec3(0, 0, 20), Vec3(90, 0, 20));
+  // A World::hero that is not the interceptor's target.
+  f.world.hero = addCruiser(f, "hero", FlightKind::kCooperative, Vec3(0, 40, 20), Vec3(90, 40, 20));
+  const int hero = f.world.hero;
+  const int i = addInterceptor(f, "int", Vec3(30, -20, 22), t, Vec3(30, 0, 20));
+  FleetSim sim(f, 1);
+  std::vector<int> actions(f.size(), static_cast<int>(Action::kForwardLevel));
+  for (int k = 0; k < 5; ++k) {
+    sim.sense();
+    const SimState& s = sim.state();
+    const Vec3 r = referenceDirection(f.world, s, i);
+    EXPECT_NEAR((r - (s.pos[t] - s.pos[i])).norm(), 0.0, 1e-12) << "step " << k;
+    EXPECT_GT((r - (s.pos[hero] - s.pos[i])).norm(), 10.0);
+    sim.advance(actions);
+  }
+  // Forward-level flew level toward the target: closer to it, same altitude.
+  EXPECT_LT((sim.state().pos[i] - sim.state().pos[t]).norm(),
+            (Vec3(30, -20, 22) - Vec3(0, 0, 20)).norm());
+  EXPECT_DOUBLE_EQ(sim.state().pos[i].z(), 22.0);
 }
 
 TEST(FleetStepTest, GridAndBruteForceRunsAreIdentical) {
@@ -160,7 +188,12 @@ TEST(FleetStepTest, ValidateRejectsInconsistentFleets) {
   Fleet f = emptyFleet();
   addCruiser(f, "a", FlightKind::kInterceptor, Vec3(0, 0, 20), Vec3(10, 0, 20));
   EXPECT_THROW(f.validate(), std::invalid_argument);  // interceptor without target
+  f.world.agents[0].target = 0;
+  EXPECT_THROW(f.validate(), std::invalid_argument);  // chasing itself
+  f.world.agents[0].target = -1;
   f.kind[0] = FlightKind::kCooperative;
+  EXPECT_THROW(f.validate(), std::invalid_argument);  // role Adversary, not an interceptor
+  f.world.agents[0].role = Role::kHero;
   f.validate();
   f.partner[0] = 0;
   EXPECT_THROW(FleetSim(f, 1), std::invalid_argument);

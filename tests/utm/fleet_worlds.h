@@ -23,12 +23,15 @@ inline Fleet emptyFleet(const Aabb& space = Aabb{Vec3(-200, -200, 0), Vec3(200, 
 }
 
 /// Adds a drone flying the straight route start -> waypoints -> goal (route = waypoints then
-/// goal); returns its slot.
+/// goal); returns its slot. Interceptors get Role::kAdversary; set their target with
+/// f.world.agents[slot].target before the fleet is validated.
 inline int addDrone(Fleet& f, const std::string& id, FlightKind kind, const Vec3& start,
                     const std::vector<Vec3>& waypoints, const Vec3& goal, int depart = 0) {
   AgentSpec a;
   a.id = id;
-  a.role = kind == FlightKind::kCooperative ? Role::kHero : Role::kFriend;
+  a.role = kind == FlightKind::kCooperative   ? Role::kHero
+           : kind == FlightKind::kInterceptor ? Role::kAdversary
+                                              : Role::kFriend;
   a.start = start;
   a.goal = goal;
   a.route = waypoints;
@@ -42,7 +45,6 @@ inline int addDrone(Fleet& f, const std::string& id, FlightKind kind, const Vec3
   f.kind.push_back(kind);
   f.depart_step.push_back(depart);
   f.partner.push_back(-1);
-  f.target.push_back(-1);
   f.expire_step.push_back(-1);
   return f.world.size() - 1;
 }
@@ -52,6 +54,15 @@ inline int addDrone(Fleet& f, const std::string& id, FlightKind kind, const Vec3
 inline int addCruiser(Fleet& f, const std::string& id, FlightKind kind, const Vec3& start,
                       const Vec3& end, int depart = 0) {
   return addDrone(f, id, kind, start, {}, end, depart);
+}
+
+/// Adds an interceptor (Role::kAdversary) at `start` chasing slot `target`; its one-point route
+/// is `encounter` (its action frame faces it only while the target is not flying).
+inline int addInterceptor(Fleet& f, const std::string& id, const Vec3& start, int target,
+                          const Vec3& encounter, int depart = 0) {
+  const int i = addDrone(f, id, FlightKind::kInterceptor, start, {}, encounter, depart);
+  f.world.agents[i].target = target;
+  return i;
 }
 
 }  // namespace utm::testing

@@ -70,6 +70,21 @@ TEST(StepTest, ReferenceDirections) {
   expectVec(referenceDirection(w, s, 2), Vec3(10, 10, 10) - Vec3(20, 0, 10));
 }
 
+TEST(StepTest, AnAdversaryWithATargetFacesItsTargetNotTheHero) {
+  World w = lineWorld(kWithFriend | kWithAdversary);
+  EXPECT_EQ(w.adversaryTarget(2), w.hero);  // template: no target set -> the Hero
+  w.agents[2].target = 1;                   // chase the Friend instead
+  EXPECT_EQ(w.adversaryTarget(2), 1);
+  SimState s = resetState(w, 1);
+  expectVec(s.heading[2], Vec3(-20, 3, 0).normalized());  // reset heading faces the target
+  expectVec(referenceDirection(w, s, 2), Vec3(-20, 3, -10));
+  // Its target gone: an adversary with a route faces its next route point, else the zone.
+  s.status[1] = AgentStatus::kLanded;
+  expectVec(referenceDirection(w, s, 2), Vec3(10, 10, 10) - Vec3(20, 0, 10));
+  w.agents[2].route = {Vec3(20, 10, 10)};
+  expectVec(referenceDirection(w, s, 2), Vec3(0, 10, 0));
+}
+
 // ---------------------------------------------------------------- moves and geofence
 
 TEST(StepTest, MoveUpdatesVelocityFlownHeadingAndTime) {
