@@ -92,6 +92,17 @@ void MvpController::decide(const World& world, const SimState& state,
       in_conflict_[e.j] = 1;
     }
   }
+  // A formation pair resolves as one: both partners take the mean of their in-conflict
+  // resolutions, so a manoeuvre never pushes one into the other.
+  for (int i = 0; i < n && !partner.empty(); ++i) {
+    const int p = partner[i];
+    if (p <= i || !apply[i] || !apply[p] || !state.flying(i) || !state.flying(p)) continue;
+    const int count = in_conflict_[i] + in_conflict_[p];
+    if (count == 0) continue;
+    const Vec3 shared = (dv_[i] + dv_[p]) / count;
+    dv_[i] = dv_[p] = shared;
+    in_conflict_[i] = in_conflict_[p] = 1;
+  }
   const double delta = world.sim.move_delta;
   const double speed = delta / world.sim.dt;
   for (int i = 0; i < n; ++i) {

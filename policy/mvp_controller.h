@@ -14,6 +14,9 @@
 // sidestep to their left and pass each other). Vertical (when enabled): the ownship moves away
 // from the intruder's altitude, dv_z = -sign(d_z) (H' - |d_z|) / t, where H' = H_pz *
 // resolution_factor (no vertical resolution for d_z = 0). Velocity changes of all conflicts add.
+// Formation partners (Hero + Friend, flying 3 m apart inside each other's protected zone) resolve
+// as one: each takes the mean of the two partners' summed changes over those in conflict, so
+// their manoeuvres are parallel (resolving them independently pushed partners into each other).
 //
 // Mapping onto the discrete actions: the commanded velocity is the route-following velocity
 // (toward the next waypoint at the move speed) plus the summed dv; its displacement per step,

@@ -104,6 +104,27 @@ TEST(MvpControllerTest, ResolvesAHeadOnEncounterBySidesteppingLeft) {
   EXPECT_EQ(mvp.metrics.goals_reached, 2);
 }
 
+// A Hero + Friend formation (3 m apart, inside each other's protected zone) meets a
+// non-cooperative drone head-on: the pair resolves as one, manoeuvring in parallel, so the
+// partners keep their spacing and nobody collides.
+TEST(MvpControllerTest, FormationPairResolvesAsOne) {
+  Fleet f = emptyFleet();
+  addCruiser(f, "lead", FlightKind::kCooperative, Vec3(-60, 0, 20), Vec3(100, 0, 20));
+  addCruiser(f, "friend", FlightKind::kCooperative, Vec3(-60, 3, 20), Vec3(100, 3, 20));
+  addCruiser(f, "intruder", FlightKind::kNonCooperative, Vec3(60, 0, 20), Vec3(-100, 0, 20));
+  f.partner[0] = 1;
+  f.partner[1] = 0;
+  const Outcome none = fly(f, AvoidanceMode::kNone);
+  EXPECT_GE(none.metrics.collisions, 1);
+  const Outcome mvp = fly(f, AvoidanceMode::kMvp);
+  EXPECT_EQ(mvp.metrics.collisions, 0);
+  EXPECT_GT(mvp.min_distance, 2.5);  // partners: the 3 m formation is kept
+  EXPECT_GT(mvp.left[0] + mvp.right[0], 0);
+  EXPECT_EQ(mvp.left[0], mvp.left[1]);
+  EXPECT_EQ(mvp.right[0], mvp.right[1]);
+  EXPECT_EQ(mvp.metrics.goals_reached, 3);
+}
+
 TEST(MvpControllerTest, ResolvesACrossingEncounterByPassingBehind) {
   Fleet f = emptyFleet();
   // Own flies east; a non-cooperative intruder comes from the south (own's right) flying north
