@@ -34,13 +34,27 @@ void Actor::probabilities(std::span<const float> raw_obs, std::span<float> probs
   softmax<float>(logits(raw_obs), probs);
 }
 
-void Actor::greedyBatch(const Eigen::Ref<const Eigen::MatrixXf>& raw_obs, std::span<int> actions) {
+void Actor::greedyBatch(const Eigen::Ref<const Eigen::MatrixXf>& raw_obs, std::span<int> actions,
+                        DenseKernel kernel) {
+  if (raw_obs.cols() == 0) return;
   batch_.resize(raw_obs.rows(), raw_obs.cols());
   for (Eigen::Index j = 0; j < raw_obs.cols(); ++j) {
     normalizer_.normalize({raw_obs.col(j).data(), static_cast<std::size_t>(raw_obs.rows())},
                           {batch_.col(j).data(), static_cast<std::size_t>(batch_.rows())});
   }
-  const Eigen::MatrixXf& out = policy_.forwardBatch(batch_, cache_);
+  // Layer by layer through the run-time dispatched dense kernel, ping-ponging two buffers.
+  const Eigen::MatrixXf* in = &batch_;
+  for (int l = 0; l < policy_.numLayers(); ++l) {
+    Eigen::MatrixXf& a = layers_[static_cast<std::size_t>(l % 2)];
+    const auto w = policy_.weight(l);
+    a.resize(w.rows(), in->cols());
+    denseAffine(w.data(), policy_.bias(l).data(), static_cast<int>(w.rows()),
+                static_cast<int>(w.cols()), in->data(), static_cast<int>(in->cols()), a.data(),
+                kernel);
+    if (l + 1 < policy_.numLayers()) a = a.array().tanh();
+    in = &a;
+  }
+  const Eigen::MatrixXf& out = *in;
   for (Eigen::Index j = 0; j < out.cols(); ++j) {
     Eigen::Index best = 0;
     out.col(j).maxCoeff(&best);

@@ -4,9 +4,11 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <span>
 #include <vector>
 
+#include "policy/dense_kernel.h"
 #include "policy/mlp.h"
 #include "policy/normalizer.h"
 
@@ -35,15 +37,17 @@ class Actor {
   /// Action probabilities (size numActions()).
   void probabilities(std::span<const float> raw_obs, std::span<float> probs);
 
-  /// Greedy actions for many observations at once (one batched forward):
-  /// raw_obs is obsDim() x N (column per drone), actions.size() == N.
-  void greedyBatch(const Eigen::Ref<const Eigen::MatrixXf>& raw_obs, std::span<int> actions);
+  /// Greedy actions for many observations at once (one batched forward through denseAffine
+  /// with `kernel`, which must be available; its logits agree with logits() to float
+  /// rounding): raw_obs is obsDim() x N (column per drone, N >= 0), actions.size() == N.
+  void greedyBatch(const Eigen::Ref<const Eigen::MatrixXf>& raw_obs, std::span<int> actions,
+                   DenseKernel kernel = bestDenseKernel());
 
  private:
   Mlp<float> policy_;
   Normalizer normalizer_;
   Mlp<float>::Workspace ws_;
-  Mlp<float>::BatchCache cache_;
+  std::array<Eigen::MatrixXf, 2> layers_;  ///< greedyBatch layer outputs (ping-pong)
   Eigen::MatrixXf batch_;
   std::vector<float> obs_;
   std::vector<float> logits_;

@@ -10,6 +10,7 @@
 
 #include "policy/actor.h"
 #include "policy/checkpoint.h"
+#include "policy/dense_kernel.h"
 #include "policy/episode_runner.h"
 #include "policy/policy_controller.h"
 #include "policy/scripted_controllers.h"
@@ -111,6 +112,7 @@ int runBench(const BenchOptions& o) {
   out["trials"] = o.trials;
   out["warmup"] = o.warmup;
   out["batch"] = o.batch;
+  out["dense_kernel"] = policy::denseKernelName(policy::bestDenseKernel());
   std::vector<Latency> results;
   for (const Item& it : items) {
     try {
@@ -153,7 +155,9 @@ int runBench(const BenchOptions& o) {
                            fmt::format("{:.0f} Hz", results[1].rate_hz));
   std::cout << fmt::format("{:<28} {:>22} {:>22}\n", "max decision rate (paper)", "15,732 Hz",
                            "17,951 Hz");
-  std::cout << fmt::format("{:<28} {:>22} {:>22}\n", fmt::format("batch {} throughput", o.batch),
+  std::cout << fmt::format("{:<28} {:>22} {:>22}\n",
+                           fmt::format("batch {} throughput ({})", o.batch,
+                                       policy::denseKernelName(policy::bestDenseKernel())),
                            fmt::format("{:.3g} dec/s", results[0].batch_decisions_per_s),
                            fmt::format("{:.3g} dec/s", results[1].batch_decisions_per_s));
   std::cout << fmt::format("{:<28} {:>22} {:>22}\n", "real-time capable (>= 10 Hz)",

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "policy/checkpoint.h"
+#include "policy/dense_kernel.h"
 #include "policy/fleet_controller.h"
 #include "tools/commands.h"
 #include "utm/actions.h"
@@ -175,13 +176,15 @@ int runFleetBench(const FleetBenchOptions& o) {
   out["fleet"]["adversary_policy"] = adversary_source;
   out["fleet"]["interceptor_share"] = o.interceptor_share;
   out["fleet"]["threads"] = 1;
+  out["fleet"]["dense_kernel"] = policy::denseKernelName(policy::bestDenseKernel());
   if (!o.json) {
     std::cout << fmt::format(
         "Fleet step at {} drones/km^2 ({:.0f} % interceptors), single thread, policy: {}, "
-        "adversary policy: {}\n"
+        "adversary policy: {}, dense kernel: {}\n"
         "{:>7} {:>10} {:>10} {:>10} {:>10} {:>12} {:>12} {:>12} {:>8}\n",
-        o.density_per_km2, 100.0 * o.interceptor_share, policy_source, adversary_source, "drones",
-        "step_ms", "detect", "decide", "move", "us/drone", "candidates", "brute_ms", "ratio");
+        o.density_per_km2, 100.0 * o.interceptor_share, policy_source, adversary_source,
+        policy::denseKernelName(policy::bestDenseKernel()), "drones", "step_ms", "detect", "decide",
+        "move", "us/drone", "candidates", "brute_ms", "ratio");
   }
   for (const int n : o.sizes) {
     const Fleet f = syntheticFleet(n, o.density_per_km2, o.interceptor_share, 42);

@@ -2,6 +2,7 @@
 //   BM_SingleDecision     normalise + batch-1 forward + argmax of the 36 -> 256 -> 128 -> 6 policy
 //   BM_PolicyForward1     batch-1 forward only
 //   BM_PolicyForwardBatch batched forward (items/s = decisions/s)
+//   BM_GreedyBatchKernel  the fleet's batched forward through denseAffine, portable vs AVX2
 //   BM_InputGradient      d(out_k)/d(input) for explainability
 //   BM_PpoUpdate          one PPO update on 10 episodes x 300 steps (manual time = update only;
 //                         env steps and rollout inference excluded), 1 or 2 update threads
@@ -15,6 +16,7 @@
 #include <vector>
 
 #include "policy/actor.h"
+#include "policy/dense_kernel.h"
 #include "policy/mlp.h"
 #include "policy/normalizer.h"
 #include "training/env.h"
@@ -81,6 +83,28 @@ void BM_PolicyForwardBatch(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * batch);
 }
 BENCHMARK(BM_PolicyForwardBatch)->Arg(64)->Arg(1024);
+
+// The fleet's inference path: Actor::greedyBatch (normalise + three denseAffine layers + tanh +
+// argmax) with the kernel of range(0) (0 portable, 1 AVX2 + FMA; skipped where unavailable).
+void BM_GreedyBatchKernel(benchmark::State& state) {
+  const auto kernel = static_cast<utm::policy::DenseKernel>(state.range(0));
+  if (!utm::policy::denseKernelAvailable(kernel)) {
+    state.SkipWithError("kernel not available on this CPU");
+    return;
+  }
+  const int batch = static_cast<int>(state.range(1));
+  utm::policy::Actor actor(paperPolicy(), someNormalizer());
+  const std::vector<float> data = randomObs(kObs * batch, 4);
+  const Eigen::Map<const Eigen::MatrixXf> obs(data.data(), kObs, batch);
+  std::vector<int> actions(static_cast<std::size_t>(batch));
+  for (auto _ : state) {
+    actor.greedyBatch(obs, actions, kernel);
+    benchmark::DoNotOptimize(actions.data());
+  }
+  state.SetItemsProcessed(state.iterations() * batch);
+  state.SetLabel(utm::policy::denseKernelName(kernel));
+}
+BENCHMARK(BM_GreedyBatchKernel)->ArgsProduct({{0, 1}, {1024, 10000}});
 
 void BM_InputGradient(benchmark::State& state) {
   const Mlp<float> net = paperPolicy();

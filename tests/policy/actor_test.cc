@@ -51,11 +51,16 @@ TEST(ActorTest, BatchGreedyMatchesSingleDecisions) {
   Eigen::MatrixXf obs(5, 40);
   for (int j = 0; j < 40; ++j)
     for (int i = 0; i < 5; ++i) obs(i, j) = static_cast<float>(rng.uniform(-6.0, 6.0));
-  std::vector<int> batch(40);
-  actor.greedyBatch(obs, batch);
-  for (int j = 0; j < 40; ++j) {
-    EXPECT_EQ(batch[j], actor.greedy({obs.col(j).data(), 5})) << j;
+  for (const DenseKernel kernel : {DenseKernel::kPortable, DenseKernel::kAvx2}) {
+    if (!denseKernelAvailable(kernel)) continue;
+    std::vector<int> batch(40);
+    actor.greedyBatch(obs, batch, kernel);
+    for (int j = 0; j < 40; ++j) {
+      EXPECT_EQ(batch[j], actor.greedy({obs.col(j).data(), 5})) << denseKernelName(kernel) << j;
+    }
   }
+  std::vector<int> none;
+  actor.greedyBatch(obs.leftCols(0), none);  // an empty batch is a no-op
 }
 
 TEST(ActorTest, SamplingIsSeededAndFollowsProbabilities) {
