@@ -21,6 +21,7 @@ struct TrainCliOptions {
   double episode_scale = 1.0;
   std::uint64_t seed = 1;
   std::string scenario_dir = "scenarios/stock";
+  std::string corridor = "scenarios/corridors/corridor_high.pbtxt";
   std::string policy_dir = "policy";
   int threads = 2;
   bool resume = false;
@@ -29,17 +30,20 @@ struct TrainCliOptions {
 
 int runTrain(const TrainCliOptions& o, const std::string& command_line) {
   if (o.curriculum == !o.phase.empty()) {
-    std::cerr << "utm train: give exactly one of --phase {1,2,s1,s2} or --curriculum\n";
+    std::cerr << "utm train: give exactly one of --phase {1,2,s1,s2,corridor} or --curriculum\n";
     return kExitBadInput;
   }
   std::vector<training::PhaseSpec> specs =
       training::stockCurriculum(o.scenario_dir, o.policy_dir, o.episode_scale);
-  if (!o.curriculum) {
+  if (o.phase == "corridor") {
+    specs = {training::corridorPhase(o.corridor, o.policy_dir, o.episode_scale)};
+  } else if (!o.curriculum) {
     std::erase_if(specs, [&](const training::PhaseSpec& s) {
       return o.phase != training::phaseName(s.phase);
     });
     if (specs.empty()) {
-      std::cerr << "utm train: --phase must be 1, 2, s1 or s2 (got '" << o.phase << "')\n";
+      std::cerr << "utm train: --phase must be 1, 2, s1, s2 or corridor (got '" << o.phase
+                << "')\n";
       return kExitBadInput;
     }
   }
@@ -86,15 +90,19 @@ void addTrainCommand(CLI::App& app, int& exit_code) {
   auto o = std::make_shared<TrainCliOptions>();
   auto* cmd = app.add_subcommand(
       "train", "Train policies with PPO: one curriculum phase or the whole curriculum");
-  cmd->add_option("--phase", o->phase, "Phase to train: 1, 2, s1 or s2");
-  cmd->add_flag("--curriculum", o->curriculum, "Train all four phases in order");
+  cmd->add_option("--phase", o->phase,
+                  "Phase to train: 1, 2, s1, s2 (the paper's) or corridor (fine-tunes the "
+                  "Scenario 2 Hero in corridor traffic)");
+  cmd->add_flag("--curriculum", o->curriculum, "Train the paper's four phases in order");
   cmd->add_option("--episodes", o->episodes,
-                  "Episodes per phase (default: the paper's 1000/1000/7000/7000)");
+                  "Episodes per phase (default: the paper's 1000/1000/7000/7000; corridor 2000)");
   cmd->add_option("--episode-scale", o->episode_scale,
                   "Multiply the paper's episode counts (e.g. 0.01 for a smoke run)")
       ->capture_default_str();
   cmd->add_option("--seed", o->seed, "Training seed")->capture_default_str();
   cmd->add_option("--scenario-dir", o->scenario_dir, "Folder of the phase scenario files")
+      ->capture_default_str();
+  cmd->add_option("--corridor", o->corridor, "Corridor file of the corridor phase")
       ->capture_default_str();
   cmd->add_option("--policy-dir", o->policy_dir, "Folder for checkpoints and training logs")
       ->capture_default_str();

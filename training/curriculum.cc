@@ -12,8 +12,11 @@
 #include <stdexcept>
 
 #include "policy/checkpoint.h"
+#include "scenarios/corridor_builder.h"
+#include "scenarios/corridor_loader.h"
 #include "scenarios/loader.h"
 #include "scenarios/world_builder.h"
+#include "training/corridor_env.h"
 #include "training/utm_env.h"
 #include "utm/feature_schema.h"
 #include "utm/rng.h"
@@ -32,6 +35,8 @@ const char* scenarioLabel(Phase p) {
       return "scenario1";
     case Phase::kScenario2:
       return "scenario2";
+    case Phase::kCorridor:
+      return "corridor";
   }
   return "?";
 }
@@ -83,6 +88,29 @@ std::vector<policy::FeatureInfo> schemaOf(const World& world, Phase phase) {
 
 policy::Actor actorOf(const policy::Checkpoint& c) { return policy::Actor(c.policy, c.normalizer); }
 
+/// The corridor phase's environments, sharing one fleet pool (built once, read-only).
+std::vector<std::unique_ptr<CorridorEnv>> corridorEnvs(const PhaseSpec& spec,
+                                                       const policy::Actor& peer, int count) {
+  if (spec.pool_flights.empty() || spec.pool_seeds < 1) {
+    throw std::runtime_error("the corridor phase needs pool_flights and pool_seeds >= 1");
+  }
+  const scenario::CorridorScenario c = scenario::loadCorridor(spec.scenario_file);
+  auto pool = std::make_shared<std::vector<Fleet>>();
+  for (const int flights : spec.pool_flights) {
+    for (int k = 0; k < spec.pool_seeds; ++k) {
+      scenario::CorridorOptions options;
+      options.flights = flights;
+      pool->push_back(
+          scenario::buildCorridorFleet(c, c.seed() + 1000 + k, options, spec.scenario_file));
+    }
+  }
+  std::vector<std::unique_ptr<CorridorEnv>> out;
+  for (int i = 0; i < count; ++i) {
+    out.push_back(std::make_unique<CorridorEnv>(pool, peer));
+  }
+  return out;
+}
+
 /// Column order of the training log.
 constexpr const char* kLogHeader =
     "episode,scenario,goal,collision,timeout,engaged,evasion,reward,length,closest_approach,"
@@ -133,7 +161,9 @@ std::vector<PhaseSpec> stockCurriculum(const std::string& scenario_dir,
             "",
             "",
             "",
-            policy_dir + "/train_phase1.csv"};
+            policy_dir + "/train_phase1.csv",
+            {},
+            0};
   out[1] = {Phase::kPhase2,
             scenario_dir + "/phase2.pbtxt",
             scaled(1000),
@@ -142,7 +172,9 @@ std::vector<PhaseSpec> stockCurriculum(const std::string& scenario_dir,
             "",
             p1,
             "",
-            policy_dir + "/train_phase2.csv"};
+            policy_dir + "/train_phase2.csv",
+            {},
+            0};
   out[2] = {Phase::kScenario1,
             scenario_dir + "/scenario1.pbtxt",
             scaled(7000),
@@ -151,7 +183,9 @@ std::vector<PhaseSpec> stockCurriculum(const std::string& scenario_dir,
             p1,
             "",
             p2,
-            policy_dir + "/train_scenario1.csv"};
+            policy_dir + "/train_scenario1.csv",
+            {},
+            0};
   out[3] = {Phase::kScenario2,
             scenario_dir + "/scenario2.pbtxt",
             scaled(7000),
@@ -160,21 +194,54 @@ std::vector<PhaseSpec> stockCurriculum(const std::string& scenario_dir,
             p1,
             "",
             p2,
-            policy_dir + "/train_scenario2.csv"};
+            policy_dir + "/train_scenario2.csv",
+            {},
+            0};
   return out;
+}
+
+PhaseSpec corridorPhase(const std::string& corridor_file, const std::string& policy_dir,
+                        double episode_scale) {
+  PhaseSpec p;
+  p.phase = Phase::kCorridor;
+  p.scenario_file = corridor_file;
+  p.episodes =
+      std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(2000 * episode_scale)));
+  p.learning_rate = 1e-4;
+  p.output = policy_dir + "/hero_corridor.ckpt";
+  p.init_checkpoint = policy_dir + "/hero_scenario2.ckpt";
+  p.log_csv = policy_dir + "/train_corridor.csv";
+  p.pool_flights = {25, 50, 100};
+  p.pool_seeds = 4;
+  return p;
 }
 
 PhaseResult trainPhase(const PhaseSpec& spec, const TrainOptions& options,
                        const ProgressFn& progress) {
   const auto t0 = std::chrono::steady_clock::now();
-  const scenario::Scenario s = scenario::loadScenario(spec.scenario_file);
-  auto world = std::make_shared<const World>(scenario::buildWorld(s, spec.scenario_file));
-
+  const bool corridor = spec.phase == Phase::kCorridor;
+  if (corridor && spec.init_checkpoint.empty()) {
+    throw std::runtime_error("the corridor phase fine-tunes a Hero: init_checkpoint is empty");
+  }
+  std::shared_ptr<const World> world;
   std::vector<std::unique_ptr<UtmEnv>> envs;
+  std::vector<std::unique_ptr<CorridorEnv>> corridor_envs;
   std::vector<Env*> raw;
-  for (int i = 0; i < std::max(1, options.envs); ++i) {
-    envs.push_back(std::make_unique<UtmEnv>(world, spec.phase));
-    raw.push_back(envs.back().get());
+  // Corridor observations are in the template frame: the checkpoint keeps the schema of the
+  // Hero it fine-tunes.
+  std::vector<policy::FeatureInfo> init_features;
+  if (corridor) {
+    const policy::Checkpoint init = policy::loadCheckpoint(spec.init_checkpoint);
+    init_features = init.features;
+    corridor_envs = corridorEnvs(spec, actorOf(init), std::max(1, options.envs));
+    for (auto& e : corridor_envs) raw.push_back(e.get());
+  } else {
+    const scenario::Scenario s = scenario::loadScenario(spec.scenario_file);
+    world = std::make_shared<const World>(scenario::buildWorld(s, spec.scenario_file));
+    for (int i = 0; i < std::max(1, options.envs); ++i) {
+      envs.push_back(std::make_unique<UtmEnv>(world, spec.phase));
+      raw.push_back(envs.back().get());
+    }
   }
   if (!spec.hero_checkpoint.empty()) {
     const policy::Checkpoint hero = policy::loadCheckpoint(spec.hero_checkpoint);
@@ -206,8 +273,9 @@ PhaseResult trainPhase(const PhaseSpec& spec, const TrainOptions& options,
   const bool hero_learns = spec.phase != Phase::kPhase2;
   auto refreshFriend = [&] {
     if (!hero_learns) return;
-    for (auto& e : envs)
-      e->setFriendPolicy(policy::Actor(trainer.policyNet(), trainer.normalizer()));
+    const policy::Actor snapshot(trainer.policyNet(), trainer.normalizer());
+    for (auto& e : envs) e->setFriendPolicy(snapshot);
+    for (auto& e : corridor_envs) e->setPeerPolicy(snapshot);
   };
   refreshFriend();
 
@@ -220,7 +288,7 @@ PhaseResult trainPhase(const PhaseSpec& spec, const TrainOptions& options,
     policy::Checkpoint ck;
     ck.role = hero_learns ? policy::PolicyRole::kHero : policy::PolicyRole::kAdversary;
     trainer.exportTo(ck);
-    ck.features = schemaOf(*world, spec.phase);
+    ck.features = corridor ? init_features : schemaOf(*world, spec.phase);
     ck.provenance.command_line = options.command_line;
     ck.provenance.seed = options.seed;
     ck.provenance.git_commit = options.git_commit;

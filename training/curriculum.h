@@ -2,7 +2,8 @@
 // frozen Phase 1 Hero), Phase 3 Scenario 1 and Scenario 2 (Hero fine-tuned from Phase 1 against
 // the frozen Phase 2 Adversary). Each phase trains PPO on its stock scenario file, logs the
 // Fig. 1 series per episode to a CSV, checkpoints periodically for resuming and writes the
-// final checkpoint with its provenance.
+// final checkpoint with its provenance. After the paper's four phases, the corridor phase
+// (training/corridor_env.h) fine-tunes the Scenario 2 Hero in generated corridor traffic.
 #pragma once
 
 #include <cstdint>
@@ -26,6 +27,11 @@ struct PhaseSpec {
   std::string hero_checkpoint;       ///< phase 2: frozen Hero (and Friend) policy
   std::string adversary_checkpoint;  ///< s1, s2: frozen Adversary policy
   std::string log_csv;               ///< training log (one row per episode)
+  /// Corridor phase: `scenario_file` is a corridor file; the fleet pool holds one generated
+  /// fleet per (flight count, seed): flights from `pool_flights`, corridor seed + 1000 + k for
+  /// k < pool_seeds (clear of the seeds `utm sweep` evaluates: corridor seed + 0..N-1).
+  std::vector<int> pool_flights;
+  int pool_seeds = 0;
 };
 
 /// Options shared by every phase.
@@ -68,6 +74,12 @@ struct PhaseResult {
 /// `policy_dir`, the paper's episode counts scaled by `episode_scale` (1 = the paper's).
 std::vector<PhaseSpec> stockCurriculum(const std::string& scenario_dir,
                                        const std::string& policy_dir, double episode_scale = 1.0);
+
+/// The corridor phase: fine-tunes `policy_dir`/hero_scenario2.ckpt in `corridor_file` traffic
+/// (pool of 25, 50 and 100 flights x 4 seeds) for 2,000 x episode_scale episodes at 1e-4, to
+/// `policy_dir`/hero_corridor.ckpt with the log train_corridor.csv.
+PhaseSpec corridorPhase(const std::string& corridor_file, const std::string& policy_dir,
+                        double episode_scale = 1.0);
 
 /// Trains one phase. Throws std::runtime_error on I/O or checkpoint errors.
 PhaseResult trainPhase(const PhaseSpec& spec, const TrainOptions& options,

@@ -18,6 +18,8 @@ const char* phaseName(Phase p) {
       return "s1";
     case Phase::kScenario2:
       return "s2";
+    case Phase::kCorridor:
+      return "corridor";
   }
   return "?";
 }

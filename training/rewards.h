@@ -27,10 +27,11 @@
 
 namespace utm::training {
 
-/// Which curriculum phase an environment trains.
-enum class Phase { kPhase1, kPhase2, kScenario1, kScenario2 };
+/// Which curriculum phase an environment trains. kCorridor is our extension after the paper's
+/// four (training/corridor_env.h, with its own rewards); UtmEnv rejects it.
+enum class Phase { kPhase1, kPhase2, kScenario1, kScenario2, kCorridor };
 
-/// Short name used on the command line and in file names: "1", "2", "s1", "s2".
+/// Short name used on the command line and in file names: "1", "2", "s1", "s2", "corridor".
 const char* phaseName(Phase p);
 
 /// Reward constants (defaults: the paper's values; separation_weight is ours, the paper gives

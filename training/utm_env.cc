@@ -14,6 +14,9 @@ UtmEnv::UtmEnv(std::shared_ptr<const World> world, Phase phase, RewardConfig rew
   if (!world_ || world_->hero < 0) {
     throw std::invalid_argument("training environment needs a scenario with a HERO agent");
   }
+  if (phase_ == Phase::kCorridor) {
+    throw std::invalid_argument("UtmEnv: the corridor phase trains in CorridorEnv");
+  }
   if (phase_ != Phase::kPhase1 && world_->adversary < 0) {
     throw std::invalid_argument(std::string("phase ") + phaseName(phase_) +
                                 " needs a scenario with an ADVERSARY agent");

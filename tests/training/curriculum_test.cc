@@ -83,5 +83,41 @@ TEST(CurriculumTest, PhaseThreeStartsFromThePhaseOneHero) {
   fs::remove_all(dir);
 }
 
+// The corridor phase at a tiny scale: fine-tunes a copy of the shipped Scenario 2 Hero in a
+// small regression corridor and writes a Hero checkpoint with the template-frame schema.
+TEST(CurriculumTest, CorridorPhaseFineTunesTheScenarioTwoHero) {
+  const fs::path dir = fs::temp_directory_path() / "utm_curriculum_corridor";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string src(UTM_SOURCE_DIR);
+  fs::copy_file(src + "/policy/hero_scenario2.ckpt", dir / "hero_scenario2.ckpt");
+  PhaseSpec spec = corridorPhase(src + "/scenarios/regression/corridor_04_f8.corridor.pbtxt",
+                                 dir.string(), 0.006);
+  ASSERT_EQ(spec.episodes, 12u);
+  spec.pool_flights = {8};
+  spec.pool_seeds = 2;
+  TrainOptions opt;
+  opt.seed = 3;
+  opt.ppo.reward_scale = 0.01;
+  const PhaseResult r = trainPhase(spec, opt);
+  EXPECT_EQ(r.episodes, 12u);
+  EXPECT_EQ(countLines(spec.log_csv), 13);
+  const policy::Checkpoint init = policy::loadCheckpoint(spec.init_checkpoint);
+  const policy::Checkpoint ck = policy::loadCheckpoint(spec.output);
+  EXPECT_EQ(ck.role, policy::PolicyRole::kHero);
+  EXPECT_EQ(ck.provenance.phase, "corridor");
+  ASSERT_EQ(ck.features.size(), init.features.size());
+  for (std::size_t k = 0; k < ck.features.size(); ++k) {
+    EXPECT_EQ(ck.features[k].name, init.features[k].name);
+  }
+  // Fine-tuned, not copied: at least one weight moved.
+  bool moved = false;
+  for (std::size_t i = 0; i < ck.policy.params().size(); ++i) {
+    moved = moved || ck.policy.params()[i] != init.policy.params()[i];
+  }
+  EXPECT_TRUE(moved);
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace utm::training
