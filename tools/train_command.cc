@@ -95,7 +95,7 @@ void addTrainCommand(CLI::App& app, int& exit_code) {
                   "Scenario 2 Hero in corridor traffic)");
   cmd->add_flag("--curriculum", o->curriculum, "Train the paper's four phases in order");
   cmd->add_option("--episodes", o->episodes,
-                  "Episodes per phase (default: the paper's 1000/1000/7000/7000; corridor 2000)");
+                  "Episodes per phase (default: the paper's 1000/1000/7000/7000; corridor 6000)");
   cmd->add_option("--episode-scale", o->episode_scale,
                   "Multiply the paper's episode counts (e.g. 0.01 for a smoke run)")
       ->capture_default_str();

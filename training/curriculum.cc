@@ -206,7 +206,7 @@ PhaseSpec corridorPhase(const std::string& corridor_file, const std::string& pol
   p.phase = Phase::kCorridor;
   p.scenario_file = corridor_file;
   p.episodes =
-      std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(2000 * episode_scale)));
+      std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(6000 * episode_scale)));
   p.learning_rate = 1e-4;
   p.output = policy_dir + "/hero_corridor.ckpt";
   p.init_checkpoint = policy_dir + "/hero_scenario2.ckpt";

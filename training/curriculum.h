@@ -76,7 +76,7 @@ std::vector<PhaseSpec> stockCurriculum(const std::string& scenario_dir,
                                        const std::string& policy_dir, double episode_scale = 1.0);
 
 /// The corridor phase: fine-tunes `policy_dir`/hero_scenario2.ckpt in `corridor_file` traffic
-/// (pool of 25, 50 and 100 flights x 4 seeds) for 2,000 x episode_scale episodes at 1e-4, to
+/// (pool of 25, 50 and 100 flights x 4 seeds) for 6,000 x episode_scale episodes at 1e-4, to
 /// `policy_dir`/hero_corridor.ckpt with the log train_corridor.csv.
 PhaseSpec corridorPhase(const std::string& corridor_file, const std::string& policy_dir,
                         double episode_scale = 1.0);

@@ -92,7 +92,7 @@ TEST(CurriculumTest, CorridorPhaseFineTunesTheScenarioTwoHero) {
   const std::string src(UTM_SOURCE_DIR);
   fs::copy_file(src + "/policy/hero_scenario2.ckpt", dir / "hero_scenario2.ckpt");
   PhaseSpec spec = corridorPhase(src + "/scenarios/regression/corridor_04_f8.corridor.pbtxt",
-                                 dir.string(), 0.006);
+                                 dir.string(), 0.002);
   ASSERT_EQ(spec.episodes, 12u);
   spec.pool_flights = {8};
   spec.pool_seeds = 2;
