@@ -54,7 +54,7 @@ struct SweepOptions {
   std::string out;
   bool json = false;
   int threads = 1;
-  std::string policy = "policy/hero_scenario2.ckpt";
+  std::string policy = "policy/hero_corridor.ckpt";
   std::string interceptor = "policy";  ///< policy::InterceptorMode name
   std::string adversary_policy = "policy/adversary_phase2.ckpt";
   int xai_samples = 2000;
@@ -307,7 +307,10 @@ void addSweepCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--out", o->out, "output folder")->required();
   cmd->add_flag("--json", o->json, "print the JSON table");
   cmd->add_option("--threads", o->threads, "parallel runs")->check(CLI::PositiveNumber);
-  cmd->add_option("--policy", o->policy, "Hero checkpoint");
+  cmd->add_option("--policy", o->policy,
+                  "Hero checkpoint (default: the corridor-trained Hero; "
+                  "policy/hero_scenario2.ckpt for the template Hero)")
+      ->capture_default_str();
   cmd->add_option("--interceptor", o->interceptor,
                   "interceptors fly the Adversary policy or scripted pursuit")
       ->check(CLI::IsMember({"policy", "pursuit"}))

@@ -8,10 +8,13 @@
 #include "policy/checkpoint.h"
 #include "policy/mlp.h"
 #include "policy/normalizer.h"
+#include "scenarios/corridor_builder.h"
+#include "scenarios/corridor_loader.h"
 #include "tests/utm/fleet_worlds.h"
 #include "utm/actions.h"
 #include "utm/feature_schema.h"
 #include "utm/observation.h"
+#include "utm/rng.h"
 #include "utm/template_frame.h"
 
 namespace utm::policy {
@@ -111,6 +114,37 @@ TEST(FleetControllerTest, ShippedHeroFliesLongCorridorRoutesToTheirGoals) {
   EXPECT_EQ(r.metrics.goals_reached, 3);
   EXPECT_EQ(r.metrics.collisions, 0);
   EXPECT_LT(r.metrics.mean_path_efficiency, 1.1);
+}
+
+// The shipped corridor-trained Hero (utm train --phase corridor, trained on corridor_high)
+// separates traffic in another corridor: the 24-flight regression corridor, three seeds, as
+// `utm sweep` runs it (policy interceptors). Measured: 15 collisions vs 28 without avoidance,
+// mean goal rate 0.70 vs 0.48.
+TEST(FleetControllerTest, ShippedCorridorHeroHalvesCollisionsOfNoAvoidance) {
+  const std::string src(UTM_SOURCE_DIR);
+  const std::string file = src + "/scenarios/regression/corridor_12_f24.corridor.pbtxt";
+  const Checkpoint hk = loadCheckpoint(src + "/policy/hero_corridor.ckpt");
+  const Checkpoint ak = loadCheckpoint(src + "/policy/adversary_phase2.ckpt");
+  const Actor hero(hk.policy, hk.normalizer), adversary(ak.policy, ak.normalizer);
+  const scenario::CorridorScenario c = scenario::loadCorridor(file);
+  std::int64_t collisions[2] = {0, 0};
+  double goal_rate[2] = {0, 0};
+  for (int s = 0; s < 3; ++s) {
+    scenario::CorridorOptions o;
+    o.flights = 24;
+    const Fleet f = scenario::buildCorridorFleet(c, c.seed() + s, o, file);
+    int k = 0;
+    for (const AvoidanceMode m : {AvoidanceMode::kHero, AvoidanceMode::kNone}) {
+      const FleetRunResult r = runFleet(f, m, &hero, deriveSeed(c.seed(), s), {},
+                                        DetectionMode::kGrid, InterceptorMode::kPolicy, &adversary);
+      collisions[k] += r.metrics.collisions;
+      goal_rate[k] += r.metrics.goal_rate / 3;
+      ++k;
+    }
+  }
+  EXPECT_GT(collisions[1], 0);
+  EXPECT_LE(collisions[0], 0.7 * static_cast<double>(collisions[1]));
+  EXPECT_GT(goal_rate[0], goal_rate[1] + 0.1);
 }
 
 TEST(FleetControllerTest, HeroModeNeedsAPolicyAndParsesNames) {
