@@ -105,6 +105,7 @@ std::vector<std::unique_ptr<CorridorEnv>> corridorEnvs(const PhaseSpec& spec,
     }
   }
   std::vector<std::unique_ptr<CorridorEnv>> out;
+  out.reserve(static_cast<std::size_t>(count));
   for (int i = 0; i < count; ++i) {
     out.push_back(std::make_unique<CorridorEnv>(pool, peer));
   }
