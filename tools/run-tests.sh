@@ -11,7 +11,10 @@ flags=(-DCMAKE_BUILD_TYPE=Release)
 if [ "${1:-}" = "--sanitize" ]; then
   shift
   build=build-asan
-  flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DUTM_SANITIZE=ON -DUTM_BUILD_BENCHMARKS=OFF)
+  # -O1 -g1 (line tables): ASan's usual setting; full -g at -O2 took ~20 of the
+  # 34 CI minutes on 2 cores.
+  flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG"
+    -DUTM_SANITIZE=ON -DUTM_BUILD_BENCHMARKS=OFF)
   export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
   export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 fi
