@@ -19,6 +19,8 @@ const char* avoidanceModeName(AvoidanceMode m) {
       return "hero";
     case AvoidanceMode::kMvp:
       return "mvp";
+    case AvoidanceMode::kMvpMoves:
+      return "mvp-moves";
     case AvoidanceMode::kNone:
       return "none";
   }
@@ -28,8 +30,10 @@ const char* avoidanceModeName(AvoidanceMode m) {
 AvoidanceMode parseAvoidanceMode(const std::string& name) {
   if (name == "hero") return AvoidanceMode::kHero;
   if (name == "mvp") return AvoidanceMode::kMvp;
+  if (name == "mvp-moves") return AvoidanceMode::kMvpMoves;
   if (name == "none") return AvoidanceMode::kNone;
-  throw std::invalid_argument("unknown controller '" + name + "' (expected hero, mvp or none)");
+  throw std::invalid_argument("unknown controller '" + name +
+                              "' (expected hero, mvp, mvp-moves or none)");
 }
 
 const char* interceptorModeName(InterceptorMode m) {
@@ -106,10 +110,30 @@ FleetController::FleetController(const Fleet& fleet, AvoidanceMode mode,
   const int n = fleet.size();
   coop_mask_.assign(n, 0);
   intruder_.assign(n, -1);
-  for (int i = 0; i < n; ++i) coop_mask_[i] = fleet.kind[i] == FlightKind::kCooperative;
+  const ActionMode wanted =
+      mode == AvoidanceMode::kMvp ? ActionMode::kVelocity : ActionMode::kDiscrete;
+  for (int i = 0; i < n; ++i) {
+    coop_mask_[i] = fleet.kind[i] == FlightKind::kCooperative;
+    const ActionMode m = fleet.world.agents[i].action_mode;
+    if (coop_mask_[i] ? m != wanted : m != ActionMode::kDiscrete) {
+      throw std::invalid_argument("FleetController: drone " + fleet.world.agents[i].id +
+                                  " has the wrong action mode for " + avoidanceModeName(mode) +
+                                  " (use policy::configureFleet)");
+    }
+  }
 }
 
-void FleetController::decide(const FleetSim& sim, std::span<int> actions) {
+Fleet configureFleet(const Fleet& fleet, AvoidanceMode mode) {
+  Fleet f = fleet;
+  const ActionMode m = mode == AvoidanceMode::kMvp ? ActionMode::kVelocity : ActionMode::kDiscrete;
+  for (int i = 0; i < f.size(); ++i) {
+    if (f.kind[i] == FlightKind::kCooperative) f.world.agents[i].action_mode = m;
+  }
+  return f;
+}
+
+void FleetController::decide(const FleetSim& sim, std::span<int> actions,
+                             std::span<Vec3> velocities) {
   const World& w = fleet_.world;
   const SimState& s = sim.state();
   const int n = fleet_.size();
@@ -135,7 +159,8 @@ void FleetController::decide(const FleetSim& sim, std::span<int> actions) {
       routeFollowAll(w, s, coop_mask_, actions);
       return;
     case AvoidanceMode::kMvp:
-      mvp_.decide(w, s, sim.encounters(), coop_mask_, fleet_.partner, actions);
+    case AvoidanceMode::kMvpMoves:
+      mvp_.decide(w, s, sim.encounters(), coop_mask_, fleet_.partner, actions, velocities);
       return;
     case AvoidanceMode::kHero:
       break;
@@ -189,21 +214,23 @@ namespace utm::policy {
 FleetRunResult runFleet(const Fleet& fleet, AvoidanceMode mode, const Actor* hero,
                         std::uint64_t seed, const FleetStepHook& hook, DetectionMode detection,
                         InterceptorMode interceptors, const Actor* adversary) {
-  FleetSim sim(fleet, seed, detection);
+  const Fleet configured = configureFleet(fleet, mode);
+  FleetSim sim(configured, seed, detection);
   FleetController controller(
-      fleet, mode,
+      configured, mode,
       mode == AvoidanceMode::kHero && hero != nullptr ? std::make_unique<Actor>(*hero) : nullptr,
       {}, interceptors,
       interceptors == InterceptorMode::kPolicy && adversary != nullptr
           ? std::make_unique<Actor>(*adversary)
           : nullptr);
   std::vector<int> actions(fleet.size(), static_cast<int>(Action::kForwardLevel));
+  std::vector<Vec3> velocities(mode == AvoidanceMode::kMvp ? fleet.size() : 0, Vec3::Zero());
   FleetRunResult r;
   while (!sim.done()) {
     sim.sense();
-    controller.decide(sim, actions);
+    controller.decide(sim, actions, velocities);
     if (hook) hook(sim, controller);
-    sim.advance(actions);
+    sim.advance(actions, velocities);
     ++r.steps;
   }
   sim.finish();

@@ -6,7 +6,9 @@
 //     Adversary slot = the most threatening intruder within camera range (see selectIntruder),
 //     friend slot = the formation partner while it flies. All cooperative decisions of a step
 //     are ONE batched forward pass (policy::Actor::greedyBatch).
-//   * kMvp: Modified Voltage Potential resolution (policy/mvp_controller.h).
+//   * kMvp: Modified Voltage Potential resolution (policy/mvp_controller.h) at full strength:
+//     cooperative drones fly velocity commands (utm::ActionMode::kVelocity; configureFleet()).
+//   * kMvpMoves: the same resolution mapped onto the six discrete moves.
 //   * kNone: route follower without avoidance.
 // - Non-cooperative drones follow their route.
 // - Interceptors (Role::kAdversary, chasing their own AgentSpec::target) fly the chosen
@@ -39,9 +41,9 @@
 namespace utm::policy {
 
 /// Avoidance used by cooperative drones.
-enum class AvoidanceMode : std::uint8_t { kHero, kMvp, kNone };
+enum class AvoidanceMode : std::uint8_t { kHero, kMvp, kMvpMoves, kNone };
 
-/// "hero", "mvp", "none".
+/// "hero", "mvp", "mvp-moves", "none".
 const char* avoidanceModeName(AvoidanceMode m);
 /// Parses a name of avoidanceModeName; throws std::invalid_argument naming the value.
 AvoidanceMode parseAvoidanceMode(const std::string& name);
@@ -66,19 +68,26 @@ InterceptorMode parseInterceptorMode(const std::string& name);
 int selectIntruder(const World& world, const SimState& state, const SpatialGrid& grid, int self,
                    int partner, std::vector<std::int32_t>& scratch);
 
+/// The fleet as `mode` flies it: kMvp commands its cooperative drones by velocity
+/// (utm::ActionMode::kVelocity), every other mode by the six moves; other drones unchanged.
+Fleet configureFleet(const Fleet& fleet, AvoidanceMode mode);
+
 /// Chooses every drone's action for one fleet step. One controller per run and thread.
 class FleetController {
  public:
   /// `hero` is required (non-null) for kHero and must take kHeroObsDim inputs and give
   /// kNumActions outputs; `adversary` likewise for InterceptorMode::kPolicy with
-  /// kAdversaryObsDim inputs (ignored for kPursuit); throws std::invalid_argument otherwise.
+  /// kAdversaryObsDim inputs (ignored for kPursuit); the cooperative drones' action modes must
+  /// be those of configureFleet(fleet, mode); throws std::invalid_argument otherwise.
   FleetController(const Fleet& fleet, AvoidanceMode mode, std::unique_ptr<Actor> hero = nullptr,
                   const MvpOptions& mvp = {},
                   InterceptorMode interceptors = InterceptorMode::kPursuit,
                   std::unique_ptr<Actor> adversary = nullptr);
 
-  /// Writes actions (size fleet.size()) for the flying drones of `sim` after sim.sense().
-  void decide(const FleetSim& sim, std::span<int> actions);
+  /// Writes the commands of the flying drones of `sim` after sim.sense(): actions (size
+  /// fleet.size()) for discrete drones, velocities [m/s] (size fleet.size(), needed only when
+  /// some drone is velocity-commanded, i.e. kMvp) for the others.
+  void decide(const FleetSim& sim, std::span<int> actions, std::span<Vec3> velocities = {});
 
   AvoidanceMode mode() const { return mode_; }
   /// kHero: the observations of the last decide() (kHeroObsDim x count, one column per

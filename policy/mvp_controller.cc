@@ -54,6 +54,14 @@ int routeFollowAction(const World& world, const SimState& state, int self) {
   return closestAction(world, state, self, target);
 }
 
+Vec3 routeFollowVelocity(const World& world, const SimState& state, int self) {
+  const AgentSpec& a = world.agents[self];
+  const Vec3 to_wp = (a.route.empty() ? a.goal : a.route[state.waypoint[self]]) - state.pos[self];
+  const double d = to_wp.norm();
+  if (d < 1e-9) return Vec3::Zero();
+  return to_wp * (std::min(world.sim.velocity.max_speed, d / world.sim.dt) / d);
+}
+
 void routeFollowAll(const World& world, const SimState& state, std::span<const std::uint8_t> apply,
                     std::span<int> actions) {
   for (int i = 0; i < world.size(); ++i) {
@@ -69,7 +77,7 @@ MvpController::MvpController(const ConflictParams& params, const MvpOptions& opt
 void MvpController::decide(const World& world, const SimState& state,
                            std::span<const PairEncounter> encounters,
                            std::span<const std::uint8_t> apply, std::span<const int> partner,
-                           std::span<int> actions) {
+                           std::span<int> actions, std::span<Vec3> velocities) {
   const int n = world.size();
   if (static_cast<int>(dv_.size()) < n) {
     dv_.resize(n, Vec3::Zero());
@@ -107,6 +115,11 @@ void MvpController::decide(const World& world, const SimState& state,
   const double speed = delta / world.sim.dt;
   for (int i = 0; i < n; ++i) {
     if (!apply[i] || !state.flying(i)) continue;
+    if (world.agents[i].action_mode == ActionMode::kVelocity) {
+      velocities[i] =
+          routeFollowVelocity(world, state, i) + (in_conflict_[i] ? dv_[i] : Vec3::Zero());
+      continue;
+    }
     if (!in_conflict_[i]) {
       error_[i] = Vec3::Zero();
       actions[i] = routeFollowAction(world, state, i);

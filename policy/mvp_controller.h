@@ -1,6 +1,7 @@
 // Rule-based baselines for corridor runs: Modified Voltage Potential (MVP) conflict resolution,
-// as in BlueSky's MVP resolver (Hoekstra et al.), mapped onto the six discrete actions, and the
-// "none" controller (route follower without avoidance).
+// as in BlueSky's MVP resolver (Hoekstra et al.), flown either at full strength on velocity
+// commands (drones with utm::ActionMode::kVelocity) or mapped onto the six discrete actions,
+// and the "none" controller (route follower without avoidance).
 //
 // MVP, per drone i and per conflict pair (i, j) reported by the ConflictDetector (the drone's
 // formation partner excluded): with d = p_j - p_i, v = v_j - v_i, the horizontal time of
@@ -17,6 +18,12 @@
 // Formation partners (Hero + Friend, flying 3 m apart inside each other's protected zone) resolve
 // as one: each takes the mean of the two partners' summed changes over those in conflict, so
 // their manoeuvres are parallel (resolving them independently pushed partners into each other).
+//
+// Velocity-commanded drones (full strength): the command is the route-following velocity plus
+// the summed dv, flown as it is (the engine bounds it by the scenario's speed, climb-rate and
+// acceleration limits, utm/velocity_command.h). Route-following velocity: toward the next
+// waypoint at SimParams::velocity.max_speed, slowed to reach the waypoint in one step when it
+// is closer.
 //
 // Mapping onto the discrete actions: the commanded velocity is the route-following velocity
 // (toward the next waypoint at the move speed) plus the summed dv; its displacement per step,
@@ -52,18 +59,25 @@ Vec3 mvpResolution(const ConflictParams& params, const MvpOptions& options, cons
 /// Action of drone `self` that follows its route (closest action to the next waypoint).
 int routeFollowAction(const World& world, const SimState& state, int self);
 
+/// Velocity [m/s] of drone `self` that follows its route: toward its next waypoint at
+/// world.sim.velocity.max_speed, or slower when the waypoint is less than one step away.
+Vec3 routeFollowVelocity(const World& world, const SimState& state, int self);
+
 /// MVP over a fleet. Keeps the per-drone error-diffusion state between steps: use one resolver
 /// per run (and per thread).
 class MvpController {
  public:
   explicit MvpController(const ConflictParams& params, const MvpOptions& options = {});
 
-  /// Writes actions[i] for every flying drone i with apply[i] != 0, from the conflicts in
+  /// Writes the command of every flying drone i with apply[i] != 0, from the conflicts in
   /// `encounters` (detector output for the current state, sorted by (i, j)); pairs with
-  /// partner[i] == j are ignored. Spans have world.size() entries (partner may be empty).
+  /// partner[i] == j are ignored: velocities[i] [m/s] for drones with ActionMode::kVelocity
+  /// (velocities must then have world.size() entries), actions[i] for the others. Spans have
+  /// world.size() entries (partner may be empty; velocities may be empty without velocity
+  /// drones).
   void decide(const World& world, const SimState& state, std::span<const PairEncounter> encounters,
               std::span<const std::uint8_t> apply, std::span<const int> partner,
-              std::span<int> actions);
+              std::span<int> actions, std::span<Vec3> velocities = {});
 
   /// Summed velocity change of the last decide() for drone i [m/s] (0 without conflicts).
   const Vec3& lastResolution(int i) const { return dv_[i]; }

@@ -154,6 +154,7 @@ Fleet buildCorridorFleet(const CorridorScenario& c, std::uint64_t seed,
   applySimulation(c.simulation(), c.sensors(), w);
   w.sim.cruise_altitude = 0.5 * (c.altitude_min_m() + c.altitude_max_m());
   w.rules.mode = AdversaryMode::kSingleAttack;
+  w.sim.collision_scope = utm::CollisionScope::kAllPairs;
   w.seed = seed;
   w.clearance = std::make_shared<const ClearanceMap>(w.airspace, w.obstacles,
                                                      c.planning().octree_resolution_m());
@@ -211,7 +212,7 @@ Fleet buildCorridorFleet(const CorridorScenario& c, std::uint64_t seed,
     req.airspace = w.airspace;
     req.obstacles = &w.obstacles;
     req.clearance_margin_m = c.planning().clearance_margin_m();
-    req.time_limit_s = c.planning().time_limit_s();
+    req.max_evaluations = c.planning().max_evaluations();
     req.seed = deriveSeed(seed, 1000 + (o * 131 + dst) * 17 + l);
     RouteResult r = planNominalRoute(req);
     if (r.status != RouteResult::Status::kOk) {
@@ -228,11 +229,10 @@ Fleet buildCorridorFleet(const CorridorScenario& c, std::uint64_t seed,
   auto steps = [&](double t) { return static_cast<int>(std::llround(t / w.sim.dt)); };
   auto push = [&](AgentSpec spec, FlightKind kind, int depart, int partner) {
     spec.nominal_length = polylineLength(spec.start, spec.route);
+    spec.depart_step = depart;
     w.agents.push_back(std::move(spec));
     fleet.kind.push_back(kind);
-    fleet.depart_step.push_back(depart);
     fleet.partner.push_back(partner);
-    fleet.expire_step.push_back(-1);
     return static_cast<int>(w.agents.size()) - 1;
   };
   const int nv = c.vertiport_size();
@@ -282,7 +282,7 @@ Fleet buildCorridorFleet(const CorridorScenario& c, std::uint64_t seed,
       req.airspace = w.airspace;
       req.obstacles = &w.obstacles;
       req.clearance_margin_m = c.planning().clearance_margin_m();
-      req.time_limit_s = c.planning().time_limit_s();
+      req.max_evaluations = c.planning().max_evaluations();
       req.seed = deriveSeed(seed, stream);
       RouteResult r = planNominalRoute(req);
       if (r.status != RouteResult::Status::kOk) {
@@ -331,7 +331,7 @@ Fleet buildCorridorFleet(const CorridorScenario& c, std::uint64_t seed,
     }
   }
   int last_depart = 0;
-  for (int s : fleet.depart_step) last_depart = std::max(last_depart, s);
+  for (const AgentSpec& a : w.agents) last_depart = std::max(last_depart, a.depart_step);
 
   // 3. Interceptors (template geometry: spawn abeam of an encounter point on the target's
   // cruise leg, timed to arrive there with the target).
@@ -378,7 +378,7 @@ Fleet buildCorridorFleet(const CorridorScenario& c, std::uint64_t seed,
       bool blocked = false;
       for (const utm::Obstacle& ob : w.obstacles) blocked = blocked || ob.contains(spawn, 0.5);
       if (blocked) continue;
-      const double arrive = fleet.depart_step[t] * w.sim.dt + (climb + f * cruise_len) / speed;
+      const double arrive = w.agents[t].depart_step * w.sim.dt + (climb + f * cruise_len) / speed;
       const int spawn_step = std::max(0, steps(arrive - dist / speed));
       AgentSpec spec;
       spec.id = fmt::format("i{}-{}", count++, a.id);
@@ -387,8 +387,8 @@ Fleet buildCorridorFleet(const CorridorScenario& c, std::uint64_t seed,
       spec.start = spawn;
       spec.goal = enc;
       spec.route = {enc};
-      const int slot = push(spec, FlightKind::kInterceptor, spawn_step, -1);
-      fleet.expire_step[slot] = spawn_step + steps(3.0 * dist / speed + 10.0);
+      spec.expire_step = spawn_step + steps(3.0 * dist / speed + 10.0);
+      push(spec, FlightKind::kInterceptor, spawn_step, -1);
       last_depart = std::max(last_depart, spawn_step);
     }
   }

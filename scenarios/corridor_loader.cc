@@ -416,7 +416,9 @@ class Checker {
     positive(sens("ttc_cap_s"), c_.sensors().ttc_cap_s());
     const Path pl = Path()("planning");
     positive(pl("clearance_margin_m"), c_.planning().clearance_margin_m());
-    positive(pl("time_limit_s"), c_.planning().time_limit_s());
+    if (c_.planning().max_evaluations() < 1) {
+      fail(pl("max_evaluations"), std::to_string(c_.planning().max_evaluations()), "must be >= 1");
+    }
     positive(pl("octree_resolution_m"), c_.planning().octree_resolution_m());
   }
 

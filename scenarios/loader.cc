@@ -535,7 +535,7 @@ class Validator {
     const FieldPath at = root()("planning");
     const Planning& planning = s_.planning();
     positive(planning, at, "clearance_margin_m");
-    positive(planning, at, "time_limit_s");
+    atLeast(planning, at, "max_evaluations", 1);
     positive(planning, at, "octree_resolution_m");
   }
 

@@ -45,6 +45,9 @@ World buildWorld(const Scenario& s, const std::string& display_name) {
   w.obstacles = toObstacles(s);
 
   applySimulation(s.simulation(), s.sensors(), w);
+  w.sim.collision_scope = s.simulation().collision_scope() == Simulation::ALL_PAIRS
+                              ? utm::CollisionScope::kAllPairs
+                              : utm::CollisionScope::kHeroPairs;
 
   const AdversaryRules& rules = s.adversary();
   w.rules.mode = toMode(rules.mode());
@@ -79,7 +82,7 @@ World buildWorld(const Scenario& s, const std::string& display_name) {
       req.airspace = w.airspace;
       req.obstacles = &w.obstacles;
       req.clearance_margin_m = s.planning().clearance_margin_m();
-      req.time_limit_s = s.planning().time_limit_s();
+      req.max_evaluations = s.planning().max_evaluations();
       req.seed = deriveSeed(w.seed, static_cast<std::uint64_t>(i));
       RouteResult route;
       try {

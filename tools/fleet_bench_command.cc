@@ -52,6 +52,8 @@ Fleet syntheticFleet(int n, double density_per_km2, double interceptor_share, st
   w.airspace = Aabb{Vec3(0, 0, 0), Vec3(side, side, 60)};
   w.clearance = std::make_shared<const ClearanceMap>(w.airspace, w.obstacles, 1.0);
   w.hero = w.friend_ = w.adversary = -1;
+  w.sim.collision_scope = CollisionScope::kAllPairs;
+  w.rules.mode = AdversaryMode::kSingleAttack;
   Rng rng(seed);
   const int interceptors = static_cast<int>(std::lround(interceptor_share * n));
   const int coop = n - interceptors;
@@ -79,9 +81,7 @@ Fleet syntheticFleet(int n, double density_per_km2, double interceptor_share, st
     a.nominal_length = (a.goal - a.start).norm();
     w.agents.push_back(a);
     f.kind.push_back(FlightKind::kCooperative);
-    f.depart_step.push_back(0);
     f.partner.push_back(wing ? i - 1 : (i + 1 < coop ? i + 1 : -1));
-    f.expire_step.push_back(-1);
   }
   for (int k = 0; k < interceptors && coop > 0; ++k) {
     const AgentSpec& t = w.agents[(2 * k) % coop];
@@ -98,9 +98,7 @@ Fleet syntheticFleet(int n, double density_per_km2, double interceptor_share, st
     a.nominal_length = (a.goal - a.start).norm();
     w.agents.push_back(a);
     f.kind.push_back(FlightKind::kInterceptor);
-    f.depart_step.push_back(0);
     f.partner.push_back(-1);
-    f.expire_step.push_back(-1);
   }
   f.max_steps = 1000000;
   return f;

@@ -59,7 +59,7 @@ void CorridorEnv::observe(std::span<float> obs) const {
   std::copy_n(all.col(k).data(), kHeroObsDim, obs.begin());
 }
 
-bool CorridorEnv::senseAndDecide() {
+void CorridorEnv::measure() {
   sim_->sense();
   const Fleet& f = sim_->fleet();
   nearest_ = std::numeric_limits<double>::infinity();
@@ -69,6 +69,10 @@ bool CorridorEnv::senseAndDecide() {
     if (other != f.partner[learner_]) nearest_ = std::min(nearest_, e.distance_m);
   }
   min_sep_ = std::min(min_sep_, nearest_);
+}
+
+bool CorridorEnv::senseAndDecide() {
+  measure();
   if (sim_->state().status[learner_] == AgentStatus::kCrashed || sim_->done()) return false;
   controller_->decide(*sim_, actions_);
   return true;
@@ -82,8 +86,8 @@ void CorridorEnv::reset(std::uint64_t seed, std::span<float> obs) {
   for (int i = 0; i < f.size(); ++i) {
     if (f.kind[i] == FlightKind::kCooperative) coop.push_back(i);
   }
-  // A learner that crashes at its own take-off (into a drone on the pad) never gets a decision:
-  // draw another one and run the fleet again.
+  // A learner that takes off on top of another drone (within the collision radius on the pad)
+  // cannot avoid the crash of its first step: draw another one and run the fleet again.
   for (int attempt = 0; attempt < kMaxLearnerDraws; ++attempt) {
     learner_ = coop[rng.below(coop.size())];
     controller_.reset();
@@ -97,9 +101,9 @@ void CorridorEnv::reset(std::uint64_t seed, std::span<float> obs) {
     while (senseAndDecide() && sim_->state().status[learner_] == AgentStatus::kScheduled) {
       sim_->advance(actions_);
     }
-    if (sim_->state().flying(learner_)) break;
+    if (sim_->state().flying(learner_) && nearest_ >= f.world.sim.collision_radius) break;
   }
-  if (!sim_->state().flying(learner_)) {
+  if (!sim_->state().flying(learner_) || nearest_ < f.world.sim.collision_radius) {
     throw std::runtime_error("CorridorEnv: no learner got off the ground in " +
                              std::to_string(kMaxLearnerDraws) + " draws");
   }
@@ -115,6 +119,7 @@ StepResult CorridorEnv::step(int action, std::span<float> obs) {
   actions_[static_cast<std::size_t>(learner_)] = action;
   sim_->advance(actions_);
   ++steps_;
+  measure();  // closest approach of this step, its collision included
   const AgentStatus status = sim_->state().status[learner_];
   double reward = -rewards_.step_penalty;
   if (status == AgentStatus::kLanded) {

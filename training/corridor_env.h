@@ -72,7 +72,9 @@ class CorridorEnv final : public Env {
   const FleetSim& sim() const { return *sim_; }
 
  private:
-  /// Runs sense() and decide(); returns false when the learner crashed or the run is over.
+  /// sense(), then the learner's nearest non-partner drone (nearest_, min_sep_).
+  void measure();
+  /// measure() and decide(); returns false when the learner crashed or the run is over.
   bool senseAndDecide();
   double remaining() const;
   void observe(std::span<float> obs) const;

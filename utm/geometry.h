@@ -23,6 +23,9 @@ struct Aabb {
   /// Distance [m] from p along unit direction d to where the ray leaves the box (>= 0; 0 when
   /// p is outside and moving away; +inf for a zero direction).
   double exitDistance(const Vec3& p, const Vec3& d) const;
+  /// True when the segment [a, b] touches the closed box (an endpoint inside counts).
+  /// Slab test; a degenerate segment (a == b) is the point test contains(a).
+  bool intersectsSegment(const Vec3& a, const Vec3& b) const;
   /// Box extent hi - lo [m].
   Vec3 size() const { return hi - lo; }
 };
@@ -43,6 +46,9 @@ struct Obstacle {
   double distance(const Vec3& p) const;
   /// Tight axis-aligned bounding box of the obstacle [m].
   Aabb bounds() const;
+  /// True when the segment [a, b] [m] touches the closed obstacle (the swept form of
+  /// contains(): a move that passes through a thin obstacle between two outside points hits it).
+  bool intersectsSegment(const Vec3& a, const Vec3& b) const;
 };
 
 }  // namespace utm

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <random>
+#include <string_view>
 
 namespace utm {
 
@@ -36,5 +37,15 @@ class Rng {
 /// Derives an independent stream seed from a base seed and a stream index (SplitMix64 mix),
 /// so episode k of a run seeded s always draws the same numbers regardless of other episodes.
 std::uint64_t deriveSeed(std::uint64_t base, std::uint64_t stream);
+
+/// Counter-based draws: the number for (key, counter) is a pure function of both, so a stream
+/// can be read in any order and streams of different keys are independent.
+/// Uniform double in [0, 1) with 53 random bits.
+double counterUniform(std::uint64_t key, std::uint64_t counter);
+/// Standard normal draw (Box-Muller over two counter draws).
+double counterNormal(std::uint64_t key, std::uint64_t counter);
+
+/// 64-bit FNV-1a hash of a string: a stable stream index for named things (drone ids).
+std::uint64_t hashName(std::string_view name);
 
 }  // namespace utm

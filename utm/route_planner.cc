@@ -11,7 +11,6 @@
 #include <ompl/util/RandomNumbers.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -35,10 +34,6 @@ constexpr double kShortcutSlack = 1e-3;
 constexpr double kDensifySpacing = 0.5;
 // Maximum densify + shortcut rounds (each stops early once the length gain is < 1 mm).
 constexpr int kShortcutRounds = 8;
-// Deterministic planner budget: evaluations of the termination condition (RRTConnect checks it
-// about once per extension).
-constexpr long kPlannerBudget = 20000;
-
 std::mutex& plannerMutex() {
   static std::mutex m;
   return m;
@@ -111,8 +106,8 @@ void validate(const RouteRequest& r) {
   if (!std::isfinite(r.clearance_margin_m) || r.clearance_margin_m <= 0.0) {
     fail("clearance_margin_m must be > 0, got " + std::to_string(r.clearance_margin_m));
   }
-  if (!std::isfinite(r.time_limit_s) || r.time_limit_s <= 0.0) {
-    fail("time_limit_s must be > 0, got " + std::to_string(r.time_limit_s));
+  if (r.max_evaluations < 1) {
+    fail("max_evaluations must be >= 1, got " + std::to_string(r.max_evaluations));
   }
   if (!r.airspace.lo.allFinite() || !r.airspace.hi.allFinite() ||
       !(r.airspace.lo.array() < r.airspace.hi.array()).all()) {
@@ -224,22 +219,10 @@ std::optional<std::vector<Vec3>> planCruise(const RouteRequest& r, const Vec3& a
   planner->setup();
 
   long evaluations = 0;
-  bool timed_out = false;
-  const auto deadline = std::chrono::steady_clock::now() +
-                        std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                            std::chrono::duration<double>(r.time_limit_s));
-  ob::PlannerTerminationCondition ptc([&] {
-    if (++evaluations > kPlannerBudget) return true;
-    if ((evaluations & 63) == 0 && std::chrono::steady_clock::now() > deadline) {
-      timed_out = true;
-      return true;
-    }
-    return false;
-  });
+  ob::PlannerTerminationCondition ptc([&] { return ++evaluations > r.max_evaluations; });
   const ob::PlannerStatus status = planner->solve(ptc);
   if (status != ob::PlannerStatus::EXACT_SOLUTION) {
-    why = timed_out ? "time limit of " + std::to_string(r.time_limit_s) + " s reached"
-                    : "planner budget exhausted";
+    why = "planner budget of " + std::to_string(r.max_evaluations) + " evaluations exhausted";
     return std::nullopt;
   }
   const auto& path = *pdef->getSolutionPath()->as<og::PathGeometric>();

@@ -21,10 +21,10 @@ struct RouteRequest {
   /// Minimum distance [m] between the final route polyline and every obstacle surface, > 0.
   /// The planner's discrete motion-check step is a quarter of it (see planNominalRoute).
   double clearance_margin_m = 1.5;
-  /// Wall-clock safety net for the sampling planner [s], > 0. Planning normally ends on a
-  /// deterministic iteration budget long before this; only a run that hits this limit (and then
-  /// reports kNoPath) can depend on machine speed.
-  double time_limit_s = 5.0;
+  /// Deterministic budget of the sampling planner per planning problem: evaluations of its
+  /// termination condition (RRTConnect checks it about once per extension), >= 1. Exhausting
+  /// it reports kNoPath; no result depends on wall-clock time.
+  long max_evaluations = 20000;
   std::uint64_t seed = 1;  ///< planner seed: same request and seed -> identical waypoints
 };
 
@@ -59,7 +59,7 @@ struct RouteResult {
 /// serialised by a process-wide mutex (OMPL has global state); OMPL console output is silenced.
 ///
 /// @throws std::invalid_argument (with the offending value) for a non-positive or non-finite
-///         margin or time limit, an invalid airspace, non-finite points, a start, goal or cruise
+///         margin, a budget < 1, an invalid airspace, non-finite points, a start, goal or cruise
 ///         altitude outside the airspace.
 RouteResult planNominalRoute(const RouteRequest& request);
 

@@ -8,6 +8,7 @@
 
 #include "utm/geometry.h"
 #include "utm/rng.h"
+#include "utm/spatial_grid.h"
 #include "utm/world.h"
 
 namespace utm {
@@ -35,12 +36,21 @@ enum class CollisionKind : std::uint8_t { kNone, kAdversary, kFriend, kObstacle 
 /// Human-readable name of an outcome ("goal", "collision", "timeout", "running").
 const char* episodeStatusName(EpisodeStatus s);
 
+/// A collision between two drones found by the swept test of one step.
+struct Contact {
+  int i = 0;                ///< smaller drone index
+  int j = 0;                ///< larger drone index
+  double distance_m = 0.0;  ///< closest approach within the step [m], < collision radius
+  double fraction = 0.0;    ///< where in the step it happened, in [0, 1]
+};
+
 /// Mutable state of one episode. Arrays have World::size() entries.
 struct SimState {
   int step = 0;       ///< completed steps
   double time = 0.0;  ///< simulated time [s] = step * dt
 
   std::vector<Vec3> pos;        ///< true position [m]
+  std::vector<Vec3> prev_pos;   ///< position at the start of the last step [m] (= pos at reset)
   std::vector<Vec3> vel;        ///< velocity over the last step [m/s]
   std::vector<Vec3> heading;    ///< horizontal unit heading (z = 0)
   std::vector<Vec3> gps_error;  ///< current own-position GPS error [m]
@@ -59,7 +69,19 @@ struct SimState {
   double min_sep_friend = std::numeric_limits<double>::infinity();
   bool engaged = false;  ///< the adversary came within the evasion range of the Hero
 
-  Rng rng;  ///< the episode's random stream (GPS noise)
+  /// Drone collisions of the last step, sorted by (i, j) (the swept test of utm::step).
+  std::vector<Contact> contacts;
+  /// Per-drone key of the counter-based noise streams (start jitter, GPS): derived from the
+  /// episode seed and the drone's id, so a drone's noise does not depend on its index or on
+  /// the other drones (drones with equal ids draw equal noise).
+  std::vector<std::uint64_t> noise_key;
+
+  /// Scratch of utm::step (planned end-of-step positions, swept-pair candidates); no meaning
+  /// between steps.
+  std::vector<Vec3> planned;
+  std::vector<std::uint8_t> moving;  ///< 1 for drones flying at the start of the step
+  SpatialGrid grid;
+  std::vector<IndexPair> candidates;
 
   /// True while the drone takes part in the simulation (flying).
   bool flying(int i) const { return status[i] == AgentStatus::kFlying; }
@@ -67,8 +89,14 @@ struct SimState {
 
 /// Starts an episode: places every drone at its start (plus the world's start jitter), points
 /// headings at the goal (Hero/Friend) or the drone it chases (Adversary:
-/// World::adversaryTarget, the Hero in the template), draws the first GPS errors.
-/// Equal `seed`s give identical states.
+/// World::adversaryTarget, the Hero in the template), draws the first GPS errors; drones with
+/// AgentSpec::depart_step > 0 are kScheduled. Equal `seed`s give identical states; every draw
+/// comes from the drone's own stream (noise_key), so the order of the drones changes nothing.
 SimState resetState(const World& world, std::uint64_t seed);
+
+/// Draws the GPS errors of every flying drone for the current step (state.step) from the
+/// drones' own streams; no-op when world.sensors.gps_sigma == 0. Called by resetState and at
+/// the end of every utm::step.
+void drawGpsErrors(const World& world, SimState& state);
 
 }  // namespace utm

@@ -1,4 +1,7 @@
-// The one way time moves: apply one action per drone and advance the episode by dt.
+// The one simulation engine: every scenario, the paper's three-agent template and corridor
+// fleets alike, advances through step(). The World says which rules apply (collision scope,
+// adversary pass rules, whether a Hero decides the episode); there is no second code path.
+// Exact semantics: docs/simulation.md.
 #pragma once
 
 #include <span>
@@ -12,34 +15,46 @@ namespace utm {
 struct StepEvents {
   bool pass_completed = false;          ///< an adversary left the pass radius after a dip inside it
   bool adversary_repositioned = false;  ///< persistent mode: moved to the Hero's path
-  bool adversary_deactivated = false;   ///< passes used up
+  bool adversary_deactivated = false;   ///< passes used up, target gone or expired
   int geofence_hits = 0;                ///< moves clamped at the airspace boundary this step
+  int collisions = 0;                   ///< drone pairs that collided (state.contacts.size())
 };
 
-/// Reference direction of drone `i` (not normalised): toward its next waypoint (Hero/Friend) or
-/// toward the drone it chases, World::adversaryTarget(i) (Adversary: the Hero in the template,
-/// AgentSpec::target for fleet interceptors). Without a flying target: toward the adversary's
-/// next route point when it has a route (fleet interceptors: their encounter point), else
-/// toward rules.target_zone.
+/// Reference direction of drone `i` (not normalised) in `state`: toward its next waypoint
+/// (Hero/Friend) or toward the drone it chases, World::adversaryTarget(i) (Adversary: the Hero
+/// in the template, AgentSpec::target for fleet interceptors). Without a flying target: toward
+/// the adversary's next route point when it has a route (fleet interceptors: their encounter
+/// point), else toward rules.target_zone.
 Vec3 referenceDirection(const World& world, const SimState& state, int i);
 
-/// Moves flying drone `i` by `action` (out-of-range: forward-level) for one step: clamps the
-/// move to the airspace (counting a geofence hit in `state` and `events`), updates velocity,
-/// heading and flown length, and marks the drone kCrashed when it ends inside an obstacle.
-/// The building block of step() and of fleet steps. Never throws.
-void moveDrone(const World& world, SimState& state, int i, int action, StepEvents& events) noexcept;
-
-/// Adversary passes are counted against the adversary's target (World::adversaryTarget: the
-/// Hero in the template). Persistent adversaries reposition to reposition_fraction of the
-/// target's remaining route after each pass; when that point lies inside the pass radius of the
-/// target (end of the route) the adversary deactivates instead.
-/// Advances `state` by one step of world.sim.dt with `actions[i]` (0..5) for every drone i;
-/// entries of drones that are not flying are ignored, out-of-range actions count as
-/// forward-level. Order within a step: move every flying drone (clamped to the airspace, each
-/// clamp a geofence hit; entering an obstacle crashes it), advance waypoints, land Friends that
-/// reach their goal, adversary pass bookkeeping (deactivation / repositioning), Hero collision
-/// checks (adversary, friend, obstacle), Hero goal check, timeout, next GPS errors.
-/// Does nothing once state.outcome != kRunning. Never throws.
-StepEvents step(const World& world, SimState& state, std::span<const int> actions) noexcept;
+/// Advances `state` by one step of world.sim.dt. Drones with ActionMode::kDiscrete take
+/// `actions[i]` (0..5; missing or out-of-range entries count as forward-level); drones with
+/// ActionMode::kVelocity take the commanded velocity `velocities[i]` [m/s] (missing or
+/// non-finite entries command a hover), bounded by utm::boundedVelocity with
+/// world.sim.velocity. Entries of drones that are not flying are ignored. Does nothing once
+/// state.outcome != kRunning. Never throws.
+///
+/// Phases, each reading only the state left by the one before (so the order of the drones in
+/// the World changes nothing):
+///  1. Moves. Every flying drone's displacement is computed from the pre-step state (its action
+///     frame faces its reference direction at the start of the step; a velocity-commanded
+///     drone's envelope starts from its velocity over the last step), then all drones move at
+///     once. A move leaving the airspace is clamped to it (a geofence hit); velocity = move / dt.
+///  2. Swept collisions. A drone whose move segment touches an obstacle crashes. Every pair of
+///     drones flying at the start of the step within sim.collision_scope whose closest approach
+///     during the step (both moving along their segments at constant speed, utm/closest_approach)
+///     is below sim.collision_radius crashes (state.contacts lists the pairs). The Hero's
+///     minimum separations to Adversaries and Friends use the same closest approach.
+///  3. Routes. Drones that are still flying advance their next waypoint; a drone with a route
+///     on its last leg within sim.goal_radius of its goal lands (the Hero: the episode's goal).
+///  4. Adversaries. Pass bookkeeping against their target at the end-of-step positions (passes,
+///     deactivation, persistent repositioning); an adversary whose target no longer flies or
+///     whose AgentSpec::expire_step has come deactivates.
+///  5. Outcome (World::hero >= 0 only): a crashed Hero ends the episode as a collision
+///     (obstacle first, else the closest colliding drone's role); a landed Hero as a goal.
+///  6. Time. step += 1; timeout at sim.max_steps (Hero episodes); scheduled drones whose
+///     AgentSpec::depart_step (> 0) has come take off; GPS errors are redrawn for flying drones.
+StepEvents step(const World& world, SimState& state, std::span<const int> actions,
+                std::span<const Vec3> velocities = {}) noexcept;
 
 }  // namespace utm

@@ -10,6 +10,7 @@
 
 #include "utm/clearance_map.h"
 #include "utm/geometry.h"
+#include "utm/velocity_command.h"
 
 namespace utm {
 
@@ -23,6 +24,12 @@ enum class AdversaryMode : std::uint8_t {
   kPersistent,    ///< Scenario 2: up to max_passes passes, repositioning between them
 };
 
+/// Which pairs of drones can collide with each other.
+enum class CollisionScope : std::uint8_t {
+  kHeroPairs,  ///< only pairs that include a Hero (the paper's three-agent rule)
+  kAllPairs,   ///< every pair of flying drones (corridor fleets)
+};
+
 /// Simulation constants (defaults are the paper's).
 struct SimParams {
   double dt = 0.1;                   ///< control step [s], > 0
@@ -33,6 +40,14 @@ struct SimParams {
   double goal_radius = 1.0;          ///< goal reached within this distance [m]
   double separation_shaping = 10.0;  ///< separation shaping range (Phase 3 rewards) [m]
   double cruise_altitude = 10.5;     ///< Hero/Friend cruise altitude [m]
+  CollisionScope collision_scope = CollisionScope::kHeroPairs;  ///< pairs that can collide
+  VelocityLimits velocity;  ///< envelope of drones with ActionMode::kVelocity
+};
+
+/// How a drone is commanded each step.
+enum class ActionMode : std::uint8_t {
+  kDiscrete,  ///< one of the paper's six moves of exactly SimParams::move_delta (utm/actions.h)
+  kVelocity,  ///< a commanded 3-D velocity within SimParams::velocity (utm/velocity_command.h)
 };
 
 /// Sensor models.
@@ -66,6 +81,14 @@ struct AgentSpec {
   /// Adversary only: index of the drone it chases (its action frame and observation face it),
   /// -1 = World::hero (the three-agent template). Fleet interceptors set their target here.
   int target = -1;
+  /// Step at which the drone takes off [steps], >= 0; before it the drone is kScheduled (not in
+  /// the air). 0 = flying from the start (the three-agent template); a drone with 0 that a
+  /// driver holds back (kScheduled, e.g. the co-simulation's launch queue) stays until the
+  /// driver sets it flying.
+  int depart_step = 0;
+  /// Adversaries: step at which the drone gives up and deactivates [steps]; -1 = never.
+  int expire_step = -1;
+  ActionMode action_mode = ActionMode::kDiscrete;  ///< how utm::step reads its command
 };
 
 /// The compiled, immutable scenario.
@@ -81,9 +104,11 @@ struct World {
   double start_jitter = 0.0;      ///< per-episode uniform start jitter on x, y [m]
   std::uint64_t seed = 1;         ///< scenario seed
   std::vector<AgentSpec> agents;  ///< all drones, index = drone index in SimState
-  int hero = -1;                  ///< index of the first Hero, -1 if none
-  int friend_ = -1;               ///< index of the first Friend, -1 if none
-  int adversary = -1;             ///< index of the first Adversary, -1 if none
+  /// Index of the first Hero, -1 if none. When >= 0 the Hero decides the episode outcome (goal,
+  /// collision, timeout: the three-agent template); fleets set -1 and run to their step limit.
+  int hero = -1;
+  int friend_ = -1;    ///< index of the first Friend, -1 if none
+  int adversary = -1;  ///< index of the first Adversary, -1 if none
 
   /// Number of drones.
   int size() const { return static_cast<int>(agents.size()); }

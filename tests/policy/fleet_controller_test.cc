@@ -202,12 +202,11 @@ TEST(FleetControllerTest, InterceptorFlyingTheAdversaryPolicyClosesOnItsTarget) 
       loadCheckpoint(std::string(UTM_SOURCE_DIR) + "/policy/adversary_phase2.ckpt");
   ASSERT_EQ(ck.role, PolicyRole::kAdversary);
   // Template-like geometry: a target cruising east at 10.5 m, the interceptor 25 m away abeam
-  // of its track at 10 m. A second drone (World::hero) elsewhere must not distract it.
+  // of its track at 10 m. A second, cooperative drone elsewhere must not distract it.
   Fleet f = emptyFleet();
   const int t =
       addCruiser(f, "t", FlightKind::kNonCooperative, Vec3(0, 0, 10.5), Vec3(150, 0, 10.5));
-  f.world.hero =
-      addCruiser(f, "o", FlightKind::kCooperative, Vec3(0, 60, 10.5), Vec3(150, 60, 10.5));
+  addCruiser(f, "o", FlightKind::kCooperative, Vec3(0, 60, 10.5), Vec3(150, 60, 10.5));
   const int i = addInterceptor(f, "i", Vec3(20, -20, 10), t, Vec3(20, 0, 10));
   FleetSim sim(f, 1);
   FleetController c(f, AvoidanceMode::kNone, nullptr, {}, InterceptorMode::kPolicy,

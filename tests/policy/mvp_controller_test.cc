@@ -92,7 +92,7 @@ TEST(MvpControllerTest, ResolvesAHeadOnEncounterBySidesteppingLeft) {
   addCruiser(f, "west", FlightKind::kCooperative, Vec3(60, 0, 20), Vec3(-100, 0, 20));
   const Outcome none = fly(f, AvoidanceMode::kNone);
   EXPECT_EQ(none.metrics.collisions, 1);
-  const Outcome mvp = fly(f, AvoidanceMode::kMvp);
+  const Outcome mvp = fly(f, AvoidanceMode::kMvpMoves);
   EXPECT_EQ(mvp.metrics.collisions, 0);
   EXPECT_EQ(mvp.metrics.nmac_events, 0);
   EXPECT_GT(mvp.min_distance, ConflictParams{}.nmac_radius_m);
@@ -116,7 +116,7 @@ TEST(MvpControllerTest, FormationPairResolvesAsOne) {
   f.partner[1] = 0;
   const Outcome none = fly(f, AvoidanceMode::kNone);
   EXPECT_GE(none.metrics.collisions, 1);
-  const Outcome mvp = fly(f, AvoidanceMode::kMvp);
+  const Outcome mvp = fly(f, AvoidanceMode::kMvpMoves);
   EXPECT_EQ(mvp.metrics.collisions, 0);
   EXPECT_GT(mvp.min_distance, 2.5);  // partners: the 3 m formation is kept
   EXPECT_GT(mvp.left[0] + mvp.right[0], 0);
@@ -134,7 +134,7 @@ TEST(MvpControllerTest, ResolvesACrossingEncounterByPassingBehind) {
   addCruiser(f, "north", FlightKind::kNonCooperative, Vec3(0, -52.5, 20), Vec3(0, 100, 20));
   const Outcome none = fly(f, AvoidanceMode::kNone);
   EXPECT_EQ(none.metrics.loss_events, 1);
-  const Outcome mvp = fly(f, AvoidanceMode::kMvp);
+  const Outcome mvp = fly(f, AvoidanceMode::kMvpMoves);
   EXPECT_EQ(mvp.metrics.collisions, 0);
   EXPECT_EQ(mvp.metrics.nmac_events, 0);
   EXPECT_GT(mvp.min_distance, none.min_distance);
@@ -159,6 +159,72 @@ TEST(MvpControllerTest, WithoutConflictsFollowsTheRoute) {
   EXPECT_EQ(actions[0], routeFollowAction(f.world, sim.state(), 0));
   EXPECT_EQ(actions[1], routeFollowAction(f.world, sim.state(), 1));
   EXPECT_EQ(mvp.lastResolution(0), Vec3::Zero());
+}
+
+// Full-strength MVP: velocity commands, bounded by the scenario's envelope.
+struct VelocityOutcome {
+  double min_distance = 1e9;
+  double max_horizontal_speed = 0.0;
+  double max_speed_change = 0.0;  // largest |v_k - v_{k-1}| of a velocity drone [m/s]
+  RunMetrics metrics;
+};
+
+VelocityOutcome flyVelocity(const Fleet& fleet) {
+  const Fleet f = configureFleet(fleet, AvoidanceMode::kMvp);
+  FleetSim sim(f, 1);
+  FleetController c(f, AvoidanceMode::kMvp);
+  std::vector<int> actions(f.size(), 1);
+  std::vector<Vec3> velocities(f.size(), Vec3::Zero());
+  std::vector<Vec3> last(f.size(), Vec3::Zero());
+  VelocityOutcome out;
+  while (!sim.done()) {
+    sim.sense();
+    c.decide(sim, actions, velocities);
+    sim.advance(actions, velocities);
+    const SimState& s = sim.state();
+    for (int i = 0; i < f.size(); ++i) {
+      if (!s.flying(i) || f.world.agents[i].action_mode != ActionMode::kVelocity) continue;
+      out.max_horizontal_speed =
+          std::max(out.max_horizontal_speed, std::hypot(s.vel[i].x(), s.vel[i].y()));
+      out.max_speed_change = std::max(out.max_speed_change, (s.vel[i] - last[i]).norm());
+      last[i] = s.vel[i];
+    }
+    if (s.flying(0) && s.flying(1)) {
+      out.min_distance = std::min(out.min_distance, (s.pos[0] - s.pos[1]).norm());
+    }
+  }
+  sim.finish();
+  out.metrics = sim.metrics().Summary();
+  return out;
+}
+
+TEST(MvpControllerTest, VelocityMvpResolvesHeadOnAndCrossingWithinTheEnvelope) {
+  for (const bool crossing : {false, true}) {
+    Fleet f = emptyFleet();
+    addCruiser(f, "east", FlightKind::kCooperative, Vec3(-60, 0, 20), Vec3(100, 0, 20));
+    if (crossing) {
+      addCruiser(f, "north", FlightKind::kNonCooperative, Vec3(0, -52.5, 20), Vec3(0, 100, 20));
+    } else {
+      addCruiser(f, "west", FlightKind::kCooperative, Vec3(60, 0, 20), Vec3(-100, 0, 20));
+    }
+    const VelocityOutcome mvp = flyVelocity(f);
+    const VelocityLimits& lim = f.world.sim.velocity;
+    EXPECT_EQ(mvp.metrics.collisions, 0) << crossing;
+    EXPECT_EQ(mvp.metrics.nmac_events, 0) << crossing;
+    EXPECT_EQ(mvp.metrics.goals_reached, 2) << crossing;
+    EXPECT_GT(mvp.min_distance, ConflictParams{}.nmac_radius_m) << crossing;
+    EXPECT_LE(mvp.max_horizontal_speed, lim.max_speed + 1e-9);
+    EXPECT_LE(mvp.max_speed_change, lim.max_accel * f.world.sim.dt + 1e-9);
+  }
+}
+
+TEST(MvpControllerTest, FleetControllerRejectsAFleetNotConfiguredForItsMode) {
+  Fleet f = emptyFleet();
+  addCruiser(f, "a", FlightKind::kCooperative, Vec3(0, 0, 20), Vec3(50, 0, 20));
+  EXPECT_THROW(FleetController(f, AvoidanceMode::kMvp), std::invalid_argument);
+  EXPECT_NO_THROW(FleetController(configureFleet(f, AvoidanceMode::kMvp), AvoidanceMode::kMvp));
+  EXPECT_THROW(FleetController(configureFleet(f, AvoidanceMode::kMvp), AvoidanceMode::kNone),
+               std::invalid_argument);
 }
 
 }  // namespace

@@ -35,7 +35,7 @@ void expectSameFleet(const Fleet& a, const Fleet& b) {
     EXPECT_EQ(a.world.agents[i].id, b.world.agents[i].id);
     EXPECT_EQ(a.world.agents[i].start, b.world.agents[i].start);
     EXPECT_EQ(a.world.agents[i].route, b.world.agents[i].route);
-    EXPECT_EQ(a.depart_step[i], b.depart_step[i]);
+    EXPECT_EQ(a.departStep(i), b.departStep(i));
     EXPECT_EQ(a.kind[i], b.kind[i]);
     EXPECT_EQ(a.partner[i], b.partner[i]);
     EXPECT_EQ(a.target(i), b.target(i));
@@ -68,7 +68,7 @@ TEST(CorridorBuilderTest, FlightsRespectTheCorridorAndTheMix) {
     const AgentSpec& a = f.world.agents[i];
     EXPECT_TRUE(f.world.airspace.contains(a.start)) << a.id;
     for (const utm::Vec3& p : a.route) EXPECT_TRUE(f.world.airspace.contains(p)) << a.id;
-    EXPECT_GE(f.depart_step[i], 0);
+    EXPECT_GE(f.departStep(i), 0);
     if (f.kind[i] == FlightKind::kInterceptor) {
       ++interceptors;
       ASSERT_GE(f.target(i), 0);
@@ -84,12 +84,12 @@ TEST(CorridorBuilderTest, FlightsRespectTheCorridorAndTheMix) {
     if (f.partner[i] >= 0 && f.partner[f.partner[i]] == i && f.partner[i] < i) {
       ++partners;
       EXPECT_NEAR((a.start - f.world.agents[f.partner[i]].start).norm(), 3.0, 1e-9);
-      EXPECT_EQ(f.depart_step[i], f.depart_step[f.partner[i]]);
+      EXPECT_EQ(f.departStep(i), f.departStep(f.partner[i]));
       continue;
     }
     ++flights;
     (f.kind[i] == FlightKind::kCooperative ? coop : noncoop)++;
-    EXPECT_LE(f.depart_step[i], 150);  // 15 s window at dt = 0.1 s
+    EXPECT_LE(f.departStep(i), 150);  // 15 s window at dt = 0.1 s
     cruise.insert(a.route.front().z());
     // Pads: start within 10 m of a vertiport, on the ground.
     EXPECT_DOUBLE_EQ(a.start.z(), 0.0);
@@ -174,7 +174,7 @@ TEST(CorridorBuilderTest, DensityOverrideAndFlowDemand) {
   int last = 0, n = 0;
   for (int i = 0; i < g.size(); ++i) {
     if (g.kind[i] == FlightKind::kInterceptor) continue;
-    last = std::max(last, g.depart_step[i]);
+    last = std::max(last, g.departStep(i));
     ++n;
   }
   EXPECT_LE(last, 600);

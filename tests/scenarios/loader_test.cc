@@ -137,7 +137,8 @@ const BadCase kBadCases[] = {
      "randomization.start_jitter_m = -2: must be >= 0"},
     {"negative_clearance_margin", 13, 3, "planning.clearance_margin_m",
      "planning.clearance_margin_m = -1: must be > 0"},
-    {"zero_time_limit", 13, 3, "planning.time_limit_s", "planning.time_limit_s = 0: must be > 0"},
+    {"zero_planner_budget", 13, 3, "planning.max_evaluations",
+     "planning.max_evaluations = 0: must be >= 1"},
     {"zero_octree_resolution", 13, 3, "planning.octree_resolution_m",
      "planning.octree_resolution_m = 0: must be > 0"},
     // Obstacles.
@@ -263,7 +264,7 @@ TEST(GoodScenario, MinimalTakesThePaperDefaults) {
   EXPECT_DOUBLE_EQ(s.adversary().reposition_fraction(), 0.6);
   EXPECT_DOUBLE_EQ(s.randomization().start_jitter_m(), 0.0);
   EXPECT_DOUBLE_EQ(s.planning().clearance_margin_m(), 1.0);
-  EXPECT_DOUBLE_EQ(s.planning().time_limit_s(), 0.5);
+  EXPECT_EQ(s.planning().max_evaluations(), 20000);
   EXPECT_DOUBLE_EQ(s.planning().octree_resolution_m(), 0.25);
   EXPECT_EQ(s.phase(), PHASE1_GOAL_SEEKING);
   EXPECT_EQ(s.seed(), 1u);

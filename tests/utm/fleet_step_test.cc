@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <map>
+#include <string>
 #include <vector>
 
 #include "tests/utm/fleet_worlds.h"
@@ -171,20 +173,18 @@ TEST(FleetStepTest, InterceptorFrameFacesItsOwnTargetNotWorldHero) {
   f.world.hero = addCruiser(f, "hero", FlightKind::kCooperative, Vec3(0, 40, 20), Vec3(90, 40, 20));
   const int hero = f.world.hero;
   const int i = addInterceptor(f, "int", Vec3(30, -20, 22), t, Vec3(30, 0, 20));
-  FleetSim sim(f, 1);
+  // The engine directly (a FleetSim requires world.hero = -1).
+  SimState s = resetState(f.world, 1);
   std::vector<int> actions(f.size(), static_cast<int>(Action::kForwardLevel));
   for (int k = 0; k < 5; ++k) {
-    sim.sense();
-    const SimState& s = sim.state();
     const Vec3 r = referenceDirection(f.world, s, i);
     EXPECT_NEAR((r - (s.pos[t] - s.pos[i])).norm(), 0.0, 1e-12) << "step " << k;
     EXPECT_GT((r - (s.pos[hero] - s.pos[i])).norm(), 10.0);
-    sim.advance(actions);
+    step(f.world, s, actions);
   }
   // Forward-level flew level toward the target: closer to it, same altitude.
-  EXPECT_LT((sim.state().pos[i] - sim.state().pos[t]).norm(),
-            (Vec3(30, -20, 22) - Vec3(0, 0, 20)).norm());
-  EXPECT_DOUBLE_EQ(sim.state().pos[i].z(), 22.0);
+  EXPECT_LT((s.pos[i] - s.pos[t]).norm(), (Vec3(30, -20, 22) - Vec3(0, 0, 20)).norm());
+  EXPECT_DOUBLE_EQ(s.pos[i].z(), 22.0);
 }
 
 TEST(FleetStepTest, GridAndBruteForceRunsAreIdentical) {
@@ -216,6 +216,80 @@ TEST(FleetStepTest, ValidateRejectsInconsistentFleets) {
   f.validate();
   f.partner[0] = 0;
   EXPECT_THROW(FleetSim(f, 1), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace utm
+
+namespace utm {
+namespace {
+
+TEST(FleetStepTest, SweptCollisionBetweenEndpointsIsCountedOnce) {
+  // Head-on 1.4 m apart laterally with 0.8 m moves: sampled at the end of each step the pair is
+  // never closer than 1.6 m, but the segments of the passing step come within 1.4 m.
+  Fleet f = emptyFleet();
+  f.world.sim.move_delta = 0.8;
+  addCruiser(f, "east", FlightKind::kCooperative, Vec3(-20.4, 0, 20), Vec3(100, 0, 20));
+  addCruiser(f, "west", FlightKind::kCooperative, Vec3(20.4, 1.4, 20), Vec3(-100, 1.4, 20));
+  FleetSim sim(f, 1);
+  const RunMetrics m = runForward(f, sim).Summary();
+  EXPECT_EQ(m.collisions, 1);
+  EXPECT_EQ(m.nmac_events, 1);
+  EXPECT_EQ(sim.state().status[0], AgentStatus::kCrashed);
+  EXPECT_EQ(sim.state().status[1], AgentStatus::kCrashed);
+  EXPECT_GE((sim.state().pos[1] - sim.state().pos[0]).norm(), 1.6);
+  EXPECT_EQ(m.goals_reached, 0);
+}
+
+// Per-id trace of a fleet flown forward-level (the nominal routes) for its whole run.
+std::map<std::string, std::vector<Vec3>> traceById(const Fleet& f) {
+  FleetSim sim(f, 9);
+  std::map<std::string, std::vector<Vec3>> trace;
+  std::vector<int> actions(f.size(), 1);
+  while (!sim.done()) {
+    sim.sense();
+    sim.advance(actions);
+    for (int i = 0; i < f.size(); ++i) {
+      trace[f.world.agents[i].id].push_back(sim.state().pos[i] + sim.state().gps_error[i]);
+    }
+  }
+  sim.finish();
+  for (int i = 0; i < f.size(); ++i) {
+    const FlightMetrics& fm = sim.metrics().flight(i);
+    trace[f.world.agents[i].id].push_back(
+        Vec3(fm.collisions, fm.loss_events, fm.reached_goal ? 1.0 : 0.0));
+  }
+  return trace;
+}
+
+TEST(FleetStepTest, PermutingTheFlightsChangesNothing) {
+  Fleet f = emptyFleet();
+  f.world.sensors.gps_sigma = 0.05;
+  for (int k = 0; k < 12; ++k) {
+    addCruiser(f, "d" + std::to_string(k), FlightKind::kCooperative,
+               Vec3(-60 + 9 * k, (k % 4) * 4.0 - 6, 20 + (k % 2)),
+               Vec3(60 - 7 * k, 10 - (k % 5) * 4.0, 20), k % 3);
+  }
+  addInterceptor(f, "i0", Vec3(0, 30, 20), 2, Vec3(0, 0, 20));
+  f.partner[4] = 5;
+  f.partner[5] = 4;
+  // The reversed fleet: slot k holds drone n-1-k, with partner and target indices remapped.
+  const int n = f.size();
+  Fleet g = f;
+  for (int k = 0; k < n; ++k) {
+    const int from = n - 1 - k;
+    g.world.agents[k] = f.world.agents[from];
+    g.kind[k] = f.kind[from];
+    g.partner[k] = f.partner[from] < 0 ? -1 : n - 1 - f.partner[from];
+    const int t = f.world.agents[from].target;
+    g.world.agents[k].target = t < 0 ? -1 : n - 1 - t;
+  }
+  const auto a = traceById(f), b = traceById(g);
+  ASSERT_EQ(a.size(), b.size());
+  for (const auto& [id, ta] : a) {
+    ASSERT_TRUE(b.contains(id)) << id;
+    EXPECT_EQ(ta, b.at(id)) << id;  // bit-identical per drone
+  }
 }
 
 }  // namespace

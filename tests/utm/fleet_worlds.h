@@ -18,6 +18,8 @@ inline Fleet emptyFleet(const Aabb& space = Aabb{Vec3(-200, -200, 0), Vec3(200, 
   f.world.airspace = space;
   f.world.clearance = std::make_shared<const ClearanceMap>(space, f.world.obstacles, 1.0);
   f.world.hero = f.world.friend_ = f.world.adversary = -1;
+  f.world.sim.collision_scope = CollisionScope::kAllPairs;
+  f.world.rules.mode = AdversaryMode::kSingleAttack;
   f.max_steps = max_steps;
   return f;
 }
@@ -36,6 +38,7 @@ inline int addDrone(Fleet& f, const std::string& id, FlightKind kind, const Vec3
   a.goal = goal;
   a.route = waypoints;
   a.route.push_back(goal);
+  a.depart_step = depart;
   Vec3 prev = start;
   for (const Vec3& w : a.route) {
     a.nominal_length += (w - prev).norm();
@@ -43,9 +46,7 @@ inline int addDrone(Fleet& f, const std::string& id, FlightKind kind, const Vec3
   }
   f.world.agents.push_back(a);
   f.kind.push_back(kind);
-  f.depart_step.push_back(depart);
   f.partner.push_back(-1);
-  f.expire_step.push_back(-1);
   return f.world.size() - 1;
 }
 

@@ -38,7 +38,6 @@ RouteRequest paperRequest(const std::vector<Obstacle>* obstacles) {
   r.airspace = Aabb{Vec3(-10, -10, 0), Vec3(30, 30, 20)};
   r.obstacles = obstacles;
   r.clearance_margin_m = 1.5;
-  r.time_limit_s = 30.0;
   r.seed = 7;
   return r;
 }
@@ -171,6 +170,21 @@ TEST(RoutePlannerTest, BlockedColumns) {
   EXPECT_NE(res.message.find("canopy"), std::string::npos) << res.message;
 }
 
+TEST(RoutePlannerTest, ABudgetTooSmallForTheDetourIsNoPathAndSaysSo) {
+  // The tower needs a sampled detour; one evaluation cannot find it, every time.
+  const std::vector<Obstacle> obs = {box("tower", Vec3(7, 7, 0), Vec3(13, 13, 18))};
+  RouteRequest r = paperRequest(&obs);
+  r.max_evaluations = 1;
+  for (int k = 0; k < 3; ++k) {
+    const RouteResult res = planNominalRoute(r);
+    EXPECT_EQ(res.status, RouteResult::Status::kNoPath);
+    EXPECT_NE(res.message.find("budget of 1 evaluations exhausted"), std::string::npos)
+        << res.message;
+  }
+  r.max_evaluations = 20000;
+  EXPECT_EQ(planNominalRoute(r).status, RouteResult::Status::kOk);
+}
+
 TEST(RoutePlannerTest, NoPathWhenWalledOff) {
   // A full-height wall across the airspace.
   const std::vector<Obstacle> obs = {box("wall", Vec3(-10, 9, 0), Vec3(30, 11, 20))};
@@ -185,7 +199,7 @@ TEST(RoutePlannerTest, RejectsInvalidRequests) {
   r.clearance_margin_m = 0;
   EXPECT_THROW(planNominalRoute(r), std::invalid_argument);
   r = paperRequest(nullptr);
-  r.time_limit_s = -1;
+  r.max_evaluations = 0;
   EXPECT_THROW(planNominalRoute(r), std::invalid_argument);
   r = paperRequest(nullptr);
   r.goal = Vec3(40, 0, 0);

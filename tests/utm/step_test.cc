@@ -2,12 +2,16 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <string>
 #include <vector>
 
 #include "tests/utm/test_worlds.h"
+#include "utm/actions.h"
+#include "utm/rng.h"
 
 namespace utm {
 namespace {
@@ -574,6 +578,109 @@ TEST(StepTest, GpsNoiseIsRedrawnEveryStep) {
   SimState t = resetState(w, 9);
   stepWith(w, t, {0});
   EXPECT_EQ(s.gps_error[0], t.gps_error[0]);
+}
+
+}  // namespace
+}  // namespace utm
+
+// ---------------------------------------------------------------- one engine: step semantics
+
+namespace utm {
+namespace {
+
+using testing::TemplateOptions;
+
+// Hero cruising +x at (-0.4, 0, 10.5) and a Friend cruising -x at (0.4, 1.4, 10.5), both with
+// 0.8 m moves: 1.61 m apart before and after the step, 1.4 m apart half-way through it.
+World passingWorld() {
+  std::vector<AgentSpec> agents;
+  agents.push_back(straightRouteAgent("hero", Role::kHero, Vec3(-5, 0, 0), Vec3(20, 0, 0)));
+  agents.push_back(straightRouteAgent("friend", Role::kFriend, Vec3(20, 1.4, 0), Vec3(-5, 1.4, 0)));
+  World w = worldWith(std::move(agents));
+  w.sim.move_delta = 0.8;
+  return w;
+}
+
+TEST(StepSemanticsTest, SegmentsPassingWithinTheRadiusCollideThoughTheEndsAreApart) {
+  const World w = passingWorld();
+  SimState s = resetState(w, 1);
+  cruiseAt(s, 0, Vec3(-0.4, 0, 10.5));
+  cruiseAt(s, 1, Vec3(0.4, 1.4, 10.5));
+  ASSERT_GE((s.pos[1] - s.pos[0]).norm(), 1.6);
+  const StepEvents ev = stepWith(w, s, {1, 1});
+  EXPECT_GE((s.pos[1] - s.pos[0]).norm(), 1.6) << "end-of-step positions are 1.6 m apart";
+  EXPECT_EQ(ev.collisions, 1);
+  EXPECT_EQ(s.outcome, EpisodeStatus::kCollision);
+  EXPECT_EQ(s.collision, CollisionKind::kFriend);
+  EXPECT_NEAR(s.min_sep_friend, 1.4, 1e-12);
+  ASSERT_EQ(s.contacts.size(), 1u);
+  EXPECT_NEAR(s.contacts[0].fraction, 0.5, 1e-12);
+}
+
+TEST(StepSemanticsTest, ActionFramesReadThePreStepState) {
+  // The Hero strafes left (+y) while the Adversary flies forward toward it: the Adversary aims
+  // at where the Hero was at the start of the step, straight along -x.
+  World w = lineWorld(kWithAdversary);
+  SimState s = resetState(w, 1);
+  cruiseAt(s, 0, Vec3(5, 0, 10.5));
+  s.pos[1] = Vec3(9, 0, 10.5);
+  stepWith(w, s, {static_cast<int>(Action::kStrafeLeft), static_cast<int>(Action::kForwardLevel)});
+  expectVec(s.pos[0], Vec3(5, 0.75, 10.5));
+  expectVec(s.pos[1], Vec3(8.25, 0, 10.5));
+}
+
+TEST(StepSemanticsTest, AMoveThroughAThinWallCrashesEvenIfItEndsBeyondIt) {
+  World w = lineWorld(0, 3.0, {boxObstacle("wall", Vec3(5.3, -5, 0), Vec3(5.5, 5, 20))});
+  SimState s = resetState(w, 1);
+  cruiseAt(s, 0, Vec3(5, 0, 10.5));
+  stepWith(w, s, {1});  // 5 -> 5.75 passes through x in [5.3, 5.5]
+  EXPECT_EQ(s.outcome, EpisodeStatus::kCollision);
+  EXPECT_EQ(s.collision, CollisionKind::kObstacle);
+}
+
+// Runs 150 steps of a template with GPS noise and start jitter; actions come from a fixed
+// per-id pattern, so a permuted World gets the same actions per drone.
+std::vector<std::vector<Vec3>> runById(const World& w, const std::vector<std::string>& ids) {
+  SimState s = resetState(w, 77);
+  std::vector<std::vector<Vec3>> trace(ids.size());
+  std::vector<int> actions(w.size());
+  for (int k = 0; k < 150 && s.outcome == EpisodeStatus::kRunning; ++k) {
+    for (int i = 0; i < w.size(); ++i) {
+      const std::string& id = w.agents[i].id;
+      actions[i] = static_cast<int>((hashName(id) + static_cast<std::uint64_t>(k)) % 3 == 0
+                                        ? Action::kStrafeLeft
+                                        : Action::kForwardLevel);
+    }
+    step(w, s, actions);
+    for (std::size_t r = 0; r < ids.size(); ++r) {
+      for (int i = 0; i < w.size(); ++i) {
+        if (w.agents[i].id == ids[r]) trace[r].push_back(s.pos[i] + s.gps_error[i]);
+      }
+    }
+  }
+  trace.push_back({Vec3(static_cast<double>(s.outcome), static_cast<double>(s.collision),
+                        static_cast<double>(s.step)),
+                   Vec3(s.min_sep_adversary, s.min_sep_friend, s.engaged ? 1.0 : 0.0)});
+  return trace;
+}
+
+TEST(StepSemanticsTest, TheOrderOfTheDronesChangesNothing) {
+  World a = templateWorld(TemplateOptions().adversaryMode(AdversaryMode::kPersistent));
+  a.sensors.gps_sigma = 0.05;
+  a.start_jitter = 0.3;
+  World b = a;
+  std::reverse(b.agents.begin(), b.agents.end());
+  testing::indexRoles(b);
+  ASSERT_NE(a.agents[0].id, b.agents[0].id);
+  const std::vector<std::string> ids = {"hero", "friend", "adversary"};
+  const auto ta = runById(a, ids), tb = runById(b, ids);
+  ASSERT_EQ(ta.size(), tb.size());
+  for (std::size_t r = 0; r < ta.size(); ++r) {
+    ASSERT_EQ(ta[r].size(), tb[r].size()) << r;
+    for (std::size_t k = 0; k < ta[r].size(); ++k) {
+      EXPECT_EQ(ta[r][k], tb[r][k]) << "record " << r << " step " << k;  // bit-identical
+    }
+  }
 }
 
 }  // namespace
