@@ -3,7 +3,6 @@
 // message (see scenario_error.h and docs/scenario-errors.md for every error class).
 #pragma once
 
-#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <string_view>
@@ -13,10 +12,8 @@
 
 namespace utm::scenario {
 
-/// Largest scenario file the loader reads [bytes] (64 MiB); larger input is an error.
-inline constexpr std::uintmax_t kMaxScenarioBytes = 64u << 20;
-
-/// Reads, parses and validates the scenario file `file`.
+/// Reads, parses and validates the scenario file `file` (at most kMaxTextFileBytes, see
+/// text_diagnostics.h).
 ///
 /// Relative paths inside the scenario (agent controller policy checkpoints, octomap_file) are
 /// resolved against the folder of `file`, checked to name an existing regular file, and

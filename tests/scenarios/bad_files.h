@@ -1,5 +1,6 @@
-// Test helpers shared by the loader tests (loader_test.cc, corridor_loader_test.cc): a table row
-// per malformed file of a test-data folder and the located ScenarioError it must produce.
+// Test helpers shared by the scenarios/ tests: a table row per malformed file of a test-data
+// folder and the located ScenarioError it must produce (loader_test.cc, corridor_loader_test.cc),
+// and expectError.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -12,6 +13,18 @@
 #include "scenarios/scenario_error.h"
 
 namespace utm::scenario::testing {
+
+/// Runs `f`, expecting a ScenarioError, and returns it.
+template <class F>
+ScenarioError expectError(F&& f) {
+  try {
+    f();
+  } catch (const ScenarioError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "no ScenarioError thrown";
+  return ScenarioError("", 0, 0, "", "");
+}
 
 /// One malformed file and its expected error.
 struct BadCase {

@@ -60,7 +60,9 @@ TEST(CorridorLoaderTest, ReportsMissingSectionsAndDuplicates) {
             "{...} })");
   t = kGood;
   t.replace(t.find("id: \"B\""), 7, "id: \"A\"");
-  EXPECT_EQ(errorOf(t), "c.pbtxt:6:13: error: vertiport[1].id = \"A\": duplicate id");
+  EXPECT_EQ(errorOf(t),
+            "c.pbtxt:6:13: error: vertiport[1].id = \"A\": duplicate vertiport id (first used by "
+            "vertiport[0])");
   t = std::string(kGood) + "separation { nmac_radius_m: 20 }\n";
   EXPECT_NE(errorOf(t).find("protected_radius_m = 10: must be >= nmac_radius_m"),
             std::string::npos);
@@ -127,7 +129,7 @@ const BadCase kBadCases[] = {
     {"tube_vertiport_outside", 11, 21, "vertiport[1].position",
      "vertiport[1].position = (280, 15, 0): the pad (radius 10 m) is not inside the tube (centre "
      "15 m from the centreline, half-width 20 m, z range [0, 50])"},
-    {"tube_and_volume", 4, 6, "",
+    {"tube_and_volume", 4, 1, "",
      "Field \"tube\" is specified along with field \"volume\", another member of oneof "
      "\"shape\"."},
     {"tube_centreline_through_obstacle", 5, 3, "tube.centreline[1]",

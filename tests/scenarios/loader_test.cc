@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "scenarios/obstacles.h"
+#include "scenarios/text_diagnostics.h"
 #include "tests/scenarios/bad_files.h"
 
 namespace utm::scenario {
@@ -28,17 +29,7 @@ std::string readFile(const fs::path& p) {
   return ss.str();
 }
 
-// Runs `f`, expecting a ScenarioError, and returns it.
-template <class F>
-ScenarioError expectError(F&& f) {
-  try {
-    f();
-  } catch (const ScenarioError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "no ScenarioError thrown";
-  return ScenarioError("", 0, 0, "", "");
-}
+using testing::expectError;
 
 ScenarioError parseError(const std::string& text) {
   return expectError([&] { parseScenario(text, "inline.pbtxt", ""); });
@@ -502,7 +493,7 @@ TEST(LoaderErrors, DirectoryIsNotAScenario) {
 }
 
 TEST(LoaderErrors, OversizedInputIsRejectedWithoutParsing) {
-  const std::string huge(kMaxScenarioBytes + 1, ' ');
+  const std::string huge(kMaxTextFileBytes + 1, ' ');
   const ScenarioError e = parseError(huge);
   EXPECT_EQ(e.line(), 0);
   EXPECT_NE(std::string(e.what()).find("file too large"), std::string::npos);
