@@ -27,7 +27,12 @@ if(TARGET utm_tools_tests)
   add_dependencies(utm_tools_tests utm)
   # Unit-tested pieces of the utm program itself.
   target_sources(utm_tools_tests PRIVATE ${PROJECT_SOURCE_DIR}/tools/fcd_explainer.cc
+                                         ${PROJECT_SOURCE_DIR}/tools/kind_hint.cc
                                          ${PROJECT_SOURCE_DIR}/tools/loaded_scenario.cc)
+  # cli_test.cc expects `utm validate` to check co-simulation files when utm links the cosim.
+  if(UTM_COSIM)
+    target_compile_definitions(utm_tools_tests PRIVATE UTM_HAVE_COSIM=1)
+  endif()
 endif()
 
 # Google Benchmark programs: one per file under tests/bench (not in sanitizer builds).

@@ -12,7 +12,10 @@
 #include <string>
 #include <vector>
 
+#include "scenarios/file_kind.h"
+#include "scenarios/text_diagnostics.h"
 #include "tools/commands.h"
+#include "tools/kind_hint.h"
 
 #ifdef UTM_HAVE_COSIM
 #include "scenarios/scenario_error.h"
@@ -56,9 +59,11 @@ double median(std::vector<double> v) {
 int runCosim(const CosimOptions& opt) {
   cosim::CosimSetup setup;
   try {
+    scenario::requireFileKind(scenario::readTextFile(opt.file), opt.file,
+                              scenario::FileKind::kCosim);
     setup = cosim::loadCosimScenario(opt.file);
   } catch (const scenario::ScenarioError& e) {
-    std::cerr << e.what() << "\n";
+    std::cerr << loadErrorMessage(e) << "\n";
     return kExitBadInput;
   } catch (const std::exception& e) {
     std::cerr << e.what() << "\n";

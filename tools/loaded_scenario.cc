@@ -7,6 +7,7 @@
 #include "scenarios/loader.h"
 #include "scenarios/scenario_error.h"
 #include "scenarios/world_builder.h"
+#include "tools/kind_hint.h"
 
 namespace utm::tools {
 
@@ -18,7 +19,7 @@ std::optional<LoadedScenario> loadForSimulation(const std::string& path) {
     l.controllers = policy::makeControllers(l.file, l.world);
     return l;
   } catch (const scenario::ScenarioError& e) {
-    std::cerr << e.what() << "\n";
+    std::cerr << loadErrorMessage(e) << "\n";
   } catch (const std::exception& e) {
     std::cerr << path << ": error: " << e.what() << "\n";
   }

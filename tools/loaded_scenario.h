@@ -20,8 +20,9 @@ struct LoadedScenario {
 };
 
 /// Loads, validates and builds `path`. On failure prints the error to stderr (`file:line:col:
-/// error: ...` for scenario errors, `path: error: ...` otherwise, e.g. an unreadable
-/// checkpoint) and returns nullopt; the caller then exits with kExitBadInput.
+/// error: ...` for scenario errors, with the commands to use for a file of another kind, see
+/// tools/kind_hint.h; `path: error: ...` otherwise, e.g. an unreadable checkpoint) and returns
+/// nullopt; the caller then exits with kExitBadInput.
 std::optional<LoadedScenario> loadForSimulation(const std::string& path);
 
 }  // namespace utm::tools

@@ -33,6 +33,7 @@
 #include "scenarios/corridor_builder.h"
 #include "scenarios/corridor_loader.h"
 #include "tools/commands.h"
+#include "tools/kind_hint.h"
 #include "utm/actions.h"
 #include "utm/feature_schema.h"
 #include "xai/consistency.h"
@@ -327,7 +328,7 @@ void addSweepCommand(CLI::App& app, int& exit_code) {
       }
       exit_code = runSweep(*o);
     } catch (const scenario::ScenarioError& e) {
-      std::cerr << e.what() << "\n";
+      std::cerr << loadErrorMessage(e) << "\n";
       exit_code = kExitBadInput;
     } catch (const std::invalid_argument& e) {
       std::cerr << "utm sweep: " << e.what() << "\n";

@@ -242,6 +242,113 @@ TEST_F(CliTest, GoodMinimalScenarioRunsAndValidates) {
 
 // SUMO's own tools read the FCD: traceExporter.py converts it to an IPG trace (one line per
 // vehicle and timestep: time x y z angle ...) without needing a road network.
+std::string shipped(const std::string& relative) {
+  return std::string(UTM_SOURCE_DIR) + "/scenarios/" + relative;
+}
+
+const char* kCorridor01 = "regression/corridor_01_f4.corridor.pbtxt";
+
+// `utm validate` decides every file's kind from its content and builds it as the command that
+// runs it would: every shipped scenario file of every kind passes.
+TEST_F(CliTest, ValidateChecksEveryShippedKind) {
+  std::string files;
+  int n = 0;
+  for (const char* folder : {"stock", "regression", "corridors", "cosim"}) {
+    for (const auto& entry : fs::directory_iterator(shipped(folder))) {
+      if (entry.path().extension() != ".pbtxt") continue;
+#ifndef UTM_HAVE_COSIM
+      if (entry.path().string().find(".cosim.") != std::string::npos) continue;
+#endif
+      files += " " + quote(entry.path().string());
+      ++n;
+    }
+  }
+  ASSERT_GE(n, 30);
+  const Result r = utm("validate" + files);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), n) << r.out;
+  EXPECT_NE(r.out.find("phase2.pbtxt: ok (three-agent scenario, 3 agents, "), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("corridor_01_f4.corridor.pbtxt: ok (corridor scenario, 8 flights, "),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("corridor_tube.pbtxt: ok (corridor scenario, "), std::string::npos);
+#ifdef UTM_HAVE_COSIM
+  EXPECT_NE(r.out.find("delivery.cosim.pbtxt: ok (co-simulation scenario, 2 deliveries, "),
+            std::string::npos)
+      << r.out;
+#endif
+}
+
+TEST_F(CliTest, ValidateRejectsFilesOfNoKindAndOfMixedKinds) {
+  const fs::path empty = writeScenario("empty.pbtxt", "");
+  const fs::path garbage = writeScenario("garbage.pbtxt", std::string("\x7f\x45LF\x02\x01{{", 8));
+  const fs::path mixed =
+      writeScenario("mixed.pbtxt", std::string(kGoodScenario) + "vertiport { id: \"A\" }\n");
+  const fs::path good = writeScenario("good.pbtxt", kGoodScenario);
+  const Result r = utm("validate " + quote(empty.string()) + " " + quote(garbage.string()) + " " +
+                       quote(mixed.string()) + " " + quote(good.string()));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("empty.pbtxt:1:1: error: no fields; cannot tell the kind of this file"),
+            std::string::npos)
+      << r.err;
+  EXPECT_TRUE(std::regex_search(r.err, std::regex("garbage\\.pbtxt:1:\\d+: error: "))) << r.err;
+  EXPECT_NE(r.err.find("mixed.pbtxt:4:1: error: vertiport: a field of a corridor scenario in a "
+                       "three-agent scenario"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 3) << r.err;
+  EXPECT_NE(r.out.find("good.pbtxt: ok (three-agent scenario"), std::string::npos) << r.out;
+}
+
+// A command given a file of another kind names the file's kind and the command to use.
+TEST_F(CliTest, RunAndServeOnACorridorFileNameTheSweepCommand) {
+  const std::string corridor = shipped(kCorridor01);
+  for (const std::string cmd : {"run ", "serve "}) {
+    const Result r = utm(cmd + quote(corridor));
+    EXPECT_EQ(r.exit_code, 2) << cmd;
+    EXPECT_TRUE(r.out.empty()) << r.out;
+    EXPECT_EQ(r.err.rfind(corridor + ":", 0), 0u) << r.err;
+    EXPECT_NE(r.err.find("so this file is a corridor scenario, not a three-agent scenario; use "
+                         "`utm sweep` (or `utm regress` on its folder) for a corridor scenario"),
+              std::string::npos)
+        << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  }
+}
+
+TEST_F(CliTest, RunOnACosimFileNamesTheCosimCommand) {
+  const Result r = utm("run " + quote(shipped("cosim/delivery.cosim.pbtxt")));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("delivery.cosim.pbtxt:7:1: error: utm_scenario: a field of a "
+                       "co-simulation scenario, so this file is a co-simulation scenario, not a "
+                       "three-agent scenario; use `utm cosim` for a co-simulation scenario"),
+            std::string::npos)
+      << r.err;
+}
+
+TEST_F(CliTest, SweepOnAThreeAgentFileNamesTheRunCommand) {
+  const fs::path out = path("sweep");
+  const Result r = utm("sweep " + quote(stock("phase1")) + " --densities 4 --no-plots --out " +
+                       quote(out.string()));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("so this file is a three-agent scenario, not a corridor scenario; use "
+                       "`utm run` or `utm serve` for a three-agent scenario"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(out / "sweep.csv"));
+}
+
+#ifdef UTM_HAVE_COSIM
+TEST_F(CliTest, CosimOnACorridorFileNamesTheSweepCommand) {
+  const Result r = utm("cosim " + quote(shipped(kCorridor01)) + " --sumo-cfg " +
+                       quote(shipped("cosim/delivery.sumocfg")));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("not a co-simulation scenario; use `utm sweep`"), std::string::npos)
+      << r.err;
+}
+#endif
+
 TEST_F(CliTest, SumoTraceExporterReadsTheFcd) {
   const fs::path exporter = "/usr/share/sumo/tools/traceExporter.py";
   if (!fs::exists(exporter) || std::system("command -v python3 >/dev/null 2>&1") != 0) {
