@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <map>
+#include <set>
 
 #include "scenarios/corridor.pb.h"
 #include "scenarios/scenario.pb.h"
@@ -68,9 +69,9 @@ struct Sighting {
   TextLocation where;
 };
 
-// The top-level field names of `text` in file order, read with the text-format parser's
-// tokenizer settings. Reading stops at the first token that cannot continue the top level of a
-// text-format message; `stop` is then its location.
+// The top-level field names of `text` in file order (first occurrence each), read with the
+// text-format parser's tokenizer settings. Reading stops at the first token that cannot continue
+// the top level of a text-format message; `stop` is then its location.
 class TopLevelReader {
  public:
   explicit TopLevelReader(std::string_view text)
@@ -100,7 +101,7 @@ class TopLevelReader {
   // fit (the reader stops there).
   bool field() {
     if (at(TokenType::TYPE_IDENTIFIER)) {
-      fields.push_back({cur().text, here()});
+      if (seen_.insert(cur().text).second) fields.push_back({cur().text, here()});
       next();
     } else if (atSymbol("[")) {  // extension or Any type name: not a schema field name
       if (!skipBalanced()) return false;
@@ -154,6 +155,7 @@ class TopLevelReader {
     return true;
   }
 
+  std::set<std::string> seen_;
   pb::io::ArrayInputStream input_;
   QuietErrors quiet_;
   pb::io::Tokenizer tokenizer_;

@@ -138,6 +138,15 @@ TEST(DecideFileKind, MixedKindsAreLocatedAtTheSecondKind) {
   EXPECT_EQ(three.line(), 2);  // the second kind seen, not the last
 }
 
+TEST(DecideFileKind, ManyRepeatedSharedFieldsThenTheDecisiveOne) {
+  std::string text;
+  for (int i = 0; i < 200000; ++i) text += "obstacle { id: \"o\" box { } }\n";
+  text += "vertiport { id: \"A\" }\n";
+  const FileKindMatch m = decideFileKind(text, "k");
+  EXPECT_EQ(m.kind, FileKind::kCorridor);
+  EXPECT_EQ(m.where.line, 200001);
+}
+
 TEST(DecideFileKind, OversizedTextIsRejected) {
   const ScenarioError e = decideError(std::string(kMaxTextFileBytes + 1, ' '));
   EXPECT_EQ(e.line(), 0);
