@@ -40,8 +40,9 @@ foreach(src ${bench_srcs})
   target_link_libraries(${bn} PRIVATE utm_training utm_xai benchmark::benchmark)
   target_compile_definitions(${bn} PRIVATE UTM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
+utm_test_suite(utm_experiments_tests tools/experiments utm_experiments)
 if(TARGET utm_traci)
-  utm_test_suite(utm_traci_tests tools/traci utm_traci)
+  utm_test_suite(utm_traci_tests tools/interop/traci utm_traci)
 endif()
 
 # Batch scenario regression (docs/corridors.md): every scenario under scenarios/regression

@@ -16,9 +16,9 @@
 
 #ifdef UTM_HAVE_COSIM
 #include "scenarios/scenario_error.h"
-#include "tools/cosim/cosim_scenario.h"
-#include "tools/cosim/delivery_cosim.h"
-#include "tools/cosim/sumo_link.h"
+#include "tools/interop/cosim/cosim_scenario.h"
+#include "tools/interop/cosim/delivery_cosim.h"
+#include "tools/interop/cosim/sumo_link.h"
 #include "utm/fcd_writer.h"
 #endif
 

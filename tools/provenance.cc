@@ -18,6 +18,17 @@ std::string capture(const std::string& cmd) {
   while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
   return out;
 }
+
+// `git rev-parse ARGS HEAD` of the source tree, "-dirty" appended for uncommitted changes.
+std::string commitOfSourceTree(const std::string& rev_parse_args) {
+  const std::string dir = UTM_SOURCE_DIR;
+  const std::string head =
+      capture("git -C '" + dir + "' rev-parse " + rev_parse_args + "HEAD 2>/dev/null");
+  if (head.empty()) return "unknown";
+  const std::string dirty =
+      capture("git -C '" + dir + "' status --porcelain --untracked-files=no 2>/dev/null");
+  return dirty.empty() ? head : head + "-dirty";
+}
 }  // namespace
 
 void setCommandLine(int argc, char** argv) {
@@ -30,13 +41,8 @@ void setCommandLine(int argc, char** argv) {
 
 std::string commandLine() { return g_command_line; }
 
-std::string gitCommit() {
-  const std::string dir = UTM_SOURCE_DIR;
-  const std::string head = capture("git -C '" + dir + "' rev-parse HEAD 2>/dev/null");
-  if (head.empty()) return "unknown";
-  const std::string dirty =
-      capture("git -C '" + dir + "' status --porcelain --untracked-files=no 2>/dev/null");
-  return dirty.empty() ? head : head + "-dirty";
-}
+std::string gitCommit() { return commitOfSourceTree(""); }
+
+std::string gitShortCommit() { return commitOfSourceTree("--short "); }
 
 }  // namespace utm::tools

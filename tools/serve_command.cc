@@ -7,9 +7,9 @@
 #include <string>
 
 #include "tools/commands.h"
+#include "tools/interop/traci/server.h"
+#include "tools/interop/traci/sim_backend.h"
 #include "tools/loaded_scenario.h"
-#include "tools/traci/server.h"
-#include "tools/traci/sim_backend.h"
 #include "utm/fcd_writer.h"
 
 namespace utm::tools {

@@ -1,0 +1,569 @@
+#include "tools/interop/traci/server.h"
+
+#include <gtest/gtest.h>
+#include <libsumo/TraCIConstants.h>
+
+#include <atomic>
+#include <chrono>
+#include <future>
+#include <memory>
+#include <random>
+#include <set>
+#include <stdexcept>
+#include <thread>
+
+#include "tests/tools/interop/traci/linear_backend.h"
+#include "tests/tools/interop/traci/raw_client.h"
+
+namespace utm::traci {
+namespace {
+
+using namespace std::chrono_literals;
+using testing::GetVarContent;
+using testing::LinearBackend;
+using testing::MoveToXYContent;
+using testing::OrderContent;
+using testing::RawClient;
+using testing::ReadStatus;
+using testing::SimStepContent;
+using testing::Status;
+using Bytes = std::vector<std::uint8_t>;
+
+/// Server over a LinearBackend, running in a background thread on an ephemeral port.
+class Harness {
+ public:
+  explicit Harness(ServerOptions options = {}, int drones = 5)
+      : backend_(drones, 0.1), server_(backend_, WithEphemeralPort(options)) {
+    done_ = std::async(std::launch::async, [this] { server_.Run(); });
+  }
+  ~Harness() {
+    server_.Stop();
+    done_.wait();
+  }
+  int port() const { return server_.port(); }
+  Server& server() { return server_; }
+  /// True when Run() returned within timeout.
+  bool Finished(std::chrono::milliseconds timeout) {
+    return done_.wait_for(timeout) == std::future_status::ready;
+  }
+
+ private:
+  static ServerOptions WithEphemeralPort(ServerOptions o) {
+    o.port = 0;
+    return o;
+  }
+  LinearBackend backend_;
+  Server server_;
+  std::future<void> done_;
+};
+
+/// Parses a response holding exactly one status; nullopt when it does not.
+std::optional<Status> OnlyStatus(const std::optional<Bytes>& body) {
+  if (!body) return std::nullopt;
+  Reader r(*body);
+  auto s = ReadStatus(r);
+  if (!s || !r.at_end()) return std::nullopt;
+  return s;
+}
+
+/// Reads the simulation time from a get-simulation-variable response.
+double TimeOf(RawClient& c) {
+  const auto body = c.Call(libsumo::CMD_GET_SIM_VARIABLE, GetVarContent(libsumo::VAR_TIME, ""));
+  if (!body) return -1;
+  Reader r(*body);
+  if (!ReadStatus(r)) return -1;
+  r.UByte();
+  r.UByte();
+  r.UByte();
+  r.String();
+  const double t = r.TypedDouble();
+  return r.ok() ? t : -1;
+}
+
+std::optional<Vec3> PositionFrom(const std::optional<Bytes>& body) {
+  if (!body) return std::nullopt;
+  Reader r(*body);
+  const auto s = ReadStatus(r);
+  if (!s || s->result != libsumo::RTYPE_OK) return std::nullopt;
+  r.UByte();
+  r.UByte();
+  r.UByte();
+  r.String();
+  if (r.UByte() != libsumo::POSITION_3D) return std::nullopt;
+  Vec3 p;
+  p.x() = r.Double();
+  p.y() = r.Double();
+  p.z() = r.Double();
+  if (!r.ok()) return std::nullopt;
+  return p;
+}
+
+std::optional<Vec3> Position(RawClient& c, const std::string& id) {
+  return PositionFrom(
+      c.Call(libsumo::CMD_GET_VEHICLE_VARIABLE, GetVarContent(libsumo::VAR_POSITION3D, id)));
+}
+
+/// Sends simulationStep(0) and checks the step answer (status OK + subscription count).
+bool Step(RawClient& c, std::chrono::milliseconds timeout = 5000ms) {
+  Writer body;
+  AppendCommand(body, libsumo::CMD_SIMSTEP, SimStepContent(0).bytes());
+  if (!c.Send(body)) return false;
+  const auto reply = c.Receive(timeout);
+  if (!reply) return false;
+  Reader r(*reply);
+  const auto s = ReadStatus(r);
+  return s && s->id == libsumo::CMD_SIMSTEP && s->result == libsumo::RTYPE_OK && r.Int() >= 0;
+}
+
+bool SendStep(RawClient& c) {
+  Writer body;
+  AppendCommand(body, libsumo::CMD_SIMSTEP, SimStepContent(0).bytes());
+  return c.Send(body);
+}
+
+TEST(ServerTest, RejectsBadOptions) {
+  LinearBackend backend(1, 0.1);
+  ServerOptions o;
+  o.port = 70000;
+  EXPECT_THROW(Server(backend, o), std::invalid_argument);
+  o.port = 0;
+  o.bind_address = "not-an-address";
+  EXPECT_THROW(Server(backend, o), std::invalid_argument);
+  o.bind_address = "127.0.0.1";
+  o.num_clients = 0;
+  EXPECT_THROW(Server(backend, o), std::invalid_argument);
+  o.num_clients = 1;
+  o.message_timeout_s = 0;
+  EXPECT_THROW(Server(backend, o), std::invalid_argument);
+}
+
+TEST(ServerTest, PortInUseIsARuntimeError) {
+  Harness h;
+  LinearBackend backend(1, 0.1);
+  ServerOptions o;
+  o.port = h.port();
+  EXPECT_THROW(Server(backend, o), std::runtime_error);
+}
+
+TEST(ServerTest, SingleClientSessionAndCleanClose) {
+  Harness h;
+  RawClient c(h.port());
+  const auto version = c.Call(libsumo::CMD_GETVERSION, Writer());
+  ASSERT_TRUE(version);
+  Reader r(*version);
+  ASSERT_EQ(ReadStatus(r)->result, libsumo::RTYPE_OK);
+  r.UByte();
+  r.UByte();
+  EXPECT_EQ(r.Int(), libsumo::TRACI_VERSION);
+  EXPECT_EQ(TimeOf(c), 0.0);
+  ASSERT_TRUE(Step(c));
+  ASSERT_TRUE(Step(c));
+  EXPECT_NEAR(TimeOf(c), 0.2, 1e-12);
+  const auto closed = OnlyStatus(c.Call(libsumo::CMD_CLOSE, Writer()));
+  ASSERT_TRUE(closed);
+  EXPECT_EQ(closed->result, libsumo::RTYPE_OK);
+  EXPECT_TRUE(c.WaitClosed(2000ms));
+  EXPECT_TRUE(h.Finished(2000ms));  // the last client left
+  EXPECT_EQ(h.server().stats().steps, 2u);
+}
+
+TEST(ServerTest, StepToTimeAdvancesSeveralSteps) {
+  Harness h;
+  RawClient c(h.port());
+  Writer body;
+  AppendCommand(body, libsumo::CMD_SIMSTEP, SimStepContent(1.0).bytes());
+  ASSERT_TRUE(c.Send(body));
+  ASSERT_TRUE(c.Receive());
+  EXPECT_NEAR(TimeOf(c), 1.0, 1e-9);
+  EXPECT_EQ(h.server().stats().steps, 10u);
+  // A time already reached is answered without a step (SUMO 1.15 does the same).
+  Writer past;
+  AppendCommand(past, libsumo::CMD_SIMSTEP, SimStepContent(0.5).bytes());
+  ASSERT_TRUE(c.Send(past));
+  ASSERT_TRUE(c.Receive());
+  EXPECT_NEAR(TimeOf(c), 1.0, 1e-9);
+  EXPECT_EQ(h.server().stats().steps, 10u);
+  // Step until time >= target: 1.25 -> 1.3.
+  Writer ahead;
+  AppendCommand(ahead, libsumo::CMD_SIMSTEP, SimStepContent(1.25).bytes());
+  ASSERT_TRUE(c.Send(ahead));
+  ASSERT_TRUE(c.Receive());
+  EXPECT_NEAR(TimeOf(c), 1.3, 1e-9);
+}
+
+TEST(ServerTest, TwoClientsLockstepInSetOrder) {
+  ServerOptions o;
+  o.num_clients = 2;
+  Harness h(o);
+  RawClient a(h.port());
+  RawClient b(h.port());
+  EXPECT_EQ(OnlyStatus(a.Call(libsumo::CMD_SETORDER, OrderContent(2)))->result, libsumo::RTYPE_OK);
+  EXPECT_EQ(OnlyStatus(b.Call(libsumo::CMD_SETORDER, OrderContent(1)))->result, libsumo::RTYPE_OK);
+  // b (order 1) is served first now; a's commands wait until b steps.
+  const auto taken = OnlyStatus(b.Call(libsumo::CMD_SETORDER, OrderContent(2)));
+  ASSERT_TRUE(taken);
+  EXPECT_EQ(taken->result, libsumo::RTYPE_ERR);  // taken by a
+
+  // A step needs both clients.
+  ASSERT_TRUE(SendStep(a));
+  EXPECT_FALSE(a.Receive(300ms));
+  ASSERT_TRUE(Step(b));
+  ASSERT_TRUE(a.Receive());
+  EXPECT_NEAR(TimeOf(b), 0.1, 1e-12);  // b's turn first: a's commands would wait for b
+
+  // Order: b (1) runs its commands before a (2) within a step.
+  Writer get;
+  AppendCommand(get, libsumo::CMD_GET_VEHICLE_VARIABLE,
+                GetVarContent(libsumo::VAR_POSITION3D, "d0").bytes());
+  ASSERT_TRUE(a.Send(get));
+  std::this_thread::sleep_for(100ms);
+  EXPECT_EQ(
+      OnlyStatus(b.Call(libsumo::CMD_SET_VEHICLE_VARIABLE, MoveToXYContent("d0", 7, 8)))->result,
+      libsumo::RTYPE_OK);
+  ASSERT_TRUE(SendStep(b));
+  const auto p = PositionFrom(a.Receive());
+  ASSERT_TRUE(p);
+  EXPECT_EQ(p->x(), 7.0);
+  EXPECT_EQ(p->y(), 8.0);
+  ASSERT_TRUE(Step(a));
+  ASSERT_TRUE(b.Receive());
+  EXPECT_NEAR(TimeOf(b), 0.2, 1e-12);
+}
+
+enum class Vanish { kClose, kReset, kPartialMessage, kSilent, kAfterStep };
+
+class VanishTest : public ::testing::TestWithParam<Vanish> {};
+
+TEST_P(VanishTest, OtherClientKeepsStepping) {
+  ServerOptions o;
+  o.num_clients = 2;
+  o.message_timeout_s = 0.3;
+  o.idle_timeout_s = GetParam() == Vanish::kSilent ? 0.3 : 0.0;
+  Harness h(o);
+  RawClient a(h.port());
+  auto b = std::make_unique<RawClient>(h.port());
+  ASSERT_EQ(OnlyStatus(a.Call(libsumo::CMD_SETORDER, OrderContent(1)))->result, 0);
+  ASSERT_EQ(OnlyStatus(b->Call(libsumo::CMD_SETORDER, OrderContent(2)))->result, 0);
+  ASSERT_TRUE(SendStep(a));
+  switch (GetParam()) {
+    case Vanish::kClose:
+      b->Close();
+      break;
+    case Vanish::kReset:
+      b->Abort();
+      break;
+    case Vanish::kPartialMessage: {
+      const Bytes partial{0, 0, 0, 20, 10, libsumo::CMD_SIMSTEP};
+      ASSERT_TRUE(b->SendRaw(partial));  // then silence, connection open
+      break;
+    }
+    case Vanish::kSilent:
+      break;  // connected, never answers
+    case Vanish::kAfterStep:
+      ASSERT_TRUE(SendStep(*b));
+      b->Close();  // before reading the answer
+      break;
+  }
+  const auto start = std::chrono::steady_clock::now();
+  ASSERT_TRUE(a.Receive(3000ms));
+  EXPECT_LT(std::chrono::steady_clock::now() - start, 2000ms);
+  for (int i = 0; i < 5; ++i) ASSERT_TRUE(Step(a, 1000ms));
+  EXPECT_NEAR(TimeOf(a), 0.6, 1e-9);
+}
+
+INSTANTIATE_TEST_SUITE_P(Server, VanishTest,
+                         ::testing::Values(Vanish::kClose, Vanish::kReset, Vanish::kPartialMessage,
+                                           Vanish::kSilent, Vanish::kAfterStep));
+
+TEST(ServerTest, LateClientIsServedWithoutJoiningTheLockstep) {
+  Harness h;
+  RawClient g(h.port());
+  ASSERT_TRUE(Step(g));
+  RawClient late(h.port());
+  EXPECT_NEAR(TimeOf(late), 0.1, 1e-12);
+  ASSERT_TRUE(Step(g, 1000ms));  // does not wait for `late`
+  EXPECT_NEAR(TimeOf(late), 0.2, 1e-12);
+  ASSERT_TRUE(SendStep(late));  // joins: now both must step
+  ASSERT_TRUE(SendStep(g));
+  EXPECT_TRUE(late.Receive());
+  EXPECT_TRUE(g.Receive());
+  EXPECT_NEAR(TimeOf(g), 0.3, 1e-12);
+}
+
+/// Builds malformed input. Well-framed kinds expect a status answer on the same connection;
+/// the others break the stream and are sent on a connection that is closed afterwards.
+class Garbage {
+ public:
+  explicit Garbage(std::uint32_t seed) : rng_(seed) {}
+
+  enum class Kind {
+    kUnknownCommand,    // framed, unknown id -> RTYPE_NOTIMPLEMENTED
+    kBadContent,        // framed known command with truncated / mistyped content -> RTYPE_ERR
+    kBadCommandLength,  // framed message, inconsistent command length -> RTYPE_ERR
+    kTruncatedTail,     // good command followed by a truncated one -> OK then RTYPE_ERR
+    kRandomBytes,       // unframed noise, then close
+    kBadMessageLength,  // length field < 4 or > max: server drops the connection
+    kTruncatedMessage,  // message shorter than its length field, then close
+  };
+  static constexpr int kKinds = 7;
+
+  Kind NextKind() { return static_cast<Kind>(Uniform(0, kKinds - 1)); }
+
+  Bytes UnknownCommand(int* id) {
+    static const std::set<int> known{0x00, 0x02, 0x03, 0x7f, 0xa4, 0xab, 0xc4, 0xd4, 0xdb};
+    do {
+      *id = Uniform(0, 255);
+    } while (known.count(*id) != 0);
+    Writer body;
+    AppendCommand(body, *id, Random(Uniform(0, 300)));
+    return FrameMessage(body.bytes());
+  }
+
+  Bytes BadContent(int* id) {
+    Writer content;
+    switch (Uniform(0, 6)) {
+      case 0:  // simulationStep with the wrong payload size
+        *id = libsumo::CMD_SIMSTEP;
+        content.Raw(Random(Uniform(0, 7)));
+        break;
+      case 1:  // string length beyond the command
+        *id = libsumo::CMD_GET_VEHICLE_VARIABLE;
+        content.UByte(libsumo::VAR_POSITION3D);
+        content.Int(Uniform(5, 100000));
+        content.Raw(Random(Uniform(0, 4)));
+        break;
+      case 2:  // negative string length
+        *id = libsumo::CMD_GET_SIM_VARIABLE;
+        content.UByte(libsumo::VAR_TIME);
+        content.Int(-Uniform(1, 1000));
+        break;
+      case 3:  // moveToXY with a wrong compound
+        *id = libsumo::CMD_SET_VEHICLE_VARIABLE;
+        content.UByte(libsumo::MOVE_TO_XY);
+        content.String("d0");
+        content.UByte(libsumo::TYPE_COMPOUND);
+        content.Int(Uniform(0, 1) == 0 ? Uniform(9, 1000) : 6);
+        content.TypedDouble(1.0);  // edge must be a string
+        break;
+      case 4:  // truncated subscription
+        *id = libsumo::CMD_SUBSCRIBE_VEHICLE_VARIABLE;
+        content.Double(0);
+        content.Double(10);
+        content.String("d0");
+        content.UByte(Uniform(2, 50));
+        content.UByte(libsumo::VAR_SPEED);
+        break;
+      case 5:  // setOrder without its int
+        *id = libsumo::CMD_SETORDER;
+        content.Raw(Random(Uniform(0, 3)));
+        break;
+      default:  // setParameter with the wrong item count
+        *id = libsumo::CMD_SET_VEHICLE_VARIABLE;
+        content.UByte(libsumo::VAR_PARAMETER);
+        content.String("d0");
+        content.UByte(libsumo::TYPE_COMPOUND);
+        content.Int(3);
+        content.TypedString("utm.external");
+        break;
+    }
+    Writer body;
+    AppendCommand(body, *id, content.bytes());
+    return FrameMessage(body.bytes());
+  }
+
+  Bytes BadCommandLength(int* id) {
+    Writer body;
+    *id = Uniform(0, 255);
+    switch (Uniform(0, 2)) {
+      case 0:
+        body.UByte(1);  // shorter than its own header
+        body.UByte(*id);
+        break;
+      case 1:
+        body.UByte(Uniform(10, 255));  // longer than the message
+        body.UByte(*id);
+        body.Raw(Random(Uniform(0, 7)));
+        break;
+      default:
+        body.UByte(0);  // long form with a bad length
+        body.Int(Uniform(0, 1) == 0 ? Uniform(0, 5) : Uniform(1000, 1 << 30));
+        body.UByte(*id);
+        break;
+    }
+    return FrameMessage(body.bytes());
+  }
+
+  Bytes TruncatedTail() {
+    Writer body;
+    AppendCommand(body, libsumo::CMD_GET_SIM_VARIABLE,
+                  GetVarContent(libsumo::VAR_TIME, "").bytes());
+    body.UByte(30);
+    body.UByte(libsumo::CMD_GET_VEHICLE_VARIABLE);
+    body.Raw(Random(Uniform(0, 20)));
+    return FrameMessage(body.bytes());
+  }
+
+  Bytes RandomBytes() { return Random(Uniform(1, 200)); }
+
+  Bytes BadMessageLength() {
+    Writer w;
+    const int choice = Uniform(0, 2);
+    w.Int(choice == 0   ? Uniform(0, 3)
+          : choice == 1 ? -Uniform(1, 1 << 30)
+                        : Uniform(2 << 20, 1 << 30));
+    w.Raw(Random(Uniform(0, 50)));
+    return std::move(w.mutable_bytes());
+  }
+
+  Bytes TruncatedMessage() {
+    Writer body;
+    AppendCommand(body, libsumo::CMD_GET_VEHICLE_VARIABLE,
+                  GetVarContent(libsumo::VAR_POSITION3D, "d0").bytes());
+    Bytes framed = FrameMessage(body.bytes());
+    framed.resize(static_cast<std::size_t>(Uniform(1, static_cast<int>(framed.size()) - 1)));
+    return framed;
+  }
+
+ private:
+  int Uniform(int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng_); }
+  Bytes Random(int n) {
+    Bytes b(static_cast<std::size_t>(n));
+    for (auto& x : b) x = static_cast<std::uint8_t>(Uniform(0, 255));
+    return b;
+  }
+  std::mt19937 rng_;
+};
+
+TEST(ServerRobustnessTest, SurvivesThousandMalformedMessagesWhileServingAGoodClient) {
+  ServerOptions o;
+  o.message_timeout_s = 0.3;
+  o.max_message_bytes = 1 << 20;
+  Harness h(o, 3);
+  RawClient good(h.port());  // the lockstep participant
+
+  // Clients that start a message and fall silent: the read timeout must drop them.
+  std::vector<std::unique_ptr<RawClient>> silent;
+  for (int i = 0; i < 5; ++i) {
+    silent.push_back(std::make_unique<RawClient>(h.port()));
+    ASSERT_TRUE(silent.back()->SendRaw(Bytes{0, 0, 0, 50, 10}));
+  }
+
+  std::atomic<bool> bad_done{false};
+  std::atomic<int> good_steps{0};
+  std::atomic<long long> worst_ms{0};
+  std::atomic<bool> good_ok{true};
+  std::thread good_thread([&] {
+    const Vec3 p0 = LinearBackend::StartOf(0);
+    const Vec3 v = LinearBackend::VelocityOf(0);
+    int after = 0;
+    while (after < 20 && good_ok) {
+      const auto t0 = std::chrono::steady_clock::now();
+      if (!Step(good, 5000ms)) {
+        good_ok = false;
+        break;
+      }
+      const int k = ++good_steps;
+      const auto p = Position(good, "d0");
+      if (!p || (*p - (p0 + v * (k * 0.1 - 0.1))).norm() > 1e-9) good_ok = false;
+      const long long ms = std::chrono::duration_cast<std::chrono::milliseconds>(
+                               std::chrono::steady_clock::now() - t0)
+                               .count();
+      if (ms > worst_ms) worst_ms = ms;
+      if (bad_done) ++after;
+    }
+  });
+
+  Garbage g(20261212);
+  std::unique_ptr<RawClient> bad;
+  int answered = 0;
+  int dropped = 0;
+  int reconnects = 0;
+  for (int i = 0; i < 1000; ++i) {
+    if (!bad || i % 97 == 0) {
+      bad = std::make_unique<RawClient>(h.port());
+      ++reconnects;
+    }
+    int id = 0;
+    switch (g.NextKind()) {
+      case Garbage::Kind::kUnknownCommand: {
+        ASSERT_TRUE(bad->SendRaw(g.UnknownCommand(&id)));
+        const auto s = OnlyStatus(bad->Receive(2000ms));
+        ASSERT_TRUE(s) << "message " << i;
+        EXPECT_EQ(s->id, id);
+        EXPECT_EQ(s->result, libsumo::RTYPE_NOTIMPLEMENTED);
+        ++answered;
+        break;
+      }
+      case Garbage::Kind::kBadContent: {
+        ASSERT_TRUE(bad->SendRaw(g.BadContent(&id)));
+        const auto s = OnlyStatus(bad->Receive(2000ms));
+        ASSERT_TRUE(s) << "message " << i;
+        EXPECT_EQ(s->id, id);
+        EXPECT_EQ(s->result, libsumo::RTYPE_ERR) << "message " << i << " id " << id;
+        ++answered;
+        break;
+      }
+      case Garbage::Kind::kBadCommandLength: {
+        ASSERT_TRUE(bad->SendRaw(g.BadCommandLength(&id)));
+        const auto s = OnlyStatus(bad->Receive(2000ms));
+        ASSERT_TRUE(s) << "message " << i;
+        EXPECT_EQ(s->result, libsumo::RTYPE_ERR);
+        ++answered;
+        break;
+      }
+      case Garbage::Kind::kTruncatedTail: {
+        ASSERT_TRUE(bad->SendRaw(g.TruncatedTail()));
+        const auto body = bad->Receive(2000ms);
+        ASSERT_TRUE(body) << "message " << i;
+        Reader r(*body);
+        EXPECT_EQ(ReadStatus(r)->result, libsumo::RTYPE_OK);
+        r.UByte();
+        r.UByte();
+        r.UByte();
+        r.String();
+        r.TypedDouble();
+        const auto s = ReadStatus(r);
+        ASSERT_TRUE(s);
+        EXPECT_EQ(s->result, libsumo::RTYPE_ERR);
+        EXPECT_TRUE(r.at_end());
+        ++answered;
+        break;
+      }
+      case Garbage::Kind::kRandomBytes:
+        bad->SendRaw(g.RandomBytes());
+        bad.reset();
+        break;
+      case Garbage::Kind::kBadMessageLength:
+        ASSERT_TRUE(bad->SendRaw(g.BadMessageLength()));
+        EXPECT_TRUE(bad->WaitClosed(2000ms)) << "message " << i;
+        bad.reset();
+        ++dropped;
+        break;
+      case Garbage::Kind::kTruncatedMessage:
+        ASSERT_TRUE(bad->SendRaw(g.TruncatedMessage()));
+        bad.reset();
+        break;
+    }
+  }
+  // The last reused connection still works normally.
+  if (!bad) bad = std::make_unique<RawClient>(h.port());
+  EXPECT_GT(TimeOf(*bad), 0.0);
+  bad_done = true;
+  good_thread.join();
+  EXPECT_TRUE(good_ok);
+  EXPECT_GE(good_steps, 20);
+  EXPECT_LT(worst_ms, 1000) << "a good round trip was stalled";
+  for (auto& s : silent) EXPECT_TRUE(s->WaitClosed(2000ms));
+  const ServerStats stats = h.server().stats();
+  EXPECT_GE(stats.dropped_timeout, 5u);
+  EXPECT_GE(stats.dropped_bad_length, static_cast<std::uint64_t>(dropped));  // noise may add
+  EXPECT_GT(answered, 500);
+  EXPECT_GT(reconnects, 100);
+  std::printf(
+      "robustness: %d answered, %d dropped for bad length, %d connections, %d good "
+      "steps, worst good round trip %lld ms\n",
+      answered, dropped, reconnects, good_steps.load(), worst_ms.load());
+}
+
+}  // namespace
+}  // namespace utm::traci

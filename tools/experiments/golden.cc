@@ -1,0 +1,83 @@
+#include "tools/experiments/golden.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+namespace utm::experiments {
+
+namespace fs = std::filesystem;
+
+Golden readGolden(const fs::path& file) {
+  std::ifstream in(file);
+  if (!in) throw std::runtime_error("cannot read " + file.string());
+  nlohmann::json j;
+  try {
+    in >> j;
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error(file.string() + ": not JSON: " + e.what());
+  }
+  if (!j.is_object() || !j.contains("metrics") || !j["metrics"].is_object()) {
+    throw std::runtime_error(file.string() + ": no \"metrics\" object");
+  }
+  Golden g;
+  try {
+    g.scenario = j.value("scenario", "");
+    if (j.contains("tolerance")) {
+      g.abs_tol = j["tolerance"].value("abs", g.abs_tol);
+      g.rel_tol = j["tolerance"].value("rel", g.rel_tol);
+    }
+    g.metrics = j["metrics"].get<Metrics>();
+    if (j.contains("checkpoints")) {
+      g.checkpoints = j["checkpoints"].get<std::map<std::string, std::string>>();
+    }
+    if (j.contains("provenance")) {
+      const nlohmann::json& p = j["provenance"];
+      g.provenance =
+          GoldenProvenance{p.value("reason", ""), p.value("commit", ""), p.value("command", "")};
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error(file.string() + ": " + e.what());
+  }
+  return g;
+}
+
+void writeGolden(const fs::path& file, const Golden& golden) {
+  nlohmann::json j;
+  j["scenario"] = golden.scenario;
+  j["tolerance"] = {{"abs", golden.abs_tol}, {"rel", golden.rel_tol}};
+  j["metrics"] = golden.metrics;
+  if (!golden.checkpoints.empty()) j["checkpoints"] = golden.checkpoints;
+  if (golden.provenance) {
+    j["provenance"] = {{"reason", golden.provenance->reason},
+                       {"commit", golden.provenance->commit},
+                       {"command", golden.provenance->command}};
+  }
+  const fs::path tmp = file.string() + ".tmp";
+  {
+    std::ofstream out(tmp);
+    out << j.dump(2) << "\n";
+    if (!out) throw std::runtime_error("cannot write " + tmp.string());
+  }
+  fs::rename(tmp, file);
+}
+
+MetricComparison compareMetrics(const Golden& golden, const Metrics& actual) {
+  MetricComparison c;
+  for (const auto& [name, want] : golden.metrics) {
+    const auto it = actual.find(name);
+    if (it == actual.end()) {
+      if (c.moved++ == 0) c.first = name + ": missing";
+      continue;
+    }
+    if (!(std::abs(it->second - want) <= golden.abs_tol + golden.rel_tol * std::abs(want))) {
+      if (c.moved++ == 0) c.first = fmt::format("{}: {} -> {}", name, want, it->second);
+    }
+  }
+  return c;
+}
+
+}  // namespace utm::experiments

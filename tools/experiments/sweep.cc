@@ -1,0 +1,258 @@
+#include "tools/experiments/sweep.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <atomic>
+#include <filesystem>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <stdexcept>
+#include <thread>
+
+#include "policy/checkpoint.h"
+#include "scenarios/corridor_builder.h"
+#include "scenarios/corridor_loader.h"
+#include "utm/feature_schema.h"
+#include "xai/consistency.h"
+#include "xai/decision.h"
+#include "xai/entropy_metrics.h"
+#include "xai/mlp_policy_model.h"
+#include "xai/saliency.h"
+
+namespace utm::experiments {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Job {
+  int density_index = 0;
+  int seed = 0;
+  policy::AvoidanceMode mode = policy::AvoidanceMode::kNone;
+  policy::FleetRunResult result;
+  std::vector<xai::Decision> decisions;  ///< sampled Hero decisions (episode = flight slot)
+};
+
+// Samples the Hero decisions of the current step (every 10th step, drones in slot order, up to
+// max_samples per run). The episode id is the flight slot plus `episode_base`, so consistency
+// splits group whole flights.
+void sampleDecisions(const policy::FleetController& c, int step, int max_samples, int episode_base,
+                     std::vector<xai::Decision>& out) {
+  if (step % 10 != 0) return;
+  const auto obs = c.lastObservations();
+  const auto slots = c.lastCooperative();
+  for (Eigen::Index k = 0; k < obs.cols() && static_cast<int>(out.size()) < max_samples; ++k) {
+    xai::Decision d;
+    d.episode = episode_base + slots[k];
+    d.step = step;
+    d.obs.assign(obs.col(k).data(), obs.col(k).data() + kHeroObsDim);
+    out.push_back(std::move(d));
+  }
+}
+
+// Decision transparency (xai/entropy_metrics.h) and attribution consistency (xai/consistency.h,
+// 5 splits of whole flights) with the `utm explain` defaults: saliency of the chosen action's
+// logit, in the network's input space. The greedy fleet controller took argmax pi.
+XaiScores score(const xai::MlpPolicyModel& model, std::vector<xai::Decision> decisions) {
+  XaiScores s;
+  s.decisions = static_cast<int>(decisions.size());
+  if (decisions.empty()) return s;
+  for (auto& d : decisions) d.action = xai::greedyAction(model, d.obs);
+  xai::fillProbabilities(model, decisions);
+  s.transparency = xai::decisionTransparency(decisions, model.numActions());
+  constexpr int kSplits = 5;
+  std::set<int> flights;
+  for (const auto& d : decisions) flights.insert(d.episode);
+  if (static_cast<int>(flights.size()) < kSplits) return s;
+  xai::AttributionMatrix sal =
+      xai::saliencyMatrix(model, decisions, xai::AttributionTarget::kChosenLogit);
+  xai::scaleColumns(sal, model.inputScale());
+  s.consistency = xai::attributionConsistency(sal, decisions, kSplits).mean;
+  return s;
+}
+
+// Every metric of a run, by name, in CSV column order.
+std::vector<std::pair<std::string, double>> metricList(const policy::FleetRunResult& r) {
+  const RunMetrics& m = r.metrics;
+  return {
+      {"drones", double(r.drones)},
+      {"peak_airborne", double(r.peak_airborne)},
+      {"steps", double(r.steps)},
+      {"collisions", double(m.collisions)},
+      {"nmac_events", double(m.nmac_events)},
+      {"loss_events", double(m.loss_events)},
+      {"conflicts", double(m.conflicts)},
+      {"los_pair_time_s", m.los_pair_time_s},
+      {"los_flight_time_s", m.los_flight_time_s},
+      {"max_severity", m.max_severity},
+      {"mean_severity", m.mean_severity},
+      {"intrusion_prevention_rate", m.intrusion_prevention_rate},
+      {"geofence_violations", double(m.geofence_violations)},
+      {"flights_ended", double(m.flights_ended)},
+      {"goals_reached", double(m.goals_reached)},
+      {"goal_rate", m.goal_rate},
+      {"mean_path_efficiency", m.mean_path_efficiency},
+      {"mean_delay_s", m.mean_delay_s},
+      {"collisions_per_flight", m.flights_ended > 0 ? double(m.collisions) / m.flights_ended : 0.0},
+      {"los_per_flight", m.flights_ended > 0 ? double(m.loss_events) / m.flights_ended : 0.0}};
+}
+
+policy::Checkpoint loadRole(const std::string& path, policy::PolicyRole role, const char* what,
+                            const char* hint) {
+  if (!fs::exists(path)) {
+    throw std::invalid_argument(fmt::format("{} policy not found: {} ({})", what, path, hint));
+  }
+  policy::Checkpoint ck = policy::loadCheckpoint(path);
+  if (ck.role != role) {
+    throw std::invalid_argument(fmt::format("{}: not a checkpoint of the {} role", path, what));
+  }
+  return ck;
+}
+
+nlohmann::json finiteOrNull(double v) { return std::isfinite(v) ? nlohmann::json(v) : nullptr; }
+
+}  // namespace
+
+SweepResult runSweep(const SweepConfig& config,
+                     const std::function<void(const SweepJobReport&)>& on_job) {
+  SweepResult res;
+  res.config = config;
+  SweepConfig& o = res.config;
+  if (o.densities.empty()) throw std::invalid_argument("no densities");
+  for (const int d : o.densities) {
+    if (d < 1) throw std::invalid_argument("density " + std::to_string(d) + " < 1");
+  }
+  if (o.seeds < 1) throw std::invalid_argument("seeds < 1");
+  if (o.modes.empty()) {
+    o.modes = {policy::AvoidanceMode::kHero, policy::AvoidanceMode::kMvp,
+               policy::AvoidanceMode::kNone};
+  }
+  const scenario::CorridorScenario corridor = scenario::loadCorridor(o.corridor);
+  std::unique_ptr<policy::Actor> hero;
+  std::unique_ptr<xai::MlpPolicyModel> hero_model;
+  if (std::find(o.modes.begin(), o.modes.end(), policy::AvoidanceMode::kHero) != o.modes.end()) {
+    const policy::Checkpoint ck = loadRole(o.policy, policy::PolicyRole::kHero, "Hero",
+                                           "pass --policy FILE or drop --controller hero");
+    hero = std::make_unique<policy::Actor>(ck.policy, ck.normalizer);
+    hero_model = std::make_unique<xai::MlpPolicyModel>(ck);
+  }
+  std::unique_ptr<policy::Actor> adversary;
+  if (o.interceptors == policy::InterceptorMode::kPolicy) {
+    const policy::Checkpoint ck =
+        loadRole(o.adversary_policy, policy::PolicyRole::kAdversary, "Adversary",
+                 "pass --adversary-policy FILE or --interceptor pursuit");
+    adversary = std::make_unique<policy::Actor>(ck.policy, ck.normalizer);
+  }
+  res.hero = hero != nullptr;
+  res.adversary = adversary != nullptr;
+
+  // Fleets per (density, seed), built once and shared read-only by the controllers' jobs.
+  const int nd = static_cast<int>(o.densities.size());
+  std::vector<Fleet> fleets(nd * o.seeds);
+  std::vector<Job> jobs;
+  for (int d = 0; d < nd; ++d) {
+    for (int s = 0; s < o.seeds; ++s) {
+      scenario::CorridorOptions co;
+      co.flights = o.densities[d];
+      fleets[d * o.seeds + s] =
+          scenario::buildCorridorFleet(corridor, corridor.seed() + s, co, o.corridor);
+      for (const auto m : o.modes) jobs.push_back({d, s, m, {}, {}});
+    }
+  }
+  std::atomic<std::size_t> next{0}, done{0};
+  std::mutex report_mutex;
+  auto worker = [&] {
+    for (std::size_t k; (k = next.fetch_add(1)) < jobs.size();) {
+      Job& j = jobs[k];
+      const Fleet& f = fleets[j.density_index * o.seeds + j.seed];
+      policy::FleetStepHook hook;
+      if (j.mode == policy::AvoidanceMode::kHero) {
+        // Episode ids unique over the jobs pooled per (density, controller).
+        const int base = static_cast<int>(k) * f.size();
+        hook = [&, base](const FleetSim& sim, const policy::FleetController& c) {
+          sampleDecisions(c, sim.state().step, o.xai_samples, base, j.decisions);
+        };
+      }
+      j.result = policy::runFleet(f, j.mode, hero.get(), deriveSeed(corridor.seed(), j.seed), hook,
+                                  DetectionMode::kGrid, o.interceptors, adversary.get());
+      const std::size_t n = ++done;
+      if (on_job) {
+        std::lock_guard<std::mutex> lock(report_mutex);
+        on_job({n, jobs.size(), o.densities[j.density_index], j.seed, j.mode, &j.result});
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 0; t < std::max(1, o.threads); ++t) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+
+  // Aggregate: mean over seeds per (density, controller); XAI pooled over seeds.
+  for (int d = 0; d < nd; ++d) {
+    for (const auto m : o.modes) {
+      SweepRow row;
+      row.density = o.densities[d];
+      row.mode = m;
+      std::vector<xai::Decision> pooled;
+      for (const Job& j : jobs) {
+        if (j.density_index != d || j.mode != m) continue;
+        const auto list = metricList(j.result);
+        if (row.metrics.empty()) {
+          row.metrics = list;
+          for (auto& [k, v] : row.metrics) v = 0;
+        }
+        for (std::size_t i = 0; i < list.size(); ++i) {
+          row.metrics[i].second += list[i].second / o.seeds;
+        }
+        pooled.insert(pooled.end(), j.decisions.begin(), j.decisions.end());
+      }
+      if (m == policy::AvoidanceMode::kHero) row.xai = score(*hero_model, std::move(pooled));
+      res.rows.push_back(std::move(row));
+    }
+  }
+  return res;
+}
+
+void writeSweepCsv(const SweepResult& result, std::ostream& out) {
+  for (std::size_t r = 0; r < result.rows.size(); ++r) {
+    const SweepRow& row = result.rows[r];
+    if (r == 0) {
+      out << "density,controller";
+      for (const auto& [k, v] : row.metrics) out << "," << k;
+      out << ",xai_decisions,decision_transparency,attribution_consistency\n";
+    }
+    out << row.density << "," << policy::avoidanceModeName(row.mode);
+    for (const auto& [k, v] : row.metrics) out << "," << fmt::format("{:.10g}", v);
+    if (row.mode == policy::AvoidanceMode::kHero) {
+      out << "," << row.xai.decisions << "," << fmt::format("{:.6g}", row.xai.transparency) << ","
+          << fmt::format("{:.6g}", row.xai.consistency) << "\n";
+    } else {
+      out << ",,,\n";
+    }
+  }
+}
+
+nlohmann::json sweepJson(const SweepResult& result) {
+  const SweepConfig& o = result.config;
+  nlohmann::json out;
+  out["corridor"] = o.corridor;
+  out["seeds"] = o.seeds;
+  out["policy"] = result.hero ? o.policy : "";
+  out["interceptors"] = policy::interceptorModeName(o.interceptors);
+  out["adversary_policy"] = result.adversary ? o.adversary_policy : "";
+  for (const SweepRow& r : result.rows) {
+    nlohmann::json row;
+    row["density"] = r.density;
+    row["controller"] = policy::avoidanceModeName(r.mode);
+    for (const auto& [k, v] : r.metrics) row[k] = finiteOrNull(v);
+    if (r.mode == policy::AvoidanceMode::kHero) {
+      row["xai_decisions"] = r.xai.decisions;
+      row["decision_transparency"] = finiteOrNull(r.xai.transparency);
+      row["attribution_consistency"] = finiteOrNull(r.xai.consistency);
+    }
+    out["rows"].push_back(row);
+  }
+  return out;
+}
+
+}  // namespace utm::experiments

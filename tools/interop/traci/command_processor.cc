@@ -1,0 +1,444 @@
+#include "tools/interop/traci/command_processor.h"
+
+#include <libsumo/TraCIConstants.h>
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+#include "tools/interop/traci/framing.h"
+
+namespace utm::traci {
+namespace {
+
+constexpr double kTimeEpsilon = 1e-6;  // [s]
+
+bool IsInvalid(double v) { return v == libsumo::INVALID_DOUBLE_VALUE; }
+
+std::string Hex(int v) {
+  static constexpr char kDigits[] = "0123456789abcdef";
+  std::string s = "0x";
+  s += kDigits[(v >> 4) & 0xF];
+  s += kDigits[v & 0xF];
+  return s;
+}
+
+int ResponseId(int command) { return command + 0x10; }
+
+std::string DomainName(int command) {
+  switch (command) {
+    case libsumo::CMD_GET_VEHICLE_VARIABLE:
+    case libsumo::CMD_SET_VEHICLE_VARIABLE:
+    case libsumo::CMD_SUBSCRIBE_VEHICLE_VARIABLE:
+      return "Vehicle";
+    default:
+      return "Simulation";
+  }
+}
+
+/// Reads an integer-like typed value (int, byte or ubyte), as clients differ in what they send.
+bool ReadIntegral(Reader& r, int* value) {
+  const int type = r.UByte();
+  switch (type) {
+    case libsumo::TYPE_INTEGER:
+      *value = r.Int();
+      break;
+    case libsumo::TYPE_BYTE:
+      *value = r.Byte();
+      break;
+    case libsumo::TYPE_UBYTE:
+      *value = r.UByte();
+      break;
+    default:
+      r.Fail();
+  }
+  return r.ok();
+}
+
+bool ParseBool(const std::string& v, bool* out) {
+  if (v == "1" || v == "true" || v == "True" || v == "on") {
+    *out = true;
+    return true;
+  }
+  if (v == "0" || v == "false" || v == "False" || v == "off") {
+    *out = false;
+    return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+CommandProcessor::CommandProcessor(Backend& backend, std::string version)
+    : backend_(backend), version_(std::move(version)) {}
+
+double CommandProcessor::StepTarget(double requested) const {
+  return requested == 0.0 ? backend_.Time() + backend_.DeltaT() : requested;
+}
+
+bool CommandProcessor::Reached(double target) const {
+  return backend_.Time() >= target - kTimeEpsilon;
+}
+
+CommandProcessor::Outcome CommandProcessor::ProcessMessage(ClientSession& session,
+                                                           std::span<const std::uint8_t> body,
+                                                           Writer* out) {
+  session.remaining.clear();
+  return RunCommands(session, body, out);
+}
+
+CommandProcessor::Outcome CommandProcessor::ResumeAfterStep(ClientSession& session, Writer* out) {
+  AppendStatus(*out, libsumo::CMD_SIMSTEP, libsumo::RTYPE_OK, "");
+  const std::size_t count_at = out->size();
+  out->Int(0);
+  std::int32_t count = 0;
+  const double now = backend_.Time();
+  auto& subs = session.subscriptions;
+  for (auto it = subs.begin(); it != subs.end();) {
+    if (!IsInvalid(it->end) && now > it->end + kTimeEpsilon) {
+      it = subs.erase(it);  // ended
+      continue;
+    }
+    if (!IsInvalid(it->begin) && now < it->begin - kTimeEpsilon) {
+      ++it;  // not yet active
+      continue;
+    }
+    std::string error;
+    if (!WriteSubscriptionResult(*it, out, &error)) {
+      it = subs.erase(it);  // the vehicle left the simulation, as SUMO drops the subscription
+      continue;
+    }
+    ++count;
+    ++it;
+  }
+  out->PatchInt(count_at, count);
+  std::vector<std::uint8_t> rest = std::move(session.remaining);
+  session.remaining.clear();
+  return RunCommands(session, rest, out);
+}
+
+void CommandProcessor::AfterStep() {
+  for (auto it = parameters_.begin(); it != parameters_.end();) {
+    it = backend_.Vehicle(it->first) ? std::next(it) : parameters_.erase(it);
+  }
+}
+
+CommandProcessor::Outcome CommandProcessor::RunCommands(ClientSession& session,
+                                                        std::span<const std::uint8_t> body,
+                                                        Writer* out) {
+  CommandCursor cursor(body);
+  CommandView cmd;
+  while (true) {
+    const CommandCursor::Result r = cursor.Next(&cmd);
+    if (r == CommandCursor::Result::kEnd) return {};
+    if (r == CommandCursor::Result::kMalformed) {
+      AppendStatus(*out, cursor.malformed_id(), libsumo::RTYPE_ERR,
+                   "Malformed command: length field does not fit the message.");
+      return {};
+    }
+    switch (cmd.id) {
+      case libsumo::CMD_GETVERSION:
+        Version(out);
+        break;
+      case libsumo::CMD_SIMSTEP: {
+        Reader reader(cmd.content);
+        const double requested = reader.Double();
+        if (!reader.ok() || !reader.at_end() || !std::isfinite(requested)) {
+          AppendStatus(*out, cmd.id, libsumo::RTYPE_ERR,
+                       "simulationStep needs exactly one finite double (target time).");
+          break;
+        }
+        const std::size_t rest = cursor.position();
+        session.remaining.assign(body.begin() + static_cast<std::ptrdiff_t>(rest), body.end());
+        return {Action::kStep, StepTarget(requested)};
+      }
+      case libsumo::CMD_SETORDER:
+        SetOrder(session, cmd.content, out);
+        break;
+      case libsumo::CMD_CLOSE:
+        AppendStatus(*out, cmd.id, libsumo::RTYPE_OK, "");
+        return {Action::kClose, 0.0};
+      case libsumo::CMD_GET_VEHICLE_VARIABLE:
+      case libsumo::CMD_GET_SIM_VARIABLE:
+        GetVariable(cmd.id, cmd.content, out);
+        break;
+      case libsumo::CMD_SET_VEHICLE_VARIABLE:
+        SetVehicleVariable(cmd.content, out);
+        break;
+      case libsumo::CMD_SUBSCRIBE_VEHICLE_VARIABLE:
+      case libsumo::CMD_SUBSCRIBE_SIM_VARIABLE:
+        Subscribe(session, cmd.id, cmd.content, out);
+        break;
+      default:
+        AppendStatus(*out, cmd.id, libsumo::RTYPE_NOTIMPLEMENTED,
+                     "Command " + Hex(cmd.id) + " is not implemented by the UTM TraCI server.");
+    }
+  }
+}
+
+void CommandProcessor::Version(Writer* out) {
+  AppendStatus(*out, libsumo::CMD_GETVERSION, libsumo::RTYPE_OK, "");
+  Writer content;
+  content.Int(libsumo::TRACI_VERSION);
+  content.String(version_);
+  AppendCommand(*out, libsumo::CMD_GETVERSION, content.bytes());
+}
+
+void CommandProcessor::SetOrder(ClientSession& session, std::span<const std::uint8_t> content,
+                                Writer* out) {
+  Reader reader(content);
+  const std::int32_t order = reader.Int();
+  if (!reader.ok() || !reader.at_end()) {
+    AppendStatus(*out, libsumo::CMD_SETORDER, libsumo::RTYPE_ERR,
+                 "setOrder needs exactly one int32 (the client's order).");
+    return;
+  }
+  std::string error;
+  if (session.set_order && !session.set_order(order, &error)) {
+    AppendStatus(*out, libsumo::CMD_SETORDER, libsumo::RTYPE_ERR, error);
+    return;
+  }
+  AppendStatus(*out, libsumo::CMD_SETORDER, libsumo::RTYPE_OK, "");
+}
+
+VarStatus CommandProcessor::WriteVariable(int domain_command, int var, const std::string& id,
+                                          Reader& arg, Writer& out, std::string* error) {
+  if (domain_command == libsumo::CMD_GET_VEHICLE_VARIABLE ||
+      domain_command == libsumo::CMD_SUBSCRIBE_VEHICLE_VARIABLE) {
+    return WriteVehicleVariable(backend_, parameters_, var, id, arg, out, error);
+  }
+  return WriteSimulationVariable(backend_, var, arg, out, error);
+}
+
+void CommandProcessor::GetVariable(int command, std::span<const std::uint8_t> content,
+                                   Writer* out) {
+  Reader reader(content);
+  const int var = reader.UByte();
+  const std::string id = reader.String();
+  if (!reader.ok()) {
+    AppendStatus(*out, command, libsumo::RTYPE_ERR,
+                 "Get " + DomainName(command) + " Variable: truncated request.");
+    return;
+  }
+  Writer value;
+  std::string error;
+  const VarStatus status = WriteVariable(command, var, id, reader, value, &error);
+  if (status == VarStatus::kUnsupported) {
+    AppendStatus(*out, command, libsumo::RTYPE_NOTIMPLEMENTED,
+                 "Get " + DomainName(command) + " Variable: unsupported variable " + Hex(var) +
+                     " specified.");
+    return;
+  }
+  if (status == VarStatus::kError || !reader.at_end()) {
+    AppendStatus(*out, command, libsumo::RTYPE_ERR,
+                 status == VarStatus::kError
+                     ? error
+                     : "Get " + DomainName(command) + " Variable: trailing bytes in request.");
+    return;
+  }
+  AppendStatus(*out, command, libsumo::RTYPE_OK, "");
+  Writer response;
+  response.UByte(var);
+  response.String(id);
+  response.Raw(value.bytes());
+  AppendCommand(*out, ResponseId(command), response.bytes());
+}
+
+void CommandProcessor::SetVehicleVariable(std::span<const std::uint8_t> content, Writer* out) {
+  constexpr int kCmd = libsumo::CMD_SET_VEHICLE_VARIABLE;
+  Reader r(content);
+  const int var = r.UByte();
+  const std::string id = r.String();
+  if (!r.ok()) {
+    AppendStatus(*out, kCmd, libsumo::RTYPE_ERR, "Change Vehicle State: truncated request.");
+    return;
+  }
+  std::string error;
+  if (var == libsumo::MOVE_TO_XY) {
+    // Compound: edge, lane, x, y[, angle[, keepRoute[, matchThreshold[, z (UTM extension)]]]].
+    const std::int32_t n = r.Compound();
+    std::string edge;
+    int lane = 0;
+    double x = 0.0;
+    double y = 0.0;
+    std::optional<double> angle;
+    std::optional<double> z;
+    if (r.ok() && n >= 4 && n <= 8) {
+      edge = r.TypedString();
+      ReadIntegral(r, &lane);
+      x = r.TypedDouble();
+      y = r.TypedDouble();
+      if (n >= 5) {
+        const double a = r.TypedDouble();
+        if (!IsInvalid(a)) angle = a;
+      }
+      int keep_route = 0;
+      if (n >= 6) ReadIntegral(r, &keep_route);
+      if (n >= 7) r.TypedDouble();  // matchThreshold: no road network to match against
+      if (n >= 8) z = r.TypedDouble();
+    } else {
+      r.Fail();
+    }
+    if (!r.ok() || !r.at_end()) {
+      AppendStatus(*out, kCmd, libsumo::RTYPE_ERR,
+                   "moveToXY needs a compound of 4 to 8 items: edge, lane, x, y, angle, keepRoute, "
+                   "matchThreshold, z.");
+      return;
+    }
+    if (!std::isfinite(x) || !std::isfinite(y) || (z && !std::isfinite(*z)) ||
+        (angle && !std::isfinite(*angle))) {
+      AppendStatus(*out, kCmd, libsumo::RTYPE_ERR, "moveToXY: coordinates must be finite.");
+      return;
+    }
+    if (!backend_.MoveToXY(id, x, y, z, angle, &error)) {
+      AppendStatus(*out, kCmd, libsumo::RTYPE_ERR, error);
+      return;
+    }
+    AppendStatus(*out, kCmd, libsumo::RTYPE_OK, "");
+    return;
+  }
+  if (var == libsumo::VAR_PARAMETER) {
+    const std::int32_t n = r.Compound();
+    const std::string key = n == 2 ? r.TypedString() : "";
+    const std::string value = n == 2 ? r.TypedString() : "";
+    if (!r.ok() || n != 2 || !r.at_end()) {
+      AppendStatus(*out, kCmd, libsumo::RTYPE_ERR,
+                   "setParameter needs a compound of two strings (key, value).");
+      return;
+    }
+    const std::optional<VehicleState> state = backend_.Vehicle(id);
+    if (!state) {
+      AppendStatus(*out, kCmd, libsumo::RTYPE_ERR, "Vehicle '" + id + "' is not known.");
+      return;
+    }
+    if (key == kExternalControlKey) {
+      bool external = false;
+      if (!ParseBool(value, &external)) {
+        AppendStatus(*out, kCmd, libsumo::RTYPE_ERR,
+                     "utm.external must be 1/0 or true/false, got '" + value + "'.");
+        return;
+      }
+      if (!backend_.SetExternalControl(id, external, &error)) {
+        AppendStatus(*out, kCmd, libsumo::RTYPE_ERR, error);
+        return;
+      }
+    } else if (key == kAltitudeKey) {
+      char* end = nullptr;
+      const double z = std::strtod(value.c_str(), &end);
+      if (value.empty() || end != value.c_str() + value.size() || !std::isfinite(z)) {
+        AppendStatus(*out, kCmd, libsumo::RTYPE_ERR,
+                     "utm.z must be an altitude in metres, got '" + value + "'.");
+        return;
+      }
+      if (!backend_.MoveToXY(id, state->position.x(), state->position.y(), z, std::nullopt,
+                             &error)) {
+        AppendStatus(*out, kCmd, libsumo::RTYPE_ERR, error);
+        return;
+      }
+    } else {
+      parameters_[id][key] = value;
+    }
+    AppendStatus(*out, kCmd, libsumo::RTYPE_OK, "");
+    return;
+  }
+  AppendStatus(*out, kCmd, libsumo::RTYPE_NOTIMPLEMENTED,
+               "Change Vehicle State: unsupported variable " + Hex(var) + " specified.");
+}
+
+bool CommandProcessor::WriteSubscriptionResult(const Subscription& s, Writer* out,
+                                               std::string* error) {
+  if (s.command == libsumo::CMD_SUBSCRIBE_VEHICLE_VARIABLE && !backend_.Vehicle(s.object_id)) {
+    *error = "Vehicle '" + s.object_id + "' is not known.";
+    return false;
+  }
+  Writer content;
+  content.String(s.object_id);
+  content.UByte(static_cast<int>(s.variables.size()));
+  for (std::size_t i = 0; i < s.variables.size(); ++i) {
+    Reader arg(s.args[i]);
+    Writer value;
+    std::string var_error;
+    const VarStatus status =
+        WriteVariable(s.command, s.variables[i], s.object_id, arg, value, &var_error);
+    content.UByte(s.variables[i]);
+    if (status == VarStatus::kOk) {
+      content.UByte(libsumo::RTYPE_OK);
+      content.Raw(value.bytes());
+    } else {
+      content.UByte(libsumo::RTYPE_ERR);
+      content.TypedString(status == VarStatus::kUnsupported ? "unsupported variable" : var_error);
+    }
+  }
+  out->UByte(0);
+  out->Int(static_cast<std::int32_t>(content.size() + 6));
+  out->UByte(ResponseId(s.command));
+  out->Raw(content.bytes());
+  return true;
+}
+
+void CommandProcessor::Subscribe(ClientSession& session, int command,
+                                 std::span<const std::uint8_t> content, Writer* out) {
+  Reader r(content);
+  Subscription s;
+  s.command = command;
+  s.begin = r.Double();
+  s.end = r.Double();
+  s.object_id = r.String();
+  const int n = r.UByte();
+  for (int i = 0; i < n && r.ok(); ++i) {
+    const int var = r.UByte();
+    std::vector<std::uint8_t> arg;
+    if (VariableHasParameter(var)) {
+      const std::size_t start = r.position();
+      r.TypedString();
+      if (r.ok())
+        arg.assign(content.begin() + static_cast<std::ptrdiff_t>(start),
+                   content.begin() + static_cast<std::ptrdiff_t>(r.position()));
+    }
+    s.variables.push_back(var);
+    s.args.push_back(std::move(arg));
+  }
+  if (!r.ok() || !r.at_end() || !std::isfinite(s.begin) || !std::isfinite(s.end)) {
+    AppendStatus(*out, command, libsumo::RTYPE_ERR,
+                 "Subscription: malformed request (begin, end, id, variables).");
+    return;
+  }
+  auto same = [&](const Subscription& o) {
+    return o.command == command && o.object_id == s.object_id;
+  };
+  auto& subs = session.subscriptions;
+  if (s.variables.empty()) {  // unsubscribe
+    std::erase_if(subs, same);
+    AppendStatus(*out, command, libsumo::RTYPE_OK, "");
+    return;
+  }
+  if (!IsInvalid(s.end) && s.end < backend_.Time() - kTimeEpsilon) {
+    AppendStatus(*out, command, libsumo::RTYPE_ERR, "Subscription has ended.");
+    return;
+  }
+  // Evaluate once now: this both validates the request and gives the immediate answer.
+  for (std::size_t i = 0; i < s.variables.size(); ++i) {
+    Reader arg(s.args[i]);
+    Writer ignored;
+    std::string error;
+    const VarStatus status =
+        WriteVariable(command, s.variables[i], s.object_id, arg, ignored, &error);
+    if (status != VarStatus::kOk) {
+      AppendStatus(
+          *out, command, libsumo::RTYPE_ERR,
+          "Subscription to " + DomainName(command) + " '" + s.object_id + "' failed: " +
+              (status == VarStatus::kUnsupported ? "unsupported variable " + Hex(s.variables[i])
+                                                 : error));
+      return;
+    }
+  }
+  Writer result;
+  std::string error;
+  WriteSubscriptionResult(s, &result, &error);
+  std::erase_if(subs, same);
+  subs.push_back(std::move(s));
+  AppendStatus(*out, command, libsumo::RTYPE_OK, "");
+  out->Raw(result.bytes());
+}
+
+}  // namespace utm::traci
