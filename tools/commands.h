@@ -35,7 +35,8 @@ void addFleetBenchCommand(CLI::App& app, int& exit_code);
 int runFleetBenchDefault(bool json);
 /// `utm sweep CORRIDOR --densities LIST ... --out DIR`: density sweep (docs/corridors.md)
 void addSweepCommand(CLI::App& app, int& exit_code);
-/// `utm regress DIR [--update]`: batch scenario regression against golden metrics
+/// `utm regress DIR [--update --reason TEXT]`: batch scenario regression against golden metrics
+/// and invariants
 void addRegressCommand(CLI::App& app, int& exit_code);
 
 }  // namespace utm::tools
