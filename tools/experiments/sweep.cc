@@ -149,7 +149,7 @@ SweepResult runSweep(const SweepConfig& config,
 
   // Fleets per (density, seed), built once and shared read-only by the controllers' jobs.
   const int nd = static_cast<int>(o.densities.size());
-  std::vector<Fleet> fleets(nd * o.seeds);
+  std::vector<Fleet> fleets(static_cast<std::size_t>(nd) * o.seeds);
   std::vector<Job> jobs;
   for (int d = 0; d < nd; ++d) {
     for (int s = 0; s < o.seeds; ++s) {
