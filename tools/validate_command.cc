@@ -18,7 +18,7 @@
 #include "tools/commands.h"
 
 #ifdef UTM_HAVE_COSIM
-#include "tools/cosim/cosim_scenario.h"
+#include "tools/interop/cosim/cosim_scenario.h"
 #endif
 
 namespace utm::tools {
