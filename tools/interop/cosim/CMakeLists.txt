@@ -57,11 +57,11 @@ if(UTM_BUILD_TESTS)
     if(py)
       add_test(NAME interop_serve_python
         COMMAND ${py} ${UTM_INTEROP_TRACI_DIR}/serve_python_test.py --utm $<TARGET_FILE:utm>
-                --scenario ${PROJECT_SOURCE_DIR}/scenarios/stock/phase2.pbtxt)
+                --scenario ${PROJECT_SOURCE_DIR}/scenarios/stock/scenario1.pbtxt)
       set_tests_properties(interop_serve_python PROPERTIES ENVIRONMENT "${env}" TIMEOUT 120)
       add_test(NAME interop_serve_libtraci
         COMMAND ${py} ${UTM_INTEROP_TRACI_DIR}/serve_python_test.py --utm $<TARGET_FILE:utm>
-                --scenario ${PROJECT_SOURCE_DIR}/scenarios/stock/phase2.pbtxt
+                --scenario ${PROJECT_SOURCE_DIR}/scenarios/stock/scenario1.pbtxt
                 --libtraci-client $<TARGET_FILE:serve_libtraci_client>)
       set_tests_properties(interop_serve_libtraci PROPERTIES ENVIRONMENT "${env}" TIMEOUT 120)
       add_test(NAME interop_fcd_traceexporter
