@@ -23,6 +23,9 @@ void applySimulation(const Simulation& sim, const Sensors& sensors, utm::World& 
   world.sim.goal_radius = sim.goal_radius_m();
   world.sim.separation_shaping = sim.separation_shaping_m();
   world.sim.cruise_altitude = sim.cruise_altitude_m();
+  world.sim.velocity.max_speed = sim.max_speed_mps();
+  world.sim.velocity.max_climb_rate = sim.max_climb_rate_mps();
+  world.sim.velocity.max_accel = sim.max_accel_mps2();
   world.sensors.camera_range = sensors.camera_range_m();
   world.sensors.lidar_range = sensors.lidar_range_m();
   world.sensors.gps_sigma = sensors.gps_noise_sigma_m();

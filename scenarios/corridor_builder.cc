@@ -12,6 +12,7 @@
 #include "scenarios/build_helpers.h"
 #include "scenarios/obstacles.h"
 #include "scenarios/scenario_error.h"
+#include "scenarios/text_diagnostics.h"
 #include "utm/rng.h"
 #include "utm/route_planner.h"
 
@@ -136,10 +137,8 @@ std::vector<utm::Vec3> tubeRoute(const utm::PolylineTube& tube, const utm::Vec3&
   return route;
 }
 
-}  // namespace
-
-Fleet buildCorridorFleet(const CorridorScenario& c, std::uint64_t seed,
-                         const CorridorOptions& options, const std::string& display_name) {
+Fleet buildUnlocated(const CorridorScenario& c, std::uint64_t seed, const CorridorOptions& options,
+                     const std::string& display_name) {
   Fleet fleet;
   World& w = fleet.world;
   w.name = c.name();
@@ -398,6 +397,17 @@ Fleet buildCorridorFleet(const CorridorScenario& c, std::uint64_t seed,
   w.sim.max_steps = fleet.max_steps;
   fleet.validate();
   return fleet;
+}
+
+}  // namespace
+
+Fleet buildCorridorFleet(const CorridorScenario& c, std::uint64_t seed,
+                         const CorridorOptions& options, const std::string& display_name) {
+  try {
+    return buildUnlocated(c, seed, options, display_name);
+  } catch (const ScenarioError& e) {
+    throw locateBuildError(e, CorridorScenario::descriptor());
+  }
 }
 
 }  // namespace utm::scenario

@@ -304,6 +304,13 @@ class Checker {
     d_.positive(s, at, "collision_radius_m");
     d_.positive(s, at, "goal_radius_m");
     d_.positive(s, at, "evasion_range_m");
+    d_.positive(s, at, "max_speed_mps");
+    d_.positive(s, at, "max_climb_rate_mps");
+    d_.positive(s, at, "max_accel_mps2");
+    if (s.has_collision_scope() && s.collision_scope() != Simulation::ALL_PAIRS) {
+      d_.fail(at("collision_scope"), Simulation::CollisionScope_Name(s.collision_scope()),
+              "corridor fleets test every pair (ALL_PAIRS)");
+    }
     const FieldPath sens = root()("sensors");
     d_.positive(c_.sensors(), sens, "camera_range_m");
     d_.positive(c_.sensors(), sens, "lidar_range_m");

@@ -137,6 +137,13 @@ class Validator {
     d_.positive(sim, at, "evasion_range_m");
     d_.positive(sim, at, "goal_radius_m");
     d_.nonNegative(sim, at, "separation_shaping_m");
+    d_.positive(sim, at, "max_speed_mps");
+    d_.positive(sim, at, "max_climb_rate_mps");
+    d_.positive(sim, at, "max_accel_mps2");
+    if (sim.collision_scope() == Simulation::COLLISION_SCOPE_UNSPECIFIED) {
+      d_.fail(at("collision_scope"), "COLLISION_SCOPE_UNSPECIFIED",
+              "must be HERO_PAIRS or ALL_PAIRS");
+    }
     if (airspace_) {
       const double lo = airspace_->lo.z();
       const double hi = airspace_->hi.z();

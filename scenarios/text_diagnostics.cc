@@ -2,6 +2,7 @@
 
 #include <google/protobuf/io/tokenizer.h>
 #include <google/protobuf/io/zero_copy_stream_impl_lite.h>
+#include <google/protobuf/message.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -9,6 +10,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <tuple>
@@ -289,6 +291,51 @@ TextLocation locateField(const ParseInfoTree& root, const FieldPath& path) {
     if (loc.line < 0 && tree == nullptr) break;
   }
   return best;
+}
+
+std::optional<FieldPath> parseFieldPath(const pb::Descriptor* root, std::string_view path) {
+  FieldPath out(root);
+  const pb::Descriptor* type = root;
+  while (!path.empty()) {
+    const std::size_t dot = path.find('.');
+    std::string_view token = path.substr(0, dot);
+    path = dot == std::string_view::npos ? std::string_view() : path.substr(dot + 1);
+    if (dot != std::string_view::npos && path.empty()) return std::nullopt;  // trailing '.'
+    int index = -1;
+    const std::size_t open = token.find('[');
+    if (open != std::string_view::npos) {
+      if (token.back() != ']' || open + 2 > token.size() - 1) return std::nullopt;
+      index = 0;
+      for (const char c : token.substr(open + 1, token.size() - open - 2)) {
+        if (c < '0' || c > '9' || index > 100000000) return std::nullopt;
+        index = index * 10 + (c - '0');
+      }
+      token = token.substr(0, open);
+    }
+    if (type == nullptr) return std::nullopt;
+    const pb::FieldDescriptor* f = type->FindFieldByName(std::string(token));
+    if (f == nullptr) return std::nullopt;
+    out = out.child(f, index);
+    type = f->message_type();
+  }
+  return out;
+}
+
+ScenarioError locateBuildError(const ScenarioError& error, const pb::Descriptor* root) {
+  if (error.line() > 0 || error.field_path().empty()) return error;
+  try {
+    const std::optional<FieldPath> path = parseFieldPath(root, error.field_path());
+    if (!path) return error;
+    const std::string text = readTextFile(error.file());
+    std::unique_ptr<pb::Message> message(
+        pb::MessageFactory::generated_factory()->GetPrototype(root)->New());
+    ParseInfoTree tree;
+    parseText(text, error.file(), *message, tree);
+    const TextLocation at = locateField(tree, *path);
+    return ScenarioError(error.file(), at.line, at.column, error.field_path(), error.detail());
+  } catch (...) {
+    return error;  // not a readable file of this schema (e.g. in-memory text): keep it unlocated
+  }
 }
 
 // --- Diagnostics --------------------------------------------------------------------------------

@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -94,6 +95,18 @@ struct TextLocation {
 /// their own; they fall back to the list's.
 TextLocation locateField(const google::protobuf::TextFormat::ParseInfoTree& tree,
                          const FieldPath& path);
+
+/// Parses a path string of FieldPath::str() form (`agent[1].start.x`) from message type `root`;
+/// nullopt when a name is not a field of the schema or the syntax is wrong.
+std::optional<FieldPath> parseFieldPath(const google::protobuf::Descriptor* root,
+                                        std::string_view path);
+
+/// Gives an error found after parsing (while building a World or a fleet: route planning, the
+/// clearance map, ...) the location of its field: when `error` has no line but a field path and
+/// its file() can be read and parsed as message type `root`, returns the error located at that
+/// field (locateField); otherwise returns `error` unchanged.
+ScenarioError locateBuildError(const ScenarioError& error,
+                               const google::protobuf::Descriptor* root);
 
 /// The findings of a semantic check of one parsed file; throwFirst() reports the earliest.
 class Diagnostics {

@@ -7,6 +7,7 @@
 #include "scenarios/build_helpers.h"
 #include "scenarios/obstacles.h"
 #include "scenarios/scenario_error.h"
+#include "scenarios/text_diagnostics.h"
 #include "utm/rng.h"
 #include "utm/route_planner.h"
 
@@ -38,7 +39,9 @@ utm::Role toRole(scenario::Role role) {
   }
 }
 
-World buildWorld(const Scenario& s, const std::string& display_name) {
+namespace {
+
+World buildUnlocated(const Scenario& s, const std::string& display_name) {
   World w;
   w.name = s.name();
   w.airspace = Aabb{toVec3(s.airspace().min()), toVec3(s.airspace().max())};
@@ -106,6 +109,16 @@ World buildWorld(const Scenario& s, const std::string& display_name) {
     w.agents.push_back(std::move(spec));
   }
   return w;
+}
+
+}  // namespace
+
+World buildWorld(const Scenario& s, const std::string& display_name) {
+  try {
+    return buildUnlocated(s, display_name);
+  } catch (const ScenarioError& e) {
+    throw locateBuildError(e, Scenario::descriptor());
+  }
 }
 
 }  // namespace utm::scenario

@@ -138,6 +138,8 @@ const BadCase kBadCases[] = {
     {"tube_altitude_on_ground", 8, 1, "altitude_min_m",
      "altitude_min_m = 0: outside the open z range of the tube (0, 50)"},
     {"volume_and_tube_missing", 1, 1, "volume", "volume: missing (the corridor needs volume"},
+    {"hero_pairs_scope", 14, 3, "simulation.collision_scope",
+     "simulation.collision_scope = HERO_PAIRS: corridor fleets test every pair (ALL_PAIRS)"},
 };
 
 const fs::path kBadDir = fs::path(UTM_TEST_DATA) / "scenarios" / "bad_corridor";

@@ -130,6 +130,10 @@ const BadCase kBadCases[] = {
      "planning.clearance_margin_m = -1: must be > 0"},
     {"zero_planner_budget", 13, 3, "planning.max_evaluations",
      "planning.max_evaluations = 0: must be >= 1"},
+    {"unspecified_collision_scope", 13, 3, "simulation.collision_scope",
+     "simulation.collision_scope = COLLISION_SCOPE_UNSPECIFIED: must be HERO_PAIRS or ALL_PAIRS"},
+    {"zero_max_speed", 13, 3, "simulation.max_speed_mps",
+     "simulation.max_speed_mps = 0: must be > 0"},
     {"zero_octree_resolution", 13, 3, "planning.octree_resolution_m",
      "planning.octree_resolution_m = 0: must be > 0"},
     // Obstacles.

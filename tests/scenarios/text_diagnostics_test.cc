@@ -57,6 +57,17 @@ TEST(FieldPathTest, FormatsIndicesAndRejectsUnknownNames) {
   EXPECT_THROW(scenarioRoot()("seed")("x"), std::logic_error);  // below a scalar
 }
 
+TEST(FieldPathTest, ParsesItsOwnStringForm) {
+  for (const char* p : {"agent[1].start.x", "agent", "simulation.dt_s", "obstacle[12].box.min"}) {
+    const auto parsed = parseFieldPath(Scenario::descriptor(), p);
+    ASSERT_TRUE(parsed.has_value()) << p;
+    EXPECT_EQ(parsed->str(), p);
+  }
+  for (const char* p : {"nope", "agent[x]", "agent[1", "seed.x", "agent[1].", "agent[]"}) {
+    EXPECT_FALSE(parseFieldPath(Scenario::descriptor(), p).has_value()) << p;
+  }
+}
+
 TEST(ParseText, LocatesSyntaxErrorsOneBased) {
   Scenario s;
   ParseInfoTree tree;

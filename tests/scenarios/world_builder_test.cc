@@ -290,3 +290,58 @@ TEST(WorldBuilderTest, EveryStockScenarioBuilds) {
 
 }  // namespace
 }  // namespace utm::scenario
+
+namespace utm::scenario {
+namespace {
+
+TEST(WorldBuilderTest, AnExhaustedPlannerBudgetIsALocatedErrorAtTheAgent) {
+  const std::string file =
+      std::string(UTM_SOURCE_DIR) + "/tests/data/scenarios/unplannable/tiny_planner_budget.pbtxt";
+  const Scenario s = loadScenario(file);
+  for (int k = 0; k < 2; ++k) {  // deterministic: the same error every time
+    try {
+      buildWorld(s, file);
+      FAIL() << "expected a ScenarioError";
+    } catch (const ScenarioError& e) {
+      EXPECT_EQ(e.line(), 8);
+      EXPECT_EQ(e.column(), 1);
+      EXPECT_EQ(e.field_path(), "agent[0]");
+      EXPECT_NE(std::string(e.what()).find("planner budget of 1 evaluations exhausted"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+}
+
+TEST(WorldBuilderTest, InMemoryTextKeepsAnUnlocatedBuildError) {
+  std::string text = R"pb(
+    airspace {
+      min { x: -10 y: -10 z: 0 }
+      max { x: 30 y: 30 z: 20 }
+    }
+    obstacle {
+      id: "tower"
+      box {
+        min { x: 7 y: 7 z: 0 }
+        max { x: 13 y: 13 z: 18 }
+      }
+    }
+    agent {
+      id: "hero"
+      role: HERO
+      start { x: 0 y: 0 z: 0 }
+      goal { x: 20.3 y: 20.3 z: 0 }
+    }
+    planning { max_evaluations: 1 }
+  )pb";
+  try {
+    buildWorld(parseScenario(text, "inline.pbtxt", ""), "inline.pbtxt");
+    FAIL() << "expected a ScenarioError";
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(e.line(), 0);  // no file to locate it in
+    EXPECT_EQ(e.field_path(), "agent[0]");
+  }
+}
+
+}  // namespace
+}  // namespace utm::scenario

@@ -1,6 +1,7 @@
 // End-to-end tests of the `utm` program: runs the real binary (UTM_BINARY) on the stock
 // scenarios and on broken files, and checks exit codes, JSON, FCD determinism and that SUMO's
 // own traceExporter.py reads the FCD.
+#include <google/protobuf/text_format.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -15,6 +16,8 @@
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include "scenarios/loader.h"
 
 #ifndef UTM_BINARY
 #error "UTM_BINARY (path of the utm executable) must be defined by the build"
@@ -173,6 +176,58 @@ TEST_F(CliTest, SameSeedGivesByteIdenticalOutputsAnotherSeedDiffers) {
   // Three episodes, vehicle ids suffixed per episode.
   EXPECT_NE(a.first.find("id=\"hero_e2\""), std::string::npos);
   EXPECT_EQ(nlohmann::json::parse(a.second)["episodes"].get<int>(), 3);
+}
+
+// FCD with the vehicle records of every timestep sorted (by their text, i.e. by id first).
+std::string fcdSortedById(const std::string& fcd) {
+  std::istringstream in(fcd);
+  std::string line, out;
+  std::vector<std::string> vehicles;
+  while (std::getline(in, line)) {
+    if (line.find("<vehicle ") != std::string::npos) {
+      vehicles.push_back(line);
+      continue;
+    }
+    std::sort(vehicles.begin(), vehicles.end());
+    for (const std::string& v : vehicles) out += v + "\n";
+    vehicles.clear();
+    out += line + "\n";
+  }
+  return out;
+}
+
+TEST_F(CliTest, PermutingTheAgentsOfAScenarioFileChangesNoOutput) {
+  // Scenario 1 with its shipped policies, GPS noise and start jitter, as written and with the
+  // agents in reverse order (checkpoint paths made absolute for the copies).
+  utm::scenario::Scenario s = utm::scenario::loadScenario(stock("scenario1"));
+  const fs::path stock_dir = fs::path(stock("scenario1")).parent_path();
+  for (utm::scenario::Agent& a : *s.mutable_agent()) {
+    if (a.controller().has_policy()) {
+      auto* p = a.mutable_controller()->mutable_policy();
+      p->set_checkpoint(fs::weakly_canonical(stock_dir / p->checkpoint()).string());
+    }
+  }
+  ASSERT_GE(s.agent_size(), 3);
+  std::string as_written, reversed;
+  google::protobuf::TextFormat::PrintToString(s, &as_written);
+  std::reverse(s.mutable_agent()->begin(), s.mutable_agent()->end());
+  google::protobuf::TextFormat::PrintToString(s, &reversed);
+  ASSERT_NE(as_written, reversed);
+  auto runOn = [&](const std::string& tag, const std::string& text) {
+    const fs::path file = writeScenario(tag + ".pbtxt", text);
+    const fs::path fcd = path(tag + ".xml"), json = path(tag + ".json");
+    const Result r = utm("run " + quote(file.string()) + " --episodes 20 --fcd-output " +
+                         quote(fcd.string()) + " --summary-json " + quote(json.string()));
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    nlohmann::json summary = nlohmann::json::parse(readFile(json));
+    summary.erase("scenario");
+    return std::make_pair(fcdSortedById(readFile(fcd)), summary.dump());
+  };
+  const auto a = runOn("as_written", as_written);
+  const auto b = runOn("reversed", reversed);
+  ASSERT_GT(a.first.size(), 1000u);
+  EXPECT_EQ(a.first, b.first) << "FCD records differ when the agents are permuted";
+  EXPECT_EQ(a.second, b.second) << "summary differs when the agents are permuted";
 }
 
 TEST_F(CliTest, ValidateReportsTheLocationOfABadValue) {
