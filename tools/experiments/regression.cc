@@ -12,6 +12,7 @@
 #include "scenarios/corridor_builder.h"
 #include "scenarios/corridor_loader.h"
 #include "scenarios/loader.h"
+#include "scenarios/file_kind.h"
 #include "scenarios/world_builder.h"
 #include "tools/experiments/checksum.h"
 
@@ -20,8 +21,6 @@ namespace utm::experiments {
 namespace fs = std::filesystem;
 
 namespace {
-
-constexpr std::string_view kCorridorSuffix = ".corridor.pbtxt";
 
 double finiteOr(double v, double fallback) { return std::isfinite(v) ? v : fallback; }
 
@@ -132,7 +131,7 @@ std::string staleness(const Golden& golden, const std::map<std::string, std::str
 }  // namespace
 
 bool isCorridorCase(const fs::path& file) {
-  return file.filename().string().ends_with(kCorridorSuffix);
+  return scenario::decideFileKindOfFile(file).kind == scenario::FileKind::kCorridor;
 }
 
 std::map<std::string, std::string> caseCheckpoints(const fs::path& file) {

@@ -33,7 +33,9 @@ struct CaseRun {
   std::vector<InvariantCheck> invariants;  ///< the invariants that apply to the case
 };
 
-/// True when `file` names a corridor case (NAME.corridor.pbtxt).
+/// True when `file` is a corridor case, decided from its content (scenarios/file_kind.h); the
+/// NAME.corridor.pbtxt naming is a convention only. Throws scenario::ScenarioError when the
+/// file's kind cannot be decided (unreadable, no known top-level field).
 bool isCorridorCase(const std::filesystem::path& file);
 
 /// Checksums of the policy checkpoints `file` (a three-agent case) flies; empty for corridor

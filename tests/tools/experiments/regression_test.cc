@@ -141,3 +141,22 @@ TEST(RegressionTest, AChangedCheckpointMakesItsCaseStale) {
 
 }  // namespace
 }  // namespace utm::experiments
+
+namespace utm::experiments {
+namespace {
+
+TEST(RegressionTest, TheCaseKindComesFromTheContentNotTheName) {
+  TempDir dir("utm_regress_kind_test");
+  const fs::path kSrc = fs::path(UTM_SOURCE_DIR) / "scenarios" / "regression";
+  fs::copy_file(kSrc / "corridor_02_f8.corridor.pbtxt", dir.path / "plain_name.pbtxt");
+  fs::copy_file(kSrc / "phase1_seed3.pbtxt", dir.path / "looks_like.corridor.pbtxt");
+  EXPECT_TRUE(isCorridorCase(dir.path / "plain_name.pbtxt"));
+  EXPECT_FALSE(isCorridorCase(dir.path / "looks_like.corridor.pbtxt"));
+  const auto lines = regress(dir.path, false);
+  EXPECT_EQ(line(lines, "plain_name").status, CaseStatus::kNew);
+  EXPECT_EQ(line(lines, "looks_like.corridor").status, CaseStatus::kNew);
+  EXPECT_EQ(line(lines, "plain_name/mvp_not_worse").status, CaseStatus::kPass);
+}
+
+}  // namespace
+}  // namespace utm::experiments
