@@ -73,7 +73,7 @@ class VectorEnv {
 
   /// N x kObsDim row-major Hero observations after the last reset()/step().
   std::span<const float> observations() const { return obs_; }
-  /// Row k of observations().
+  /// Row `env` (0 <= env < numEnvs()) of observations().
   std::span<const float> observation(int env) const;
   /// N x kObsDim: row k is the final observation of environment k's last finished episode.
   std::span<const float> finalObservations() const { return final_obs_; }
@@ -84,9 +84,11 @@ class VectorEnv {
   /// N flags (0/1): the last step ended the episode at World::sim.max_steps (timeout).
   std::span<const std::uint8_t> truncated() const { return truncated_; }
 
-  /// Index of the episode environment `env` is running (0 after reset()).
+  /// Index of the episode environment `env` (0 <= env < numEnvs()) is running (0 after
+  /// reset()).
   std::int64_t episode(int env) const { return episode_[env]; }
-  /// The state of environment `env` (after an automatic reset: the new episode's start).
+  /// The state of environment `env` (0 <= env < numEnvs()); after an automatic reset the new
+  /// episode's start.
   const SimState& state(int env) const { return states_[env]; }
   const World& world() const { return *world_; }
 

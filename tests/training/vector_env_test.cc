@@ -46,6 +46,12 @@ std::vector<float> heroObservation(const World& w, const SimState& s) {
   return obs;
 }
 
+TEST(VectorEnvTest, EpisodeSeedNestsDeriveSeed) {
+  EXPECT_EQ(episodeSeed(7, 2, 3), deriveSeed(deriveSeed(7, 2), 3));
+  EXPECT_NE(episodeSeed(7, 2, 3), episodeSeed(7, 3, 2));
+  EXPECT_NE(episodeSeed(7, 0, 0), episodeSeed(8, 0, 0));
+}
+
 // Environment k of a batch equals one SimState replayed with episodeSeed(base, k, e) and the
 // same actions, bit for bit, across automatic resets.
 TEST(VectorEnvTest, EnvironmentEqualsSingleReplayAcrossResets) {
