@@ -28,19 +28,17 @@ int runFleetBench(const FleetBenchOptions& o) {
       std::cout << fmt::format(
           "Fleet step at {} drones/km^2 ({:.0f} % interceptors), single thread, policy: {}, "
           "adversary policy: {}, dense kernel: {}\n"
-          "{:>7} {:>10} {:>10} {:>10} {:>10} {:>12} {:>12} {:>12} {:>8}\n",
+          "{:>7} {:>10} {:>10} {:>10} {:>12} {:>12} {:>12} {:>8}\n",
           c.density_per_km2, 100.0 * c.interceptor_share, res.policy_source, res.adversary_source,
-          res.dense_kernel, "drones", "step_ms", "detect", "decide", "move", "us/drone",
-          "candidates", "brute_ms", "ratio");
+          res.dense_kernel, "drones", "step_ms", "decide", "advance", "us/drone", "candidates",
+          "brute_ms", "ratio");
     }
     const experiments::FleetBenchRow& r = res.rows.back();
     const experiments::FleetStepTiming& g = r.grid;
     std::cout << fmt::format(
-                     "{:>7} {:>10.3f} {:>10.3f} {:>10.3f} {:>10.3f} {:>12.3f} {:>12} "
-                     "{:>12.3f} {:>8.1f}\n",
-                     r.drones, g.step_ms, g.detect_ms, g.decide_ms, g.advance_ms,
-                     1000.0 * g.step_ms / r.drones, g.candidates, r.brute.step_ms,
-                     r.brute.step_ms / g.step_ms)
+                     "{:>7} {:>10.3f} {:>10.3f} {:>10.3f} {:>12.3f} {:>12} {:>12.3f} {:>8.1f}\n",
+                     r.drones, g.step_ms, g.decide_ms, g.advance_ms, 1000.0 * g.step_ms / r.drones,
+                     g.candidates, r.brute.step_ms, r.brute.step_ms / g.step_ms)
               << std::flush;
   };
   const experiments::FleetBenchResult res = experiments::runFleetBench(c, print_row);
@@ -56,14 +54,13 @@ int runFleetBench(const FleetBenchOptions& o) {
     nlohmann::json& j = out["fleet"][std::to_string(r.drones)];
     j["interceptors"] = r.interceptors;
     j["step_ms"] = r.grid.step_ms;
-    j["detect_ms"] = r.grid.detect_ms;
     j["decide_ms"] = r.grid.decide_ms;
     j["advance_ms"] = r.grid.advance_ms;
     j["per_drone_us"] = 1000.0 * r.grid.step_ms / r.drones;
     j["candidate_pairs"] = r.grid.candidates;
     j["encounters"] = r.grid.encounters;
     j["bruteforce_step_ms"] = r.brute.step_ms;
-    j["bruteforce_detect_ms"] = r.brute.detect_ms;
+    j["bruteforce_advance_ms"] = r.brute.advance_ms;
     j["bruteforce_ratio"] = r.brute.step_ms / r.grid.step_ms;
   }
   std::cout << out.dump(2) << "\n";

@@ -37,10 +37,11 @@ Fleet syntheticFleet(int n, double density_per_km2, double interceptor_share, st
 
 /// Mean wall time of one fleet step and its parts [ms], and mean detector load per step.
 struct FleetStepTiming {
-  double step_ms = 0;          ///< detect + decide + advance
-  double detect_ms = 0;        ///< FleetSim::sense (departures, detection, metrics)
-  double decide_ms = 0;        ///< FleetController::decide (observations, forward passes)
-  double advance_ms = 0;       ///< FleetSim::advance (kinematics)
+  double step_ms = 0;    ///< decide + advance
+  double decide_ms = 0;  ///< FleetController::decide (observations, forward passes)
+  /// FleetSim::advance: utm::step (moves, swept collisions, routes, departures, noise), then
+  /// conflict detection on the new state and the metrics
+  double advance_ms = 0;
   std::size_t candidates = 0;  ///< candidate pairs the detector evaluated
   std::size_t encounters = 0;  ///< pairs with a flag set
 };
