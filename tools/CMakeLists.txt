@@ -1,6 +1,7 @@
 # tools/: the `utm` program (argument wiring, one *_command.cc per sub-command) over the
-# tools' libraries: experiments/ (sweep, regression, fleet benchmark), interop/traci (TraCI
-# server) and interop/cosim (SUMO co-simulation, optional).
+# tools' libraries: experiments/ (sweep, regression, fleet and decision benchmarks, Table I
+# evaluation, XAI explanation run), interop/traci (TraCI server) and interop/cosim (SUMO
+# co-simulation, optional).
 add_subdirectory(experiments)
 add_subdirectory(interop/traci)
 add_subdirectory(interop/cosim)
