@@ -23,7 +23,8 @@ void addEvaluateCommand(CLI::App& app, int& exit_code);
 void addBenchCommand(CLI::App& app, int& exit_code);
 /// `utm explain --scenario {1,2} [--episodes N] --out DIR [--json]`: XAI report, Table III
 void addExplainCommand(CLI::App& app, int& exit_code);
-/// `utm serve SCENARIO [--port 8813] [--bind 127.0.0.1] [--num-clients 1] [--fcd-output F]`
+/// `utm serve SCENARIO [--port 8813] [--bind 127.0.0.1] [--num-clients 1] [--fcd-output F]
+/// [--controller hero|mvp|none] [--interceptor policy|pursuit]` (three-agent or corridor files)
 void addServeCommand(CLI::App& app, int& exit_code);
 /// `utm cosim SCENARIO --sumo-cfg FILE.sumocfg [--steps N]`: lockstep co-simulation with SUMO
 void addCosimCommand(CLI::App& app, int& exit_code);

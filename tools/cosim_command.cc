@@ -1,6 +1,7 @@
 // `utm cosim SCENARIO --sumo-cfg FILE.sumocfg [--steps N]`: lockstep co-simulation of the UTM
-// simulation with a real SUMO (started as `sumo --remote-port`, driven through libtraci).
-// See docs/interop.md.
+// simulation with a real SUMO (started as `sumo --remote-port`, driven through libtraci): a
+// co-simulation scenario (deliveries from SUMO vans) or a corridor fleet (its drones mirrored
+// into SUMO as POIs). See docs/interop.md.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -15,10 +16,13 @@
 #include "scenarios/file_kind.h"
 #include "scenarios/text_diagnostics.h"
 #include "tools/commands.h"
+#include "tools/corridor_flight_cli.h"
 #include "tools/kind_hint.h"
+#include "tools/loaded_corridor.h"
 
 #ifdef UTM_HAVE_COSIM
 #include "scenarios/scenario_error.h"
+#include "tools/interop/cosim/backend_cosim.h"
 #include "tools/interop/cosim/cosim_scenario.h"
 #include "tools/interop/cosim/delivery_cosim.h"
 #include "tools/interop/cosim/sumo_link.h"
@@ -38,6 +42,7 @@ struct CosimOptions {
   std::optional<std::uint64_t> seed;
   std::string fcd_output;
   std::string report_json;
+  CorridorFlightCli corridor;
 };
 
 #ifdef UTM_HAVE_COSIM
@@ -56,7 +61,107 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
+/// The lockstep times per step and the per-step costs (step 0, the start, has no cost).
+struct LockstepSummary {
+  nlohmann::ordered_json lockstep = nlohmann::ordered_json::array();  ///< [step, utm t, ground t]
+  nlohmann::ordered_json cost_us;                                     ///< means and medians [us]
+  double utm_median = 0, ground_median = 0, exchange_median = 0;      ///< [us]
+};
+
+LockstepSummary summarize(const std::vector<cosim::LockstepRecord>& records) {
+  LockstepSummary sum;
+  std::vector<double> utm_us, ground_us, exchange_us;
+  for (const cosim::LockstepRecord& r : records) {
+    if (r.step > 0) {
+      utm_us.push_back(r.utm_step_us);
+      ground_us.push_back(r.ground_step_us);
+      exchange_us.push_back(r.exchange_us);
+    }
+    sum.lockstep.push_back({r.step, r.utm_time, r.ground_time});
+  }
+  sum.utm_median = median(utm_us);
+  sum.ground_median = median(ground_us);
+  sum.exchange_median = median(exchange_us);
+  sum.cost_us = {{"utm_step_mean", mean(utm_us)},      {"utm_step_median", sum.utm_median},
+                 {"sumo_step_mean", mean(ground_us)},  {"sumo_step_median", sum.ground_median},
+                 {"exchange_mean", mean(exchange_us)}, {"exchange_median", sum.exchange_median}};
+  return sum;
+}
+
+/// Writes `report` to `path` (nothing when path is empty); returns the exit code.
+int writeReport(const std::string& path, const nlohmann::ordered_json& report) {
+  if (path.empty()) return kExitOk;
+  std::ofstream out(path);
+  out << report.dump(1) << "\n";
+  if (!out) {
+    std::cerr << path << ": error: cannot write report\n";
+    return kExitFailure;
+  }
+  return kExitOk;
+}
+
+cosim::SumoLinkOptions sumoOptions(const CosimOptions& opt, const std::string& cfg, double dt) {
+  cosim::SumoLinkOptions so;
+  so.binary = opt.sumo_binary;
+  so.config = cfg;
+  so.step_length = dt;
+  so.extra_args = opt.sumo_args;
+  return so;
+}
+
+/// A corridor fleet (flown as `utm serve` flies it) in lockstep with SUMO, its drones as POIs.
+int runCorridorCosim(const CosimOptions& opt) {
+  if (opt.sumo_cfg.empty()) {
+    std::cerr << opt.file << ": error: a corridor co-simulation needs --sumo-cfg\n";
+    return kExitBadInput;
+  }
+  if (!opt.fcd_output.empty()) {
+    std::cerr << "utm cosim: error: --fcd-output is for co-simulation scenarios only\n";
+    return kExitBadInput;
+  }
+  if (opt.steps && *opt.steps < 0) {
+    std::cerr << "--steps must be >= 0 (got " << *opt.steps << ")\n";
+    return kExitBadInput;
+  }
+  CorridorFlightOptions flight = toFlightOptions(opt.corridor);
+  flight.seed = opt.seed;
+  std::optional<LoadedCorridor> loaded = loadCorridorForFlight(opt.file, flight);
+  if (!loaded) return kExitBadInput;
+  const int steps = opt.steps.value_or(loaded->fleet.max_steps);
+  nlohmann::ordered_json report;
+  try {
+    const std::unique_ptr<traci::FleetBackend> fleet = makeFleetBackend(*loaded, flight);
+    cosim::SumoLink sumo(sumoOptions(opt, opt.sumo_cfg, fleet->DeltaT()));
+    cosim::BackendCosim sim(*fleet, sumo);
+    sim.Start();
+    for (int k = 0; k < steps; ++k) sim.Step();
+    sumo.Close();
+    const LockstepSummary sum = summarize(sim.lockstep());
+    report["corridor"] = opt.file;
+    report["sumo_cfg"] = opt.sumo_cfg;
+    report["dt"] = fleet->DeltaT();
+    report["steps"] = steps;
+    report["drones"] = fleet->fleet().size();
+    report["peak_mirrored"] = sim.peakShown();
+    report["lockstep"] = sum.lockstep;
+    report["cost_us"] = sum.cost_us;
+    std::cout << fmt::format(
+        "cosim {}: {} steps of {} s in lockstep with SUMO; {} drones, up to {} mirrored as POIs\n"
+        "  per step: UTM {:.1f} us, SUMO (libtraci) {:.1f} us, exchange {:.1f} us (medians)\n",
+        opt.file, steps, fleet->DeltaT(), fleet->fleet().size(), sim.peakShown(), sum.utm_median,
+        sum.ground_median, sum.exchange_median);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "utm cosim: error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "utm cosim: error: " << e.what() << "\n";
+    return kExitFailure;
+  }
+  return writeReport(opt.report_json, report);
+}
+
 int runCosim(const CosimOptions& opt) {
+  if (isCorridorFile(opt.file)) return runCorridorCosim(opt);
   cosim::CosimSetup setup;
   try {
     scenario::requireFileKind(scenario::readTextFile(opt.file), opt.file,
@@ -95,11 +200,7 @@ int runCosim(const CosimOptions& opt) {
   }
   nlohmann::ordered_json report;
   try {
-    cosim::SumoLinkOptions so;
-    so.binary = opt.sumo_binary;
-    so.config = cfg;
-    so.step_length = setup.world.sim.dt;
-    so.extra_args = opt.sumo_args;
+    cosim::SumoLinkOptions so = sumoOptions(opt, cfg, setup.world.sim.dt);
     so.poi_type = setup.spec.poi_type();
     so.poi_layer = setup.spec.poi_layer();
     cosim::SumoLink sumo(so);
@@ -128,21 +229,12 @@ int runCosim(const CosimOptions& opt) {
     }
     sumo.Close();
 
-    std::vector<double> utm_us, ground_us, exchange_us;
-    nlohmann::ordered_json lockstep = nlohmann::ordered_json::array();
-    for (const cosim::LockstepRecord& r : sim.lockstep()) {
-      if (r.step > 0) {
-        utm_us.push_back(r.utm_step_us);
-        ground_us.push_back(r.ground_step_us);
-        exchange_us.push_back(r.exchange_us);
-      }
-      lockstep.push_back({r.step, r.utm_time, r.ground_time});
-    }
+    const LockstepSummary sum = summarize(sim.lockstep());
     report["scenario"] = setup.spec.name();
     report["sumo_cfg"] = cfg;
     report["dt"] = sim.world().sim.dt;
     report["steps"] = steps;
-    report["lockstep"] = lockstep;
+    report["lockstep"] = sum.lockstep;
     nlohmann::ordered_json launches = nlohmann::ordered_json::array();
     for (const cosim::LaunchRecord& l : sim.launches()) {
       launches.push_back({{"drone", l.drone},
@@ -168,16 +260,13 @@ int runCosim(const CosimOptions& opt) {
           cosim::deliveryPhaseName(sim.phase(static_cast<int>(k)));
     }
     report["phases"] = phases;
-    report["cost_us"] = {
-        {"utm_step_mean", mean(utm_us)},      {"utm_step_median", median(utm_us)},
-        {"sumo_step_mean", mean(ground_us)},  {"sumo_step_median", median(ground_us)},
-        {"exchange_mean", mean(exchange_us)}, {"exchange_median", median(exchange_us)}};
+    report["cost_us"] = sum.cost_us;
     std::cout << fmt::format(
         "cosim {}: {} steps of {} s in lockstep with SUMO (t = {:.2f} s); {} launch(es), {} "
         "recovery(ies)\n  per step: UTM {:.1f} us, SUMO (libtraci) {:.1f} us, exchange {:.1f} us "
         "(medians)\n",
         setup.spec.name(), steps, sim.world().sim.dt, sim.time(), sim.launches().size(),
-        sim.recoveries().size(), median(utm_us), median(ground_us), median(exchange_us));
+        sim.recoveries().size(), sum.utm_median, sum.ground_median, sum.exchange_median);
     for (auto it = phases.begin(); it != phases.end(); ++it) {
       std::cout << "  " << it.key() << ": " << it.value().get<std::string>() << "\n";
     }
@@ -189,15 +278,7 @@ int runCosim(const CosimOptions& opt) {
     return kExitFailure;
   }
   if (fcd) fcd->close();
-  if (!opt.report_json.empty()) {
-    std::ofstream out(opt.report_json);
-    out << report.dump(1) << "\n";
-    if (!out) {
-      std::cerr << opt.report_json << ": error: cannot write report\n";
-      return kExitFailure;
-    }
-  }
-  return kExitOk;
+  return writeReport(opt.report_json, report);
 }
 
 #else
@@ -214,7 +295,9 @@ int runCosim(const CosimOptions&) {
 void addCosimCommand(CLI::App& app, int& exit_code) {
   auto opt = std::make_shared<CosimOptions>();
   auto* cmd = app.add_subcommand("cosim", "Co-simulate a scenario in lockstep with SUMO");
-  cmd->add_option("SCENARIO", opt->file, "Co-simulation scenario (.cosim.pbtxt)")->required();
+  cmd->add_option("SCENARIO", opt->file,
+                  "Co-simulation scenario (.cosim.pbtxt) or corridor scenario (.pbtxt)")
+      ->required();
   cmd->add_option("--sumo-cfg", opt->sumo_cfg,
                   "SUMO configuration (default: the scenario's sumo_cfg)");
   cmd->add_option("--steps", opt->steps, "Steps to run (default: the UTM scenario's max_steps)");
@@ -226,6 +309,7 @@ void addCosimCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--fcd-output", opt->fcd_output, "Write SUMO FCD XML of the drones");
   cmd->add_option("--report-json", opt->report_json,
                   "Write lockstep times, launches, recoveries and per-step costs as JSON");
+  addCorridorFlightOptions(*cmd, opt->corridor);
   cmd->callback([opt, &exit_code] { exit_code = runCosim(*opt); });
 }
 

@@ -7,7 +7,7 @@ std::string_view commandsFor(scenario::FileKind kind) {
     case scenario::FileKind::kThreeAgent:
       return "`utm run` or `utm serve`";
     case scenario::FileKind::kCorridor:
-      return "`utm sweep` (or `utm regress` on its folder)";
+      return "`utm serve`, `utm cosim`, `utm sweep` (or `utm regress` on its folder)";
     case scenario::FileKind::kCosim:
       return "`utm cosim`";
   }

@@ -11,13 +11,14 @@
 namespace utm::tools {
 
 /// The commands that take files of `kind`, for messages: "`utm run` or `utm serve`" (three-agent),
-/// "`utm sweep` (or `utm regress` on its folder)" (corridor), "`utm cosim`" (co-simulation).
+/// "`utm serve`, `utm cosim`, `utm sweep` (or
+/// `utm regress` on its folder)" (corridor), "`utm cosim`" (co-simulation).
 std::string_view commandsFor(scenario::FileKind kind);
 
 /// The one-line message of a failed load: e.what(), and for a scenario::FileKindError the
 /// commands that take the file's kind, e.g. `c.pbtxt:2:1: error: volume: a field of a corridor
-/// scenario, so this file is a corridor scenario, not a three-agent scenario; use `utm sweep`
-/// (or `utm regress` on its folder) for a corridor scenario`.
+/// scenario, so this file is a corridor scenario, not a three-agent scenario; use `utm serve`,
+/// `utm cosim`, `utm sweep` (or `utm regress` on its folder) for a corridor scenario`.
 std::string loadErrorMessage(const scenario::ScenarioError& e);
 
 }  // namespace utm::tools

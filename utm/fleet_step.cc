@@ -67,6 +67,18 @@ FleetSim::FleetSim(const Fleet& fleet, std::uint64_t seed, DetectionMode mode)
   active_.assign(n, 0);
   geofence_.assign(n, 0);
   ended_.assign(n, 0);
+  held_.assign(n, 0);
+  held_from_ = state_.pos;
+}
+
+void FleetSim::setHeld(int i, bool held) {
+  held_[i] = held ? 1 : 0;
+  held_from_[i] = state_.pos[i];
+}
+
+void FleetSim::place(int i, const Vec3& pos, const Vec3& heading) {
+  state_.pos[i] = pos;
+  state_.heading[i] = heading;
 }
 
 void FleetSim::endFlight(int i, bool reached) {
@@ -125,7 +137,19 @@ void FleetSim::advance(std::span<const int> actions, std::span<const Vec3> veloc
   sense();
   before_.assign(state_.status.begin(), state_.status.end());
   hits_before_.assign(state_.geofence_hits.begin(), state_.geofence_hits.end());
+  // Held drones sit the engine's step out (not in the air for it), then fly on at their pose.
+  for (int i = 0; i < n; ++i) {
+    if (held_[i] && before_[i] == AgentStatus::kFlying) state_.status[i] = AgentStatus::kScheduled;
+  }
   step(fleet_.world, state_, actions, velocities);
+  const double dt = fleet_.world.sim.dt;
+  for (int i = 0; i < n; ++i) {
+    if (!held_[i] || before_[i] != AgentStatus::kFlying) continue;
+    state_.status[i] = AgentStatus::kFlying;
+    state_.prev_pos[i] = held_from_[i];
+    state_.vel[i] = (state_.pos[i] - held_from_[i]) / dt;
+    held_from_[i] = state_.pos[i];
+  }
   for (int i = 0; i < n; ++i) {
     geofence_[i] = 0;
     if (before_[i] != AgentStatus::kFlying) continue;

@@ -93,6 +93,21 @@ class FleetSim {
   /// Ends every flight still airborne or scheduled (reached_goal = false); idempotent.
   void finish();
 
+  /// Hand-over to an outside controller (a TraCI client). While drone i is held and flying it
+  /// is outside the engine's step: its action is ignored, it keeps the pose place() gives it,
+  /// it takes part in no swept collision test (drone or obstacle) and does not advance along its
+  /// route or land; an interceptor chasing it loses its target for that step (and deactivates,
+  /// as when a target lands). The conflict detector and the metrics still see it at its pose,
+  /// and its velocity is its displacement over the step / dt. held == false hands it back: the
+  /// engine moves it again from its pose. i in [0, size()).
+  void setHeld(int i, bool held);
+  /// True while drone i is held (see setHeld).
+  bool held(int i) const { return held_[i] != 0; }
+  /// Puts flying drone i at `pos` [m] facing the horizontal unit vector `heading` (z = 0); the
+  /// caller checks that the pose is inside world.airspace and outside obstacles. Meant for held
+  /// drones; a drone that is not held moves on from there with the next step.
+  void place(int i, const Vec3& pos, const Vec3& heading);
+
   const Fleet& fleet() const { return fleet_; }
   const SimState& state() const { return state_; }
   /// Encounters of the last sense() (formation pairs included), sorted by (i, j): the
@@ -121,6 +136,8 @@ class FleetSim {
   std::vector<std::uint8_t> ended_;
   std::vector<AgentStatus> before_;  // status at the start of the last advance()
   std::vector<int> hits_before_;     // geofence hits at the start of the last advance()
+  std::vector<std::uint8_t> held_;   // setHeld
+  std::vector<Vec3> held_from_;      // held drones: position at the end of the last advance()
   std::vector<PairEncounter> encounters_;
   std::vector<PairEncounter> filtered_;
   int airborne_ = 0;

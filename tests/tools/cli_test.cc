@@ -301,20 +301,21 @@ TEST_F(CliTest, ValidateRejectsFilesOfNoKindAndOfMixedKinds) {
   EXPECT_NE(r.out.find("good.pbtxt: ok (three-agent scenario"), std::string::npos) << r.out;
 }
 
-// A command given a file of another kind names the file's kind and the command to use.
-TEST_F(CliTest, RunAndServeOnACorridorFileNameTheSweepCommand) {
+// A command given a file of another kind names the file's kind and the commands to use
+// (`utm serve` takes corridors: tests/tools/interop/traci/serve_corridor_test.py).
+TEST_F(CliTest, RunOnACorridorFileNamesTheCorridorCommands) {
   const std::string corridor = shipped(kCorridor01);
-  for (const std::string cmd : {"run ", "serve "}) {
-    const Result r = utm(cmd + quote(corridor));
-    EXPECT_EQ(r.exit_code, 2) << cmd;
-    EXPECT_TRUE(r.out.empty()) << r.out;
-    EXPECT_EQ(r.err.rfind(corridor + ":", 0), 0u) << r.err;
-    EXPECT_NE(r.err.find("so this file is a corridor scenario, not a three-agent scenario; use "
-                         "`utm sweep` (or `utm regress` on its folder) for a corridor scenario"),
-              std::string::npos)
-        << r.err;
-    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-  }
+  const Result r = utm("run " + quote(corridor));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  EXPECT_EQ(r.err.rfind(corridor + ":", 0), 0u) << r.err;
+  EXPECT_NE(
+      r.err.find("so this file is a corridor scenario, not a three-agent scenario; use "
+                 "`utm serve`, `utm cosim`, `utm sweep` (or `utm regress` on its folder) for a "
+                 "corridor scenario"),
+      std::string::npos)
+      << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
 }
 
 TEST_F(CliTest, RunOnACosimFileNamesTheCosimCommand) {

@@ -22,8 +22,8 @@ TEST(KindHint, AFileOfAnotherKindGetsTheCommandToUse) {
   } catch (const scenario::ScenarioError& e) {
     EXPECT_EQ(loadErrorMessage(e),
               "c.pbtxt:2:1: error: demand: a field of a corridor scenario, so this file is a "
-              "corridor scenario, not a three-agent scenario; use `utm sweep` (or `utm regress` "
-              "on its folder) for a corridor scenario");
+              "corridor scenario, not a three-agent scenario; use `utm serve`, `utm cosim`, "
+              "`utm sweep` (or `utm regress` on its folder) for a corridor scenario");
   }
 }
 

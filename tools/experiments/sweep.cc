@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <atomic>
-#include <filesystem>
 #include <memory>
 #include <mutex>
 #include <set>
@@ -14,6 +13,7 @@
 #include "policy/checkpoint.h"
 #include "scenarios/corridor_builder.h"
 #include "scenarios/corridor_loader.h"
+#include "tools/experiments/role_checkpoint.h"
 #include "utm/feature_schema.h"
 #include "xai/consistency.h"
 #include "xai/decision.h"
@@ -23,8 +23,6 @@
 
 namespace utm::experiments {
 namespace {
-
-namespace fs = std::filesystem;
 
 struct Job {
   int density_index = 0;
@@ -98,18 +96,6 @@ std::vector<std::pair<std::string, double>> metricList(const policy::FleetRunRes
       {"los_per_flight", m.flights_ended > 0 ? double(m.loss_events) / m.flights_ended : 0.0}};
 }
 
-policy::Checkpoint loadRole(const std::string& path, policy::PolicyRole role, const char* what,
-                            const char* hint) {
-  if (!fs::exists(path)) {
-    throw std::invalid_argument(fmt::format("{} policy not found: {} ({})", what, path, hint));
-  }
-  policy::Checkpoint ck = policy::loadCheckpoint(path);
-  if (ck.role != role) {
-    throw std::invalid_argument(fmt::format("{}: not a checkpoint of the {} role", path, what));
-  }
-  return ck;
-}
-
 nlohmann::json finiteOrNull(double v) { return std::isfinite(v) ? nlohmann::json(v) : nullptr; }
 
 }  // namespace
@@ -132,16 +118,17 @@ SweepResult runSweep(const SweepConfig& config,
   std::unique_ptr<policy::Actor> hero;
   std::unique_ptr<xai::MlpPolicyModel> hero_model;
   if (std::find(o.modes.begin(), o.modes.end(), policy::AvoidanceMode::kHero) != o.modes.end()) {
-    const policy::Checkpoint ck = loadRole(o.policy, policy::PolicyRole::kHero, "Hero",
-                                           "pass --policy FILE or drop --controller hero");
+    const policy::Checkpoint ck =
+        loadRoleCheckpoint(o.policy, policy::PolicyRole::kHero, "Hero",
+                           "pass --policy FILE or drop --controller hero");
     hero = std::make_unique<policy::Actor>(ck.policy, ck.normalizer);
     hero_model = std::make_unique<xai::MlpPolicyModel>(ck);
   }
   std::unique_ptr<policy::Actor> adversary;
   if (o.interceptors == policy::InterceptorMode::kPolicy) {
     const policy::Checkpoint ck =
-        loadRole(o.adversary_policy, policy::PolicyRole::kAdversary, "Adversary",
-                 "pass --adversary-policy FILE or --interceptor pursuit");
+        loadRoleCheckpoint(o.adversary_policy, policy::PolicyRole::kAdversary, "Adversary",
+                           "pass --adversary-policy FILE or --interceptor pursuit");
     adversary = std::make_unique<policy::Actor>(ck.policy, ck.normalizer);
   }
   res.hero = hero != nullptr;

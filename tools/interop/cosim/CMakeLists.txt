@@ -16,7 +16,7 @@ protobuf_generate(TARGET utm_cosim LANGUAGE cpp IMPORT_DIRS ${CMAKE_CURRENT_SOUR
                   PROTOC_OUT_DIR ${PROJECT_BINARY_DIR}/tools/interop/cosim)
 target_include_directories(utm_cosim PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
                            $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}>)
-target_link_libraries(utm_cosim PUBLIC utm_policy protobuf::libprotobuf SUMO::libtracicpp)
+target_link_libraries(utm_cosim PUBLIC utm_traci protobuf::libprotobuf SUMO::libtracicpp)
 
 if(UTM_BUILD_TESTS)
   set(UTM_COSIM_TEST_DIR ${PROJECT_SOURCE_DIR}/tests/tools/interop/cosim CACHE INTERNAL "")
@@ -72,6 +72,11 @@ if(UTM_BUILD_TESTS)
         COMMAND ${py} ${UTM_COSIM_TEST_DIR}/cosim_sumo_test.py --utm $<TARGET_FILE:utm>
                 --scenario ${PROJECT_SOURCE_DIR}/scenarios/cosim/delivery.cosim.pbtxt)
       set_tests_properties(interop_cosim_sumo PROPERTIES ENVIRONMENT "${env}" TIMEOUT 180)
+      add_test(NAME interop_cosim_corridor
+        COMMAND ${py} ${UTM_COSIM_TEST_DIR}/cosim_corridor_test.py --utm $<TARGET_FILE:utm>
+                --corridor ${PROJECT_SOURCE_DIR}/scenarios/corridors/corridor_low.pbtxt
+                --sumo-cfg ${PROJECT_SOURCE_DIR}/scenarios/cosim/delivery.sumocfg)
+      set_tests_properties(interop_cosim_corridor PROPERTIES ENVIRONMENT "${env}" TIMEOUT 300)
       add_test(NAME interop_serve_bench_smoke
         COMMAND ${py} ${UTM_INTEROP_TRACI_DIR}/serve_bench.py --utm $<TARGET_FILE:utm>
                 --steps 100)

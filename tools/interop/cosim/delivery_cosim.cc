@@ -3,11 +3,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <set>
 #include <stdexcept>
 #include <utility>
 
+#include "tools/interop/cosim/lockstep.h"
 #include "utm/step.h"
 
 namespace utm::cosim {
@@ -15,16 +15,6 @@ namespace utm::cosim {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-double microsSince(Clock::time_point t0) {
-  return std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
-}
-
-std::string fmtTime(double t) {
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.9g", t);
-  return buf;
-}
 
 }  // namespace
 
@@ -80,11 +70,11 @@ DeliveryCosim::DeliveryCosim(World world,
     }
     if (!(d.launch_time_s >= 0.0) || !std::isfinite(d.launch_time_s)) {
       throw std::invalid_argument("co-simulation: launch time of '" + a.id +
-                                  "' must be >= 0 (got " + fmtTime(d.launch_time_s) + ")");
+                                  "' must be >= 0 (got " + FormatSeconds(d.launch_time_s) + ")");
     }
     if (!(d.dwell_s >= 0.0) || !std::isfinite(d.dwell_s)) {
       throw std::invalid_argument("co-simulation: dwell of '" + a.id + "' must be >= 0 (got " +
-                                  fmtTime(d.dwell_s) + ")");
+                                  FormatSeconds(d.dwell_s) + ")");
     }
   }
   const std::uint64_t episode_seed = deriveSeed(seed, 0);
@@ -106,11 +96,7 @@ void DeliveryCosim::Start(StepObserver observer) {
   if (started_) throw std::logic_error("DeliveryCosim::Start called twice");
   started_ = true;
   observer_ = std::move(observer);
-  const double gdt = ground_.DeltaT();
-  if (std::abs(gdt - world_.sim.dt) > 1e-9) {
-    throw std::runtime_error("co-simulation: ground step length " + fmtTime(gdt) +
-                             " s differs from the UTM step " + fmtTime(world_.sim.dt) + " s");
-  }
+  CheckStepLength(ground_.DeltaT(), world_.sim.dt);
   time0_ = ground_.Time();
   const auto t0 = Clock::now();
   Exchange();
@@ -118,7 +104,7 @@ void DeliveryCosim::Start(StepObserver observer) {
   r.step = 0;
   r.utm_time = time();
   r.ground_time = ground_.Time();
-  r.exchange_us = microsSince(t0);
+  r.exchange_us = MicrosSince(t0);
   lockstep_.push_back(r);
   if (observer_) observer_(world_, state_, time());
 }
@@ -221,21 +207,17 @@ void DeliveryCosim::Step() {
     step(world_, state_, actions_);
   }
   ++steps_;
-  r.utm_step_us = microsSince(t0);
+  r.utm_step_us = MicrosSince(t0);
   t0 = Clock::now();
   ground_.Step();
-  r.ground_step_us = microsSince(t0);
+  r.ground_step_us = MicrosSince(t0);
   r.step = steps_;
   r.utm_time = time();
   r.ground_time = ground_.Time();
-  if (std::abs(r.utm_time - r.ground_time) > 1e-6) {
-    throw std::runtime_error("co-simulation out of lockstep at step " + std::to_string(steps_) +
-                             ": UTM time " + fmtTime(r.utm_time) + " s, ground time " +
-                             fmtTime(r.ground_time) + " s");
-  }
+  CheckLockstep(steps_, r.utm_time, r.ground_time);
   t0 = Clock::now();
   Exchange();
-  r.exchange_us = microsSince(t0);
+  r.exchange_us = MicrosSince(t0);
   lockstep_.push_back(r);
   if (observer_) observer_(world_, state_, time());
 }

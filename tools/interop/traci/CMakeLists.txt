@@ -1,8 +1,9 @@
-# TraCI server library (owned by the traci helper): SUMO's wire protocol over an abstract
-# Backend. Linked into the `utm` executable at integration, not here.
+# TraCI server library: SUMO's wire protocol over an abstract Backend, and the backends over
+# the simulator (three-agent scenarios) and over corridor fleets (FleetSim + FleetController,
+# hence utm_policy). Linked into the `utm` executable by tools/CMakeLists.txt.
 find_package(Threads REQUIRED)
 utm_library(utm_traci tools/interop/traci)
-target_link_libraries(utm_traci PUBLIC utm_core Threads::Threads)
+target_link_libraries(utm_traci PUBLIC utm_policy Threads::Threads)
 
 if(UTM_BUILD_TESTS)
   set(UTM_TRACI_TEST_DIR ${PROJECT_SOURCE_DIR}/tests/tools/interop/traci CACHE INTERNAL "")
@@ -45,6 +46,14 @@ if(UTM_BUILD_TESTS)
         COMMAND ${UTM_TRACI_PYTHON} ${UTM_TRACI_TEST_DIR}/python_multiclient_test.py
                 $<TARGET_FILE:utm_traci_testserver>)
       set_tests_properties(traci_python_multiclient PROPERTIES ENVIRONMENT "${env}" TIMEOUT 120)
+      # Acceptance of corridor serving: corridor_low, 300 steps, the shipped policies.
+      add_test(NAME traci_serve_corridor
+        COMMAND ${UTM_TRACI_PYTHON} ${UTM_TRACI_TEST_DIR}/serve_corridor_test.py
+                --utm $<TARGET_FILE:utm>
+                --corridor ${PROJECT_SOURCE_DIR}/scenarios/corridors/corridor_low.pbtxt
+                --policy ${PROJECT_SOURCE_DIR}/policy/hero_corridor.ckpt
+                --adversary-policy ${PROJECT_SOURCE_DIR}/policy/adversary_phase2.ckpt)
+      set_tests_properties(traci_serve_corridor PROPERTIES ENVIRONMENT "${env}" TIMEOUT 300)
     endif()
     if(UTM_TRACI_PYTHON AND UTM_TRACI_LIBTRACI)
       # Short run of the client-loop benchmark so it keeps working (figures: docs/traci.md).

@@ -63,6 +63,20 @@ class Backend {
   virtual bool SetExternalControl(std::string_view id, bool external, std::string* error) = 0;
   /// True when vehicle `id` exists and is under external control.
   virtual bool IsExternallyControlled(std::string_view id) const = 0;
+
+  // Optional capabilities (defaults work for any backend).
+
+  /// vehicle.setSpeed: speed >= 0 [m/s] hands vehicle `id` to the client, which then flies at
+  /// that speed along the vehicle's heading; speed < 0 (SUMO: -1) gives it back to its policy.
+  /// Returns false and sets *error when the vehicle is unknown or the backend cannot do it
+  /// (the default: not supported).
+  virtual bool SetSpeed(std::string_view id, double speed, std::string* error);
+
+  /// Ids of the vehicles within radius_m [m] (3-D distance <= radius_m, radius_m >= 0) of
+  /// vehicle `id`, `id` itself included (as SUMO's context subscriptions include the ego
+  /// vehicle), in VehicleIds() order; empty when `id` is not in the simulation. The default
+  /// compares every vehicle (O(N) per call); large backends override it with a spatial index.
+  virtual std::vector<std::string> VehiclesWithin(std::string_view id, double radius_m) const;
 };
 
 }  // namespace utm::traci

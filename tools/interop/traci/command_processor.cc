@@ -30,6 +30,7 @@ std::string DomainName(int command) {
     case libsumo::CMD_GET_VEHICLE_VARIABLE:
     case libsumo::CMD_SET_VEHICLE_VARIABLE:
     case libsumo::CMD_SUBSCRIBE_VEHICLE_VARIABLE:
+    case libsumo::CMD_SUBSCRIBE_VEHICLE_CONTEXT:
       return "Vehicle";
     default:
       return "Simulation";
@@ -167,6 +168,7 @@ CommandProcessor::Outcome CommandProcessor::RunCommands(ClientSession& session,
         break;
       case libsumo::CMD_SUBSCRIBE_VEHICLE_VARIABLE:
       case libsumo::CMD_SUBSCRIBE_SIM_VARIABLE:
+      case libsumo::CMD_SUBSCRIBE_VEHICLE_CONTEXT:
         Subscribe(session, cmd.id, cmd.content, out);
         break;
       default:
@@ -204,7 +206,8 @@ void CommandProcessor::SetOrder(ClientSession& session, std::span<const std::uin
 VarStatus CommandProcessor::WriteVariable(int domain_command, int var, const std::string& id,
                                           Reader& arg, Writer& out, std::string* error) {
   if (domain_command == libsumo::CMD_GET_VEHICLE_VARIABLE ||
-      domain_command == libsumo::CMD_SUBSCRIBE_VEHICLE_VARIABLE) {
+      domain_command == libsumo::CMD_SUBSCRIBE_VEHICLE_VARIABLE ||
+      domain_command == libsumo::CMD_SUBSCRIBE_VEHICLE_CONTEXT) {
     return WriteVehicleVariable(backend_, parameters_, var, id, arg, out, error);
   }
   return WriteSimulationVariable(backend_, var, arg, out, error);
@@ -255,42 +258,16 @@ void CommandProcessor::SetVehicleVariable(std::span<const std::uint8_t> content,
   }
   std::string error;
   if (var == libsumo::MOVE_TO_XY) {
-    // Compound: edge, lane, x, y[, angle[, keepRoute[, matchThreshold[, z (UTM extension)]]]].
-    const std::int32_t n = r.Compound();
-    std::string edge;
-    int lane = 0;
-    double x = 0.0;
-    double y = 0.0;
-    std::optional<double> angle;
-    std::optional<double> z;
-    if (r.ok() && n >= 4 && n <= 8) {
-      edge = r.TypedString();
-      ReadIntegral(r, &lane);
-      x = r.TypedDouble();
-      y = r.TypedDouble();
-      if (n >= 5) {
-        const double a = r.TypedDouble();
-        if (!IsInvalid(a)) angle = a;
-      }
-      int keep_route = 0;
-      if (n >= 6) ReadIntegral(r, &keep_route);
-      if (n >= 7) r.TypedDouble();  // matchThreshold: no road network to match against
-      if (n >= 8) z = r.TypedDouble();
-    } else {
-      r.Fail();
-    }
-    if (!r.ok() || !r.at_end()) {
-      AppendStatus(*out, kCmd, libsumo::RTYPE_ERR,
-                   "moveToXY needs a compound of 4 to 8 items: edge, lane, x, y, angle, keepRoute, "
-                   "matchThreshold, z.");
+    MoveToXY(id, r, out);
+    return;
+  }
+  if (var == libsumo::VAR_SPEED) {
+    const double speed = r.TypedDouble();
+    if (!r.ok() || !r.at_end() || !std::isfinite(speed)) {
+      AppendStatus(*out, kCmd, libsumo::RTYPE_ERR, "setSpeed needs one finite double [m/s].");
       return;
     }
-    if (!std::isfinite(x) || !std::isfinite(y) || (z && !std::isfinite(*z)) ||
-        (angle && !std::isfinite(*angle))) {
-      AppendStatus(*out, kCmd, libsumo::RTYPE_ERR, "moveToXY: coordinates must be finite.");
-      return;
-    }
-    if (!backend_.MoveToXY(id, x, y, z, angle, &error)) {
+    if (!backend_.SetSpeed(id, speed, &error)) {
       AppendStatus(*out, kCmd, libsumo::RTYPE_ERR, error);
       return;
     }
@@ -345,21 +322,59 @@ void CommandProcessor::SetVehicleVariable(std::span<const std::uint8_t> content,
                "Change Vehicle State: unsupported variable " + Hex(var) + " specified.");
 }
 
-bool CommandProcessor::WriteSubscriptionResult(const Subscription& s, Writer* out,
-                                               std::string* error) {
-  if (s.command == libsumo::CMD_SUBSCRIBE_VEHICLE_VARIABLE && !backend_.Vehicle(s.object_id)) {
-    *error = "Vehicle '" + s.object_id + "' is not known.";
-    return false;
+void CommandProcessor::MoveToXY(const std::string& id, Reader& r, Writer* out) {
+  constexpr int kCmd = libsumo::CMD_SET_VEHICLE_VARIABLE;
+  std::string error;
+  // Compound: edge, lane, x, y[, angle[, keepRoute[, matchThreshold[, z (UTM extension)]]]].
+  const std::int32_t n = r.Compound();
+  std::string edge;
+  int lane = 0;
+  double x = 0.0;
+  double y = 0.0;
+  std::optional<double> angle;
+  std::optional<double> z;
+  if (r.ok() && n >= 4 && n <= 8) {
+    edge = r.TypedString();
+    ReadIntegral(r, &lane);
+    x = r.TypedDouble();
+    y = r.TypedDouble();
+    if (n >= 5) {
+      const double a = r.TypedDouble();
+      if (!IsInvalid(a)) angle = a;
+    }
+    int keep_route = 0;
+    if (n >= 6) ReadIntegral(r, &keep_route);
+    if (n >= 7) r.TypedDouble();  // matchThreshold: no road network to match against
+    if (n >= 8) z = r.TypedDouble();
+  } else {
+    r.Fail();
   }
-  Writer content;
-  content.String(s.object_id);
-  content.UByte(static_cast<int>(s.variables.size()));
+  if (!r.ok() || !r.at_end()) {
+    AppendStatus(*out, kCmd, libsumo::RTYPE_ERR,
+                 "moveToXY needs a compound of 4 to 8 items: edge, lane, x, y, angle, keepRoute, "
+                 "matchThreshold, z.");
+    return;
+  }
+  if (!std::isfinite(x) || !std::isfinite(y) || (z && !std::isfinite(*z)) ||
+      (angle && !std::isfinite(*angle))) {
+    AppendStatus(*out, kCmd, libsumo::RTYPE_ERR, "moveToXY: coordinates must be finite.");
+    return;
+  }
+  if (!backend_.MoveToXY(id, x, y, z, angle, &error)) {
+    AppendStatus(*out, kCmd, libsumo::RTYPE_ERR, error);
+    return;
+  }
+  AppendStatus(*out, kCmd, libsumo::RTYPE_OK, "");
+}
+
+void CommandProcessor::WriteSubscribedVariables(const Subscription& s, int domain_command,
+                                                const std::string& id, Writer& content) {
   for (std::size_t i = 0; i < s.variables.size(); ++i) {
     Reader arg(s.args[i]);
     Writer value;
     std::string var_error;
     const VarStatus status =
-        WriteVariable(s.command, s.variables[i], s.object_id, arg, value, &var_error);
+        WriteVariable(domain_command, s.variables[i], id, arg, value, &var_error);
     content.UByte(s.variables[i]);
     if (status == VarStatus::kOk) {
       content.UByte(libsumo::RTYPE_OK);
@@ -368,6 +383,31 @@ bool CommandProcessor::WriteSubscriptionResult(const Subscription& s, Writer* ou
       content.UByte(libsumo::RTYPE_ERR);
       content.TypedString(status == VarStatus::kUnsupported ? "unsupported variable" : var_error);
     }
+  }
+}
+
+bool CommandProcessor::WriteSubscriptionResult(const Subscription& s, Writer* out,
+                                               std::string* error) {
+  const bool vehicle = s.command != libsumo::CMD_SUBSCRIBE_SIM_VARIABLE;
+  if (vehicle && !backend_.Vehicle(s.object_id)) {
+    *error = "Vehicle '" + s.object_id + "' is not known.";
+    return false;
+  }
+  Writer content;
+  content.String(s.object_id);
+  if (s.command == libsumo::CMD_SUBSCRIBE_VEHICLE_CONTEXT) {
+    // Context: domain, variable count, object count, then per object its id and variables.
+    const std::vector<std::string> near = backend_.VehiclesWithin(s.object_id, s.range);
+    content.UByte(s.context_domain);
+    content.UByte(static_cast<int>(s.variables.size()));
+    content.Int(static_cast<std::int32_t>(near.size()));
+    for (const std::string& id : near) {
+      content.String(id);
+      WriteSubscribedVariables(s, s.context_domain, id, content);
+    }
+  } else {
+    content.UByte(static_cast<int>(s.variables.size()));
+    WriteSubscribedVariables(s, s.command, s.object_id, content);
   }
   out->UByte(0);
   out->Int(static_cast<std::int32_t>(content.size() + 6));
@@ -384,6 +424,11 @@ void CommandProcessor::Subscribe(ClientSession& session, int command,
   s.begin = r.Double();
   s.end = r.Double();
   s.object_id = r.String();
+  const bool context = command == libsumo::CMD_SUBSCRIBE_VEHICLE_CONTEXT;
+  if (context) {
+    s.context_domain = r.UByte();
+    s.range = r.Double();
+  }
   const int n = r.UByte();
   for (int i = 0; i < n && r.ok(); ++i) {
     const int var = r.UByte();
@@ -403,8 +448,17 @@ void CommandProcessor::Subscribe(ClientSession& session, int command,
                  "Subscription: malformed request (begin, end, id, variables).");
     return;
   }
+  if (context && r.ok() &&
+      (s.context_domain != libsumo::CMD_GET_VEHICLE_VARIABLE || !std::isfinite(s.range) ||
+       s.range < 0.0)) {
+    AppendStatus(*out, command, libsumo::RTYPE_ERR,
+                 "Context subscription: only the vehicle domain (" +
+                     Hex(libsumo::CMD_GET_VEHICLE_VARIABLE) + ") with a finite range >= 0 m.");
+    return;
+  }
   auto same = [&](const Subscription& o) {
-    return o.command == command && o.object_id == s.object_id;
+    return o.command == command && o.object_id == s.object_id &&
+           o.context_domain == s.context_domain;
   };
   auto& subs = session.subscriptions;
   if (s.variables.empty()) {  // unsubscribe
@@ -416,7 +470,14 @@ void CommandProcessor::Subscribe(ClientSession& session, int command,
     AppendStatus(*out, command, libsumo::RTYPE_ERR, "Subscription has ended.");
     return;
   }
-  // Evaluate once now: this both validates the request and gives the immediate answer.
+  if (subs.size() >= kMaxSubscriptionsPerClient && std::none_of(subs.begin(), subs.end(), same)) {
+    AppendStatus(*out, command, libsumo::RTYPE_ERR,
+                 "Subscription refused: a client may hold at most " +
+                     std::to_string(kMaxSubscriptionsPerClient) + " subscriptions.");
+    return;
+  }
+  // Evaluate once now (for a context: on the ego vehicle): this both validates the request and
+  // gives the immediate answer.
   for (std::size_t i = 0; i < s.variables.size(); ++i) {
     Reader arg(s.args[i]);
     Writer ignored;

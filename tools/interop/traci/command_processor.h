@@ -1,9 +1,11 @@
 // Decodes TraCI commands of one client and executes them against the Backend: version, step
-// requests, setOrder, close, vehicle/simulation getters, vehicle setters (moveToXY and the
-// external-control parameter) and variable subscriptions. Networking and the multi-client
-// schedule live in Server; this class only turns message bodies into response bodies.
+// requests, setOrder, close, vehicle/simulation getters, vehicle setters (moveToXY, setSpeed and
+// the external-control parameter), variable subscriptions and vehicle context subscriptions.
+// Networking and the multi-client schedule live in Server; this class only turns message bodies
+// into response bodies.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <span>
@@ -16,10 +18,21 @@
 
 namespace utm::traci {
 
-/// One variable subscription of a client (vehicle 0xd4 or simulation 0xdb).
+/// Most subscriptions (variable and context together) one client may hold; a further one is
+/// refused with an error. Bounds the per-step work of a client: a context subscription costs one
+/// neighbour query plus its variables per neighbour.
+inline constexpr std::size_t kMaxSubscriptionsPerClient = 256;
+
+/// One subscription of a client: variables (vehicle 0xd4, simulation 0xdb) or the context of a
+/// vehicle (0x84: the variables of every vehicle within `range` of it, itself included).
 struct Subscription {
-  int command = 0;             ///< CMD_SUBSCRIBE_VEHICLE_VARIABLE or CMD_SUBSCRIBE_SIM_VARIABLE
-  std::string object_id;       ///< vehicle id (any string, usually "", for the simulation domain)
+  /// CMD_SUBSCRIBE_VEHICLE_VARIABLE, CMD_SUBSCRIBE_SIM_VARIABLE or CMD_SUBSCRIBE_VEHICLE_CONTEXT
+  int command = 0;
+  std::string object_id;  ///< vehicle id (any string, usually "", for the simulation domain)
+  /// Context subscriptions: the domain of the neighbours (CMD_GET_VEHICLE_VARIABLE, the only one
+  /// supported) and the range [m], >= 0, 3-D distance from the ego vehicle.
+  int context_domain = 0;
+  double range = 0.0;
   double begin = 0.0;          ///< first time [s] results are sent; INVALID_DOUBLE_VALUE = at once
   double end = 0.0;            ///< last time [s] results are sent; INVALID_DOUBLE_VALUE = forever
   std::vector<int> variables;  ///< variable ids, in request order
@@ -77,10 +90,14 @@ class CommandProcessor {
   void SetOrder(ClientSession& session, std::span<const std::uint8_t> content, Writer* out);
   void GetVariable(int command, std::span<const std::uint8_t> content, Writer* out);
   void SetVehicleVariable(std::span<const std::uint8_t> content, Writer* out);
+  void MoveToXY(const std::string& id, Reader& r, Writer* out);
   void Subscribe(ClientSession& session, int command, std::span<const std::uint8_t> content,
                  Writer* out);
   /// Appends one subscription response; returns false when the object is gone.
   bool WriteSubscriptionResult(const Subscription& s, Writer* out, std::string* error);
+  /// Appends the variables of `s` for object `id` (var, status, value per variable).
+  void WriteSubscribedVariables(const Subscription& s, int domain_command, const std::string& id,
+                                Writer& content);
   VarStatus WriteVariable(int domain_command, int var, const std::string& id, Reader& arg,
                           Writer& out, std::string* error);
 

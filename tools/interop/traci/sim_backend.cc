@@ -2,25 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <stdexcept>
 #include <utility>
 
+#include "tools/interop/traci/pose_check.h"
 #include "utm/fcd_writer.h"
 #include "utm/step.h"
 
 namespace utm::traci {
-
-namespace {
-
-bool insideObstacle(const World& world, const Vec3& p) {
-  for (const Obstacle& o : world.obstacles) {
-    if (o.contains(p)) return true;
-  }
-  return world.octomap_obstacles && world.clearance && world.clearance->occupied(p);
-}
-
-}  // namespace
 
 SimBackend::SimBackend(World world, std::vector<std::unique_ptr<policy::Controller>> controllers,
                        std::uint64_t seed)
@@ -43,6 +32,7 @@ SimBackend::SimBackend(World world, std::vector<std::unique_ptr<policy::Controll
   controller_rng_ = Rng(deriveSeed(episode_seed, 0xC0));
   actions_.assign(world_.size(), 0);
   external_.assign(world_.size(), 0);
+  set_speed_.assign(world_.size(), -1.0);
   present_.assign(world_.size(), 0);
   for (int i = 0; i < world_.size(); ++i) present_[i] = state_.flying(i) ? 1 : 0;
   last_pos_ = state_.pos;
@@ -70,7 +60,7 @@ void SimBackend::CheckExternalCollisions() {
   const int h = world_.hero;
   if (h < 0 || !state_.flying(h) || state_.outcome != EpisodeStatus::kRunning) return;
   for (int j = 0; j < world_.size(); ++j) {
-    if (j == h || !state_.flying(j) || !(external_[h] || external_[j])) continue;
+    if (j == h || !state_.flying(j) || !(Held(h) || Held(j))) continue;
     const Role role = world_.agents[j].role;
     const double d = (state_.pos[j] - state_.pos[h]).norm();
     if (role == Role::kAdversary) state_.min_sep_adversary = std::min(state_.min_sep_adversary, d);
@@ -106,17 +96,22 @@ void SimBackend::Step() {
   if (running) {
     const int n = world_.size();
     for (int i = 0; i < n; ++i) {
-      actions_[i] = state_.flying(i) && !external_[i]
+      if (set_speed_[i] < 0.0 || !state_.flying(i)) continue;
+      const Vec3 next = state_.pos[i] + state_.heading[i] * (set_speed_[i] * world_.sim.dt);
+      if (CheckPose(world_, "", next, nullptr)) state_.pos[i] = next;
+    }
+    for (int i = 0; i < n; ++i) {
+      actions_[i] = state_.flying(i) && !Held(i)
                         ? controllers_[i]->act(world_, state_, i, controller_rng_)
                         : 0;
     }
     // Externally controlled drones are out of the simulator's step (they hold their pose).
     for (int i = 0; i < n; ++i) {
-      if (external_[i] && state_.flying(i)) state_.status[i] = AgentStatus::kScheduled;
+      if (Held(i) && state_.flying(i)) state_.status[i] = AgentStatus::kScheduled;
     }
     step(world_, state_, actions_);
     for (int i = 0; i < n; ++i) {
-      if (!external_[i]) continue;
+      if (!Held(i)) continue;
       if (state_.status[i] == AgentStatus::kScheduled) state_.status[i] = AgentStatus::kFlying;
       state_.vel[i] = (state_.pos[i] - last_pos_[i]) / world_.sim.dt;
     }
@@ -170,21 +165,8 @@ bool SimBackend::MoveToXY(std::string_view id, double x, double y, std::optional
     return false;
   }
   const Vec3 p(x, y, z.value_or(state_.pos[i].z()));
-  if (!p.allFinite() || !world_.airspace.contains(p)) {
-    if (error) {
-      *error = "Vehicle '" + std::string(id) + "': position (" + std::to_string(p.x()) + ", " +
-               std::to_string(p.y()) + ", " + std::to_string(p.z()) + ") is outside the airspace.";
-    }
-    return false;
-  }
-  if (insideObstacle(world_, p)) {
-    if (error) *error = "Vehicle '" + std::string(id) + "': position is inside an obstacle.";
-    return false;
-  }
-  if (angle && std::isfinite(*angle)) {
-    const double rad = *angle * std::numbers::pi / 180.0;
-    state_.heading[i] = Vec3(std::sin(rad), std::cos(rad), 0.0);
-  }
+  if (!CheckPose(world_, id, p, error)) return false;
+  if (angle && std::isfinite(*angle)) state_.heading[i] = HeadingOfSumoAngle(*angle);
   state_.pos[i] = p;
   return true;
 }
@@ -202,7 +184,18 @@ bool SimBackend::SetExternalControl(std::string_view id, bool external, std::str
 
 bool SimBackend::IsExternallyControlled(std::string_view id) const {
   const int i = IndexOf(id);
-  return i >= 0 && present_[i] && external_[i];
+  return i >= 0 && present_[i] && Held(i);
+}
+
+bool SimBackend::SetSpeed(std::string_view id, double speed, std::string* error) {
+  const int i = IndexOf(id);
+  if (i < 0 || !present_[i]) {
+    if (error) *error = "Vehicle '" + std::string(id) + "' is not known.";
+    return false;
+  }
+  if (!Held(i)) last_pos_[i] = state_.pos[i];
+  set_speed_[i] = speed >= 0.0 ? speed : -1.0;
+  return true;
 }
 
 }  // namespace utm::traci

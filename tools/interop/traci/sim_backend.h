@@ -35,9 +35,12 @@ namespace utm::traci {
 ///
 /// External control: a drone handed to the client (SetExternalControl) is not moved by its
 /// controller; it holds its pose between MoveToXY calls and its speed is the distance it was
-/// moved over the last step / dt. The simulator's step ignores it (it is taken out of the air
-/// for the step); afterwards the Hero's collision and separation checks against externally
-/// controlled drones are done here with the same radius, so an external intruder still counts.
+/// moved over the last step / dt. SetSpeed(v >= 0) also takes it from its controller and moves
+/// it v * dt per step along its heading (not into an obstacle or out of the airspace: it then
+/// stops); SetSpeed(< 0) ends that (the drone stays external if SetExternalControl made it so). The
+/// simulator's step ignores it (it is taken out of the air for the step); afterwards the Hero's
+/// collision and separation checks against externally controlled drones are done here with the same
+/// radius, so an external intruder still counts.
 class SimBackend final : public Backend {
  public:
   /// Called after reset (time 0, before the first Step) and after every Step with the state and
@@ -72,9 +75,12 @@ class SimBackend final : public Backend {
                 std::optional<double> angle, std::string* error) override;
   bool SetExternalControl(std::string_view id, bool external, std::string* error) override;
   bool IsExternallyControlled(std::string_view id) const override;
+  bool SetSpeed(std::string_view id, double speed, std::string* error) override;
 
  private:
   bool InSimulation(int i) const;
+  /// Drone i is out of its controller's hands (external or speed-controlled).
+  bool Held(int i) const { return external_[i] || set_speed_[i] >= 0.0; }
   void CheckExternalCollisions();
 
   World world_;
@@ -83,6 +89,7 @@ class SimBackend final : public Backend {
   Rng controller_rng_;
   std::vector<int> actions_;
   std::vector<std::uint8_t> external_;
+  std::vector<double> set_speed_;      ///< SetSpeed [m/s]; < 0 when not speed-controlled
   std::vector<std::uint8_t> present_;  ///< drone counted as a TraCI vehicle after the last step
   std::vector<Vec3> last_pos_;         ///< positions after the last step (external speed)
   std::map<std::string, int, std::less<>> index_;

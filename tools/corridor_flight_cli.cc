@@ -1,0 +1,28 @@
+#include "tools/corridor_flight_cli.h"
+
+namespace utm::tools {
+
+void addCorridorFlightOptions(CLI::App& cmd, CorridorFlightCli& o) {
+  cmd.add_option("--controller", o.controller,
+                 "Corridors: cooperative drones fly hero (learned policy), mvp or none")
+      ->check(CLI::IsMember({"hero", "mvp", "none"}))
+      ->capture_default_str();
+  cmd.add_option("--policy", o.flight.hero_policy, "Corridors: Hero checkpoint (hero)")
+      ->capture_default_str();
+  cmd.add_option("--interceptor", o.interceptor,
+                 "Corridors: interceptors fly the Adversary policy or scripted pursuit")
+      ->check(CLI::IsMember({"policy", "pursuit"}))
+      ->capture_default_str();
+  cmd.add_option("--adversary-policy", o.flight.adversary_policy,
+                 "Corridors: Adversary checkpoint (--interceptor policy)")
+      ->capture_default_str();
+}
+
+CorridorFlightOptions toFlightOptions(const CorridorFlightCli& o) {
+  CorridorFlightOptions f = o.flight;
+  f.mode = policy::parseAvoidanceMode(o.controller);
+  f.interceptors = policy::parseInterceptorMode(o.interceptor);
+  return f;
+}
+
+}  // namespace utm::tools
