@@ -341,12 +341,12 @@ TEST_F(CliTest, SweepOnAThreeAgentFileNamesTheRunCommand) {
 }
 
 #ifdef UTM_HAVE_COSIM
-TEST_F(CliTest, CosimOnACorridorFileNamesTheSweepCommand) {
-  const Result r = utm("cosim " + quote(shipped(kCorridor01)) + " --sumo-cfg " +
-                       quote(shipped("cosim/delivery.sumocfg")));
+// Corridors are co-simulated with a SUMO network given on the command line (a run with one:
+// interop_cosim_corridor).
+TEST_F(CliTest, CosimOnACorridorFileNeedsASumoConfiguration) {
+  const Result r = utm("cosim " + quote(shipped(kCorridor01)));
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("not a co-simulation scenario; use `utm sweep`"), std::string::npos)
-      << r.err;
+  EXPECT_NE(r.err.find("a corridor co-simulation needs --sumo-cfg"), std::string::npos) << r.err;
 }
 #endif
 
