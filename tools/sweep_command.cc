@@ -1,4 +1,5 @@
-// `utm sweep CORRIDOR --densities LIST [--seeds N] [--controller hero|mvp|mvp-moves|none]... --out DIR
+// `utm sweep CORRIDOR --densities LIST [--seeds N] [--controller hero|mvp|mvp-moves|none]... --out
+// DIR
 // [--json] [--threads N] [--policy FILE] [--interceptor policy|pursuit] [--adversary-policy
 // FILE]`: runs every density x seed x controller of a corridor (tools/experiments/sweep.h;
 // interceptors fly the Adversary policy by default, policy::InterceptorMode), writes
@@ -16,8 +17,8 @@
 
 #include "scenarios/scenario_error.h"
 #include "tools/commands.h"
-#include "tools/kind_hint.h"
 #include "tools/experiments/sweep.h"
+#include "tools/kind_hint.h"
 
 namespace utm::tools {
 namespace {
@@ -87,7 +88,9 @@ void addSweepCommand(CLI::App& app, int& exit_code) {
       ->delimiter(',')
       ->required();
   cmd->add_option("--seeds", c.seeds, "seeds per density")->check(CLI::PositiveNumber);
-  cmd->add_option("--controller", o->controllers, "hero, mvp (velocity commands), mvp-moves (MVP on the six moves), none (repeatable; default hero, mvp, none)");
+  cmd->add_option("--controller", o->controllers,
+                  "hero, mvp (velocity commands), mvp-moves (MVP on the six moves), none "
+                  "(repeatable; default hero, mvp, none)");
   cmd->add_option("--out", o->out, "output folder")->required();
   cmd->add_flag("--json", o->json, "print the JSON table");
   cmd->add_option("--threads", c.threads, "parallel runs")->check(CLI::PositiveNumber);

@@ -11,8 +11,8 @@
 #include "policy/fleet_controller.h"
 #include "scenarios/corridor_builder.h"
 #include "scenarios/corridor_loader.h"
-#include "scenarios/loader.h"
 #include "scenarios/file_kind.h"
+#include "scenarios/loader.h"
 #include "scenarios/world_builder.h"
 #include "tools/experiments/checksum.h"
 
