@@ -17,6 +17,9 @@ if(UTM_BUILD_TESTS)
   if(TARGET SUMO::libtracicpp)
     add_executable(traci_libtraci_client ${UTM_TRACI_TEST_DIR}/libtraci_client.cc)
     target_link_libraries(traci_libtraci_client PRIVATE utm_core SUMO::libtracicpp)
+    add_executable(serve_corridor_libtraci_client
+      ${UTM_TRACI_TEST_DIR}/serve_corridor_libtraci_client.cc)
+    target_link_libraries(serve_corridor_libtraci_client PRIVATE SUMO::libtracicpp)
     add_executable(traci_libtraci_bench ${UTM_TRACI_TEST_DIR}/libtraci_bench.cc)
     target_link_libraries(traci_libtraci_bench PRIVATE SUMO::libtracicpp)
     target_include_directories(traci_libtraci_bench PRIVATE ${PROJECT_SOURCE_DIR})
@@ -56,6 +59,16 @@ if(UTM_BUILD_TESTS)
       set_tests_properties(traci_serve_corridor PROPERTIES ENVIRONMENT "${env}" TIMEOUT 300)
     endif()
     if(UTM_TRACI_PYTHON AND UTM_TRACI_LIBTRACI)
+      # The same corridor acceptance with SUMO's C++ libtraci as the client.
+      add_test(NAME traci_serve_corridor_libtraci
+        COMMAND ${UTM_TRACI_PYTHON} ${UTM_TRACI_TEST_DIR}/serve_corridor_test.py
+                --utm $<TARGET_FILE:utm>
+                --corridor ${PROJECT_SOURCE_DIR}/scenarios/corridors/corridor_low.pbtxt
+                --libtraci-client $<TARGET_FILE:serve_corridor_libtraci_client>
+                --policy ${PROJECT_SOURCE_DIR}/policy/hero_corridor.ckpt
+                --adversary-policy ${PROJECT_SOURCE_DIR}/policy/adversary_phase2.ckpt)
+      set_tests_properties(traci_serve_corridor_libtraci PROPERTIES ENVIRONMENT "${env}"
+                           TIMEOUT 300)
       # Short run of the client-loop benchmark so it keeps working (figures: docs/traci.md).
       add_test(NAME traci_bench_smoke
         COMMAND ${UTM_TRACI_PYTHON} ${UTM_TRACI_TEST_DIR}/traci_bench.py

@@ -16,6 +16,7 @@ Prints the mean wall time per simulationStep (client side) as `step_ms <value>`.
 import argparse
 import math
 import os
+import subprocess
 import sys
 import time
 
@@ -127,6 +128,7 @@ def main():
     ap.add_argument("--utm", required=True)
     ap.add_argument("--corridor", required=True)
     ap.add_argument("--steps", type=int, default=300)
+    ap.add_argument("--libtraci-client", help="also run this libtraci client against a server")
     args, extra = ap.parse_known_args()
     proc, port = start_server(args.utm, args.corridor, *extra)
     try:
@@ -136,6 +138,17 @@ def main():
     finally:
         if proc.poll() is None:
             proc.kill()
+    if args.libtraci_client:
+        proc, port = start_server(args.utm, args.corridor, *extra)
+        try:
+            rc = subprocess.run([args.libtraci_client, "--port", str(port), "--steps",
+                                 str(args.steps)], timeout=240).returncode
+            check(rc == 0, "libtraci corridor client exit code %s" % rc)
+            proc.wait(timeout=30)
+            check(proc.returncode == 0, "utm serve exit code %s (libtraci)" % proc.returncode)
+        finally:
+            if proc.poll() is None:
+                proc.kill()
     if failures:
         print("%d failure(s)" % len(failures))
         return 1
