@@ -219,6 +219,8 @@ std::string serializeCheckpoint(const Checkpoint& ckpt) {
   prov->set_episodes_trained(ckpt.provenance.episodes_trained);
   for (const auto& [k, v] : ckpt.provenance.final_metrics) (*prov->mutable_final_metrics())[k] = v;
   prov->set_phase(ckpt.provenance.phase);
+  for (const std::string& r : ckpt.provenance.rounds) prov->add_rounds(r);
+  payload.set_observation_layout(std::string(layoutName(ckpt.layout)));
   prov->set_created_utc(ckpt.provenance.created_utc.empty() ? nowUtc()
                                                             : ckpt.provenance.created_utc);
   if (ckpt.resume) {
@@ -317,6 +319,12 @@ Checkpoint parseCheckpoint(const std::string& bytes, const std::string& origin) 
   ckpt.provenance.episodes_trained = prov.episodes_trained();
   for (const auto& [k, v] : prov.final_metrics()) ckpt.provenance.final_metrics[k] = v;
   ckpt.provenance.phase = prov.phase();
+  ckpt.provenance.rounds.assign(prov.rounds().begin(), prov.rounds().end());
+  if (!payload.observation_layout().empty()) {
+    const auto layout = parseLayout(payload.observation_layout());
+    if (!layout) invalid(origin, "unknown observation layout '" + payload.observation_layout() + "'");
+    ckpt.layout = *layout;
+  }
   ckpt.provenance.created_utc = prov.created_utc();
   if (payload.has_resume()) {
     ResumeState r;

@@ -13,6 +13,7 @@
 
 #include "policy/mlp.h"
 #include "policy/normalizer.h"
+#include "utm/observation_layout.h"
 
 namespace utm::policy {
 
@@ -37,6 +38,7 @@ struct Provenance {
   std::map<std::string, double> final_metrics;
   std::string phase;        ///< "1", "2", "s1", "s2", ...
   std::string created_utc;  ///< ISO 8601; filled by saveCheckpoint() when empty
+  std::vector<std::string> rounds;  ///< multi-round curricula: one line per round, in order
 };
 
 /// Adam state of one network, moments in the network's params() layout.
@@ -57,6 +59,7 @@ struct ResumeState {
 /// Everything a trained policy needs to act, be explained, and be trained further.
 struct Checkpoint {
   PolicyRole role = PolicyRole::kHero;
+  ObservationLayout layout = ObservationLayout::kPaper;  ///< what the network reads
   Mlp<float> policy;                  ///< obs_dim -> ... -> act_dim logits
   Mlp<float> value;                   ///< obs_dim -> ... -> 1
   Normalizer normalizer;              ///< dim == obs_dim

@@ -5,19 +5,23 @@
 #include <stdexcept>
 
 #include "utm/actions.h"
-#include "utm/feature_schema.h"
-#include "utm/observation.h"
+#include "utm/observation_layout.h"
 
 namespace utm::policy {
 
 PolicyController::PolicyController(const Checkpoint& checkpoint, bool greedy)
-    : actor_(checkpoint.policy, checkpoint.normalizer), role_(checkpoint.role), greedy_(greedy) {
-  const int want = role_ == PolicyRole::kHero ? kHeroObsDim : kAdversaryObsDim;
+    : actor_(checkpoint.policy, checkpoint.normalizer),
+      role_(checkpoint.role),
+      layout_(checkpoint.layout),
+      greedy_(greedy) {
+  const int want =
+      role_ == PolicyRole::kHero ? heroObsDim(layout_) : adversaryObsDim(layout_);
   if (checkpoint.obsDim() != want || checkpoint.actDim() != kNumActions) {
-    throw std::invalid_argument(
-        fmt::format("policy checkpoint has {} inputs and {} actions; a {} policy needs {} and {}",
-                    checkpoint.obsDim(), checkpoint.actDim(),
-                    role_ == PolicyRole::kHero ? "hero" : "adversary", want, kNumActions));
+    throw std::invalid_argument(fmt::format(
+        "policy checkpoint has {} inputs and {} actions; a {} policy on the {} layout needs {} "
+        "and {}",
+        checkpoint.obsDim(), checkpoint.actDim(), role_ == PolicyRole::kHero ? "hero" : "adversary",
+        layoutName(layout_), want, kNumActions));
   }
   obs_.resize(want);
 }
@@ -25,13 +29,13 @@ PolicyController::PolicyController(const Checkpoint& checkpoint, bool greedy)
 void PolicyController::observe(const World& world, const SimState& state, int self,
                                std::vector<float>& obs) const {
   if (role_ == PolicyRole::kAdversary) {
-    obs.resize(kAdversaryObsDim);
-    buildAdversaryObservation(world, state, self, world.adversaryTarget(self), obs);
+    obs.resize(adversaryObsDim(layout_));
+    buildAdversaryObservation(layout_, world, state, self, world.adversaryTarget(self), obs);
     return;
   }
-  obs.resize(kHeroObsDim);
+  obs.resize(heroObsDim(layout_));
   const int partner = self == world.hero ? world.friend_ : world.hero;
-  buildHeroObservation(world, state, self, world.adversary, partner, obs);
+  buildHeroObservation(layout_, world, state, self, world.adversary, partner, obs);
 }
 
 int PolicyController::act(const World& world, const SimState& state, int self, Rng& rng) {

@@ -1,5 +1,6 @@
-// A trained policy (checkpoint) flying one drone: builds the drone's observation (36-D for
-// Hero/Friend, 18-D for the Adversary), normalises it and picks the greedy or sampled action.
+// A trained policy (checkpoint) flying one drone: builds the drone's observation in the
+// checkpoint's layout (paper: 36-D Hero/Friend, 18-D Adversary; ego: utm/ego_observation.h),
+// normalises it and picks the greedy or sampled action.
 #pragma once
 
 #include <string>
@@ -15,7 +16,7 @@ class PolicyController final : public Controller {
  public:
   /// Takes the loaded checkpoint; `greedy` = argmax action, else sampled from pi.
   /// Throws std::invalid_argument when the checkpoint's input size does not match the
-  /// observation of its role (36 Hero, 18 Adversary) or it has not 6 actions.
+  /// observation of its role in its layout or it has not 6 actions.
   PolicyController(const Checkpoint& checkpoint, bool greedy);
 
   /// Hero/Friend drones use the Hero observation (intruder = World::adversary, partner = the
@@ -30,6 +31,7 @@ class PolicyController final : public Controller {
  private:
   Actor actor_;
   PolicyRole role_;
+  ObservationLayout layout_;
   bool greedy_;
   std::vector<float> obs_;
 };

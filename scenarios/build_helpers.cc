@@ -26,11 +26,24 @@ void applySimulation(const Simulation& sim, const Sensors& sensors, utm::World& 
   world.sim.velocity.max_speed = sim.max_speed_mps();
   world.sim.velocity.max_climb_rate = sim.max_climb_rate_mps();
   world.sim.velocity.max_accel = sim.max_accel_mps2();
+  world.sim.gust_sigma = sim.gust_sigma_m();
   world.sensors.camera_range = sensors.camera_range_m();
   world.sensors.lidar_range = sensors.lidar_range_m();
   world.sensors.gps_sigma = sensors.gps_noise_sigma_m();
   world.sensors.v2v = sensors.v2v();
   world.sensors.ttc_cap = sensors.ttc_cap_s();
+  world.sensors.camera_dropout = sensors.camera_dropout();
+}
+
+utm::AdversaryMode toAdversaryMode(AdversaryRules::Mode mode) {
+  switch (mode) {
+    case AdversaryRules::SINGLE_ATTACK:
+      return utm::AdversaryMode::kSingleAttack;
+    case AdversaryRules::PERSISTENT:
+      return utm::AdversaryMode::kPersistent;
+    default:
+      return utm::AdversaryMode::kUnlimited;
+  }
 }
 
 double layerAltitude(const CorridorScenario& c, int layer) {

@@ -17,6 +17,9 @@ double polylineLength(const utm::Vec3& start, const std::vector<utm::Vec3>& rout
 /// Copies the simulation constants (every Simulation field) and the sensor models into `world`.
 void applySimulation(const Simulation& sim, const Sensors& sensors, utm::World& world);
 
+/// The simulator's adversary rule of a schema mode (UNLIMITED when unspecified).
+utm::AdversaryMode toAdversaryMode(AdversaryRules::Mode mode);
+
 /// Altitude [m] of cruise level `layer` in [0, altitude_layers): evenly spread from
 /// altitude_min_m to altitude_max_m; the band's middle when there is one layer.
 double layerAltitude(const CorridorScenario& corridor, int layer);

@@ -8,6 +8,7 @@
 #include "scenarios/build_helpers.h"
 #include "scenarios/file_kind.h"
 #include "scenarios/obstacles.h"
+#include "scenarios/simulation_checks.h"
 #include "scenarios/text_diagnostics.h"
 #include "utm/route_planner.h"
 
@@ -299,23 +300,13 @@ class Checker {
   void checkSimulation() {
     const FieldPath at = root()("simulation");
     const Simulation& s = c_.simulation();
-    d_.positive(s, at, "dt_s");
-    d_.positive(s, at, "move_delta_m");
-    d_.positive(s, at, "collision_radius_m");
-    d_.positive(s, at, "goal_radius_m");
-    d_.positive(s, at, "evasion_range_m");
-    d_.positive(s, at, "max_speed_mps");
-    d_.positive(s, at, "max_climb_rate_mps");
-    d_.positive(s, at, "max_accel_mps2");
+    checkMotion(d_, s, at);
     if (s.has_collision_scope() && s.collision_scope() != Simulation::ALL_PAIRS) {
       d_.fail(at("collision_scope"), Simulation::CollisionScope_Name(s.collision_scope()),
               "corridor fleets test every pair (ALL_PAIRS)");
     }
     const FieldPath sens = root()("sensors");
-    d_.positive(c_.sensors(), sens, "camera_range_m");
-    d_.positive(c_.sensors(), sens, "lidar_range_m");
-    d_.nonNegative(c_.sensors(), sens, "gps_noise_sigma_m");
-    d_.positive(c_.sensors(), sens, "ttc_cap_s");
+    checkSensors(d_, c_.sensors(), sens);
     const FieldPath pl = root()("planning");
     d_.positive(c_.planning(), pl, "clearance_margin_m");
     d_.atLeast(c_.planning(), pl, "max_evaluations", 1);

@@ -1,5 +1,8 @@
 #include "scenarios/loader.h"
 
+#include <fmt/format.h>
+
+#include <cmath>
 #include <map>
 #include <optional>
 #include <string>
@@ -8,6 +11,7 @@
 
 #include "scenarios/file_kind.h"
 #include "scenarios/obstacles.h"
+#include "scenarios/simulation_checks.h"
 #include "scenarios/text_diagnostics.h"
 
 namespace utm::scenario {
@@ -44,6 +48,7 @@ class Validator {
     checkAgents();
     checkAdversaryRules();
     checkPhase();
+    checkEncounters();
     checkOctomapFile();
     checkOutputs();
     d_.throwFirst();
@@ -130,16 +135,9 @@ class Validator {
   void checkSimulation() {
     const FieldPath at = root()("simulation");
     const Simulation& sim = s_.simulation();
-    d_.positive(sim, at, "dt_s");
-    d_.positive(sim, at, "move_delta_m");
-    d_.positive(sim, at, "collision_radius_m");
+    checkMotion(d_, sim, at);
     d_.atLeast(sim, at, "max_steps", 1);
-    d_.positive(sim, at, "evasion_range_m");
-    d_.positive(sim, at, "goal_radius_m");
     d_.nonNegative(sim, at, "separation_shaping_m");
-    d_.positive(sim, at, "max_speed_mps");
-    d_.positive(sim, at, "max_climb_rate_mps");
-    d_.positive(sim, at, "max_accel_mps2");
     if (sim.collision_scope() == Simulation::COLLISION_SCOPE_UNSPECIFIED) {
       d_.fail(at("collision_scope"), "COLLISION_SCOPE_UNSPECIFIED",
               "must be HERO_PAIRS or ALL_PAIRS");
@@ -153,14 +151,7 @@ class Validator {
     }
   }
 
-  void checkSensors() {
-    const FieldPath at = root()("sensors");
-    const Sensors& sensors = s_.sensors();
-    d_.positive(sensors, at, "camera_range_m");
-    d_.positive(sensors, at, "lidar_range_m");
-    d_.nonNegative(sensors, at, "gps_noise_sigma_m");
-    d_.positive(sensors, at, "ttc_cap_s");
-  }
+  void checkSensors() { scenario::checkSensors(d_, s_.sensors(), root()("sensors")); }
 
   void checkRandomization() {
     d_.nonNegative(s_.randomization(), root()("randomization"), "start_jitter_m");
@@ -260,14 +251,15 @@ class Validator {
           hero = i;
         }
       }
+      const bool generated = s_.has_encounters();  // positions come from the generator
       if (!a.has_start()) {
-        d_.complain(at("start"), "missing (the agent's start position)");
+        if (!generated) d_.complain(at("start"), "missing (the agent's start position)");
       } else {
         checkPlacement(a.start(), at("start"));
       }
       if (a.role() == HERO || a.role() == FRIEND) {
         if (!a.has_goal()) {
-          d_.complain(at("goal"),
+          if (!generated) d_.complain(at("goal"),
                       std::string("missing (a ") + roleName(a.role()) + " needs a landing point)");
         } else {
           checkPlacement(a.goal(), at("goal"));
@@ -388,6 +380,92 @@ class Validator {
       d_.fail(root()("adversary")("mode"),
               AdversaryRules::Mode_Name(mode) + (s_.adversary().has_mode() ? "" : " (default)"),
               "phase " + Phase_Name(phase) + " needs mode " + AdversaryRules::Mode_Name(needed));
+    }
+  }
+
+  // A closed interval field of `encounters`: min <= max and both satisfy `ok`.
+  template <class Pred>
+  void checkRange(const Encounters& e, const char* name, Pred ok, const std::string& what) {
+    const FieldPath at = root()("encounters")(name);
+    const pb::Reflection* r = e.GetReflection();
+    if (!r->HasField(e, at.field())) return;
+    const Range& range = static_cast<const Range&>(r->GetMessage(e, at.field()));
+    if (!range.has_min()) d_.complain(at("min"), "missing (the interval's lower bound)");
+    if (!range.has_max()) d_.complain(at("max"), "missing (the interval's upper bound)");
+    if (!range.has_min() || !range.has_max()) return;
+    d_.checkDouble(range, at, "min", ok, what);
+    d_.checkDouble(range, at, "max", ok, what);
+    if (range.min() > range.max()) {
+      d_.fail(at("max"), formatNumber(range.max()),
+              "must be >= " + at.str() + ".min = " + formatNumber(range.min()));
+    }
+  }
+
+  // Generated encounters: valid intervals, a template cast (one HERO, at most one FRIEND and
+  // one ADVERSARY) and a step limit that leaves time to fly the longest mission.
+  void checkEncounters() {
+    if (!s_.has_encounters()) return;
+    const FieldPath at = root()("encounters");
+    const Encounters& e = s_.encounters();
+    const auto positive = [](double v) { return v > 0.0; };
+    const auto nonNegative = [](double v) { return v >= 0.0; };
+    checkRange(e, "mission_length_m", positive, "must be > 0");
+    checkRange(e, "heading_deg", [](double v) { return v >= -360.0 && v <= 720.0; },
+               "must be in [-360, 720] degrees");
+    if (airspace_) {
+      const double lo = airspace_->lo.z();
+      const double hi = airspace_->hi.z();
+      checkRange(e, "cruise_altitude_m", [&](double v) { return v > lo && v <= hi; },
+                 "outside the airspace's z range (" + formatNumber(lo) + ", " + formatNumber(hi) +
+                     "]");
+    }
+    checkRange(e, "target_fraction", [](double v) { return v >= 0.0 && v <= 1.0; },
+               "must be in [0, 1]");
+    checkRange(e, "adversary_range_m", positive, "must be > 0");
+    checkRange(e, "adversary_bearing_deg", [](double v) { return std::abs(v) <= 360.0; },
+               "must be in [-360, 360] degrees");
+    checkRange(e, "adversary_altitude_m", [](double) { return true; }, "");
+    checkRange(e, "friend_offset_m", nonNegative, "must be >= 0");
+    checkRange(e, "gps_noise_sigma_m", nonNegative, "must be >= 0");
+    checkRange(e, "camera_dropout", [](double v) { return v >= 0.0 && v < 1.0; },
+               "must be in [0, 1)");
+    checkRange(e, "gust_sigma_m", nonNegative, "must be >= 0");
+    d_.nonNegative(e, at, "boundary_margin_m");
+    if (e.friend_side() == Encounters::SIDE_UNSPECIFIED) {
+      d_.fail(at("friend_side"), "SIDE_UNSPECIFIED", "must be LEFT, RIGHT or EITHER");
+    }
+    for (int i = 0; i < e.adversary_mode_size(); ++i) {
+      if (e.adversary_mode(i) == AdversaryRules::MODE_UNSPECIFIED) {
+        d_.fail(at("adversary_mode", i), "MODE_UNSPECIFIED",
+                "must be UNLIMITED, SINGLE_ATTACK or PERSISTENT");
+      }
+    }
+    std::map<Role, int> seen;
+    for (int i = 0; i < s_.agent_size(); ++i) {
+      const Role role = s_.agent(i).role();
+      if ((role == FRIEND || role == ADVERSARY) && seen.count(role) > 0) {
+        d_.fail(root()("agent", i)("role"), Role_Name(role),
+                "generated encounters have at most one " + Role_Name(role) + " (agent[" +
+                    std::to_string(seen[role]) + "] is one)");
+      }
+      seen.emplace(role, i);
+    }
+    // The longest nominal route (climb, cruise, descent) must take at most 2/3 of the steps.
+    const Range& len = e.mission_length_m();
+    const Range& alt = e.cruise_altitude_m();
+    const double longest = (e.has_mission_length_m() && len.has_max() ? len.max() : 120.0) +
+                           2.0 * (e.has_cruise_altitude_m() && alt.has_max() ? alt.max() : 15.0);
+    const double move = s_.simulation().move_delta_m();
+    if (move > 0.0) {
+      const int needed = static_cast<int>(std::ceil(1.5 * longest / move));
+      if (s_.simulation().max_steps() < needed) {
+        d_.fail(root()("simulation")("max_steps"),
+                std::to_string(s_.simulation().max_steps()) +
+                    (s_.simulation().has_max_steps() ? "" : " (default)"),
+                fmt::format("too few for the longest generated mission ({} m of route): needs "
+                            ">= {} (1.5 x its length in moves)",
+                            formatNumber(longest), needed));
+      }
     }
   }
 

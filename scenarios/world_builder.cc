@@ -13,21 +13,6 @@
 
 namespace utm::scenario {
 
-namespace {
-
-AdversaryMode toMode(AdversaryRules::Mode mode) {
-  switch (mode) {
-    case AdversaryRules::SINGLE_ATTACK:
-      return AdversaryMode::kSingleAttack;
-    case AdversaryRules::PERSISTENT:
-      return AdversaryMode::kPersistent;
-    default:
-      return AdversaryMode::kUnlimited;
-  }
-}
-
-}  // namespace
-
 utm::Role toRole(scenario::Role role) {
   switch (role) {
     case FRIEND:
@@ -53,7 +38,7 @@ World buildUnlocated(const Scenario& s, const std::string& display_name) {
                               : utm::CollisionScope::kHeroPairs;
 
   const AdversaryRules& rules = s.adversary();
-  w.rules.mode = toMode(rules.mode());
+  w.rules.mode = toAdversaryMode(rules.mode());
   w.rules.max_passes = rules.max_passes();
   w.rules.pass_radius = rules.pass_radius_m();
   w.rules.reposition_fraction = rules.reposition_fraction();
@@ -77,7 +62,8 @@ World buildUnlocated(const Scenario& s, const std::string& display_name) {
     spec.role = toRole(a.role());
     spec.start = toVec3(a.start());
     spec.goal = toVec3(a.goal());
-    if (spec.role != utm::Role::kAdversary) {
+    // Generated encounters draw their straight routes per episode (encounter_generator.h).
+    if (spec.role != utm::Role::kAdversary && !s.has_encounters()) {
       RouteRequest req;
       req.start = spec.start;
       req.goal = spec.goal;

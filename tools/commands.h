@@ -19,6 +19,8 @@ void addRunCommand(CLI::App& app, int& exit_code);
 void addTrainCommand(CLI::App& app, int& exit_code);
 /// `utm evaluate [--episodes N] [--seed N] [--json]`: Table I
 void addEvaluateCommand(CLI::App& app, int& exit_code);
+/// `utm exploit`: exploitability of a Hero against fresh adversaries.
+void addExploitCommand(CLI::App& app, int& exit_code);
 /// `utm bench [--json]`: Table II decision latency and batched throughput
 void addBenchCommand(CLI::App& app, int& exit_code);
 /// `utm explain --scenario {1,2} [--episodes N] --out DIR [--json]`: XAI report, Table III

@@ -10,6 +10,7 @@
 
 #include "scenarios/scenario_error.h"
 #include "tools/commands.h"
+#include "tools/experiments/robust_protocol.h"
 #include "tools/experiments/table1.h"
 #include "tools/progress.h"
 
@@ -19,9 +20,65 @@ namespace {
 
 struct EvaluateOptions {
   experiments::Table1Config config;
+  experiments::RobustConfig robust;
+  std::string protocol = "paper";
   bool json = false;
   bool sampled = false;
 };
+
+nlohmann::ordered_json intervalJson(const experiments::RateInterval& r) { return {r.lo, r.hi}; }
+
+int runRobust(EvaluateOptions& o) {
+  experiments::RobustConfig& c = o.robust;
+  if (c.adversaries.empty()) c.adversaries = experiments::robustPopulation(o.config.policy_dir);
+  std::vector<experiments::RobustRow> rows;
+  try {
+    const auto total = static_cast<long>((c.pursuit_leads.size() + c.adversaries.size()) *
+                                         (c.sampled ? 2 : 1));
+    ProgressBar bar(std::max(1L, total), "robust");
+    rows = experiments::runRobustProtocol(c, [&](int done, int) { bar.update(done); });
+  } catch (const scenario::ScenarioError& e) {
+    std::cerr << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "utm evaluate: " << e.what() << "\n";
+    return kExitFailure;
+  }
+  if (o.json) {
+    nlohmann::ordered_json out;
+    out["protocol"] = "robust";
+    out["scenario"] = c.scenario;
+    out["hero"] = c.hero;
+    out["episodes_per_row"] = c.episodes;
+    out["seed"] = c.seed;
+    for (const experiments::RobustRow& r : rows) {
+      out["robust"][r.key] = {{"label", r.label},
+                              {"episodes", r.episodes},
+                              {"goal_rate", r.goal.rate},
+                              {"goal_ci95", intervalJson(r.goal)},
+                              {"collision_rate", r.collision.rate},
+                              {"collision_ci95", intervalJson(r.collision)},
+                              {"timeout_rate", r.timeout.rate},
+                              {"timeout_ci95", intervalJson(r.timeout)}};
+    }
+    std::cout << out.dump(2) << "\n";
+    return kExitOk;
+  }
+  std::cout << fmt::format(
+      "Robust protocol: {} on {} ({} generated encounters per row, held-out seed {}; Wilson 95 % "
+      "intervals)\n",
+      c.hero, c.scenario, c.episodes, c.seed);
+  std::cout << fmt::format("{:<44} {:>22} {:>22} {:>22}\n", "opponent", "goal", "collision",
+                           "timeout");
+  const auto cell = [](const experiments::RateInterval& r) {
+    return fmt::format("{:5.1f}% [{:4.1f}, {:5.1f}]", 100 * r.rate, 100 * r.lo, 100 * r.hi);
+  };
+  for (const experiments::RobustRow& r : rows) {
+    std::cout << fmt::format("{:<44} {:>22} {:>22} {:>22}\n", r.label, cell(r.goal),
+                             cell(r.collision), cell(r.timeout));
+  }
+  return kExitOk;
+}
 
 std::string pct(double f) {
   return f < 0 ? std::string("    --") : fmt::format("{:5.1f}%", 100 * f);
@@ -75,6 +132,11 @@ void printTable(const experiments::Table1Config& c,
 }
 
 int runEvaluate(EvaluateOptions o) {
+  if (o.protocol == "robust") return runRobust(o);
+  if (o.protocol != "paper") {
+    std::cerr << "utm evaluate: --protocol must be paper or robust (got '" << o.protocol << "')\n";
+    return kExitBadInput;
+  }
   o.config.greedy = !o.sampled;
   std::vector<experiments::Table1Row> rows;
   try {
@@ -104,8 +166,21 @@ void addEvaluateCommand(CLI::App& app, int& exit_code) {
   auto* cmd = app.add_subcommand(
       "evaluate",
       "Table I: goal/collision/timeout rates of the trained policies, beside the paper's");
-  cmd->add_option("--episodes", c.episodes, "Episodes per setting")->capture_default_str();
-  cmd->add_option("--seed", c.seed, "Base seed")->capture_default_str();
+  cmd->add_option("--protocol", o->protocol,
+                  "paper: Table I on the paper's four settings; robust: generated encounters "
+                  "against the robust curriculum's opponents, with Wilson intervals")
+      ->capture_default_str();
+  cmd->add_option("--episodes", c.episodes, "Episodes per setting (paper)")->capture_default_str();
+  cmd->add_option("--encounters", o->robust.episodes, "Encounters per opponent (robust)")
+      ->capture_default_str();
+  cmd->add_option("--hero", o->robust.hero, "Hero checkpoint (robust)")->capture_default_str();
+  cmd->add_option("--scenario", o->robust.scenario, "Generated-encounter file (robust)")
+      ->capture_default_str();
+  cmd->add_option("--adversary", o->robust.adversaries,
+                  "Trained opponents (robust; default: <policy-dir>/robust/adversary_r*.ckpt)");
+  cmd->add_option("--seed", c.seed, "Base seed (paper)")->capture_default_str();
+  cmd->add_option("--robust-seed", o->robust.seed, "Base of the held-out seeds (robust)")
+      ->capture_default_str();
   cmd->add_flag("--json", o->json, "Print JSON (keys phase1, phase2, scenario1, scenario2)");
   cmd->add_flag("--sampled", o->sampled, "Sample actions from pi instead of the greedy argmax");
   cmd->add_option("--scenario-dir", c.scenario_dir, "Folder of the stock scenarios")

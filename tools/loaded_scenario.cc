@@ -17,6 +17,9 @@ std::optional<LoadedScenario> loadForSimulation(const std::string& path) {
     l.file = scenario::loadScenario(path);
     l.world = scenario::buildWorld(l.file, path);
     l.controllers = policy::makeControllers(l.file, l.world);
+    if (l.file.has_encounters()) {
+      l.encounters = std::make_shared<const scenario::EncounterGenerator>(l.file, l.world, path);
+    }
     return l;
   } catch (const scenario::ScenarioError& e) {
     std::cerr << loadErrorMessage(e) << "\n";

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "policy/controller.h"
+#include "scenarios/encounter_generator.h"
 #include "scenarios/scenario.pb.h"
 #include "utm/world.h"
 
@@ -17,6 +18,9 @@ struct LoadedScenario {
   scenario::Scenario file;
   World world;
   std::vector<std::unique_ptr<policy::Controller>> controllers;
+  /// Set when the file generates its encounters: episode k then flies
+  /// encounters->generate(episode seed) instead of `world`.
+  std::shared_ptr<const scenario::EncounterGenerator> encounters;
 };
 
 /// Loads, validates and builds `path`. On failure prints the error to stderr (`file:line:col:

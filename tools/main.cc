@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   utm::tools::addRunCommand(app, exit_code);
   utm::tools::addTrainCommand(app, exit_code);
   utm::tools::addEvaluateCommand(app, exit_code);
+  utm::tools::addExploitCommand(app, exit_code);
   utm::tools::addBenchCommand(app, exit_code);
   utm::tools::addExplainCommand(app, exit_code);
   utm::tools::addServeCommand(app, exit_code);

@@ -142,16 +142,20 @@ int runScenario(const RunOptions& opt) {
   for (int k = 0; k < opt.episodes; ++k) {
     const std::string suffix = opt.episodes > 1 ? fmt::format("_e{}", k) : std::string();
     double last_time = 0.0;
+    const std::uint64_t episode_seed = deriveSeed(seed, k);
+    const std::shared_ptr<const World> generated =
+        loaded->encounters ? loaded->encounters->generate(episode_seed) : nullptr;
+    const World& episode_world = generated ? *generated : world;
     policy::StepCallback on_step;
     if (fcd) {
       std::fill(attributes.begin(), attributes.end(), std::string());
       on_step = [&](const SimState& st) {
-        fcd->writeStep(world, st, time_offset + st.time, suffix,
+        fcd->writeStep(episode_world, st, time_offset + st.time, suffix,
                        opt.fcd_explain ? &attributes : nullptr);
         last_time = st.time;
       };
     }
-    stats.add(policy::runEpisode(world, raw, deriveSeed(seed, k), on_step));
+    stats.add(policy::runEpisode(episode_world, raw, episode_seed, on_step));
     time_offset += last_time + world.sim.dt;
     progress.update(k + 1, fmt::format("goal {:.1f}%", 100.0 * stats.goalRate()));
   }

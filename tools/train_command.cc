@@ -1,6 +1,8 @@
 #include <fmt/format.h>
 
+#include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -9,6 +11,7 @@
 #include "tools/progress.h"
 #include "tools/provenance.h"
 #include "training/curriculum.h"
+#include "training/robust_curriculum.h"
 
 namespace utm::tools {
 
@@ -17,6 +20,9 @@ namespace {
 struct TrainCliOptions {
   std::string phase;
   bool curriculum = false;
+  bool robust = false;
+  int rounds = 3;
+  std::string robust_scenario = "scenarios/stock/robust.pbtxt";
   std::uint64_t episodes = 0;
   double episode_scale = 1.0;
   std::uint64_t seed = 1;
@@ -29,15 +35,33 @@ struct TrainCliOptions {
 };
 
 int runTrain(const TrainCliOptions& o, const std::string& command_line) {
-  if (o.curriculum == !o.phase.empty()) {
-    std::cerr << "utm train: give exactly one of --phase {1,2,s1,s2,corridor} or --curriculum\n";
+  if (static_cast<int>(o.curriculum) + static_cast<int>(o.robust) + (o.phase.empty() ? 0 : 1) !=
+      1) {
+    std::cerr << "utm train: give exactly one of --phase {1,2,s1,s2,corridor}, --curriculum or "
+                 "--robust\n";
+    return kExitBadInput;
+  }
+  if (o.rounds < 1) {
+    std::cerr << "utm train: --rounds must be >= 1\n";
     return kExitBadInput;
   }
   std::vector<training::PhaseSpec> specs =
       training::stockCurriculum(o.scenario_dir, o.policy_dir, o.episode_scale);
-  if (o.phase == "corridor") {
+  training::RobustPlan plan;
+  if (o.robust) {
+    plan.scenario_file = o.robust_scenario;
+    plan.policy_dir = o.policy_dir;
+    plan.rounds = o.rounds;
+    const auto scaled = [&](std::uint64_t n) {
+      return std::max<std::uint64_t>(1, std::llround(static_cast<double>(n) * o.episode_scale));
+    };
+    plan.hero_episodes0 = scaled(plan.hero_episodes0);
+    plan.hero_episodes = scaled(plan.hero_episodes);
+    plan.adversary_episodes = scaled(plan.adversary_episodes);
+    specs = training::robustCurriculum(plan);
+  } else if (o.phase == "corridor") {
     specs = {training::corridorPhase(o.corridor, o.policy_dir, o.episode_scale)};
-  } else if (!o.curriculum) {
+  } else if (!o.curriculum && !o.robust) {
     std::erase_if(specs, [&](const training::PhaseSpec& s) {
       return o.phase != training::phaseName(s.phase);
     });
@@ -61,7 +85,9 @@ int runTrain(const TrainCliOptions& o, const std::string& command_line) {
   opt.ppo.reward_scale = 0.01;
 
   for (const training::PhaseSpec& spec : specs) {
-    const std::string label = fmt::format("phase {:<2}", training::phaseName(spec.phase));
+    const std::string label =
+        o.robust ? fmt::format("{:<13}", std::filesystem::path(spec.output).stem().string())
+                 : fmt::format("phase {:<2}", training::phaseName(spec.phase));
     try {
       ProgressBar bar(static_cast<long>(spec.episodes), label);
       const training::PhaseResult r =
@@ -81,6 +107,14 @@ int runTrain(const TrainCliOptions& o, const std::string& command_line) {
       return kExitFailure;
     }
   }
+  if (o.robust) {
+    const auto copy = [](const std::string& from, const std::string& to) {
+      std::filesystem::copy_file(from, to, std::filesystem::copy_options::overwrite_existing);
+      std::cout << fmt::format("{} -> {}\n", from, to);
+    };
+    copy(specs.back().output, training::robustHeroPath(plan));
+    copy(specs[specs.size() - 2].output, training::robustAdversaryPath(plan));
+  }
   return kExitOk;
 }
 
@@ -94,6 +128,14 @@ void addTrainCommand(CLI::App& app, int& exit_code) {
                   "Phase to train: 1, 2, s1, s2 (the paper's) or corridor (fine-tunes the "
                   "Scenario 2 Hero in corridor traffic)");
   cmd->add_flag("--curriculum", o->curriculum, "Train the paper's four phases in order");
+  cmd->add_flag("--robust", o->robust,
+                "Train the robust curriculum: a Hero on generated encounters with the ego-centric "
+                "observation, then adversarial rounds (docs/robust.md)");
+  cmd->add_option("--rounds", o->rounds, "--robust: adversarial rounds after round 0")
+      ->capture_default_str();
+  cmd->add_option("--robust-scenario", o->robust_scenario,
+                  "--robust: scenario file with generated encounters")
+      ->capture_default_str();
   cmd->add_option("--episodes", o->episodes,
                   "Episodes per phase (default: the paper's 1000/1000/7000/7000; corridor 6000)");
   cmd->add_option("--episode-scale", o->episode_scale,

@@ -13,6 +13,7 @@
 #include "scenarios/corridor_builder.h"
 #include "scenarios/corridor_loader.h"
 #include "scenarios/file_kind.h"
+#include "scenarios/encounter_generator.h"
 #include "scenarios/loader.h"
 #include "scenarios/world_builder.h"
 #include "tools/commands.h"
@@ -28,9 +29,15 @@ namespace {
 std::string check(const std::string& file, scenario::FileKind kind) {
   switch (kind) {
     case scenario::FileKind::kThreeAgent: {
-      const World world = scenario::buildWorld(scenario::loadScenario(file), file);
+      const scenario::Scenario s = scenario::loadScenario(file);
+      const World world = scenario::buildWorld(s, file);
+      std::string generated;
+      if (s.has_encounters()) {
+        const scenario::EncounterGenerator encounters(s, world, file);
+        generated = ", generated encounters";
+      }
       return std::to_string(world.size()) + " agents, " + std::to_string(world.obstacles.size()) +
-             " obstacles";
+             " obstacles" + generated;
     }
     case scenario::FileKind::kCorridor: {
       const scenario::CorridorScenario c = scenario::loadCorridor(file);

@@ -14,11 +14,12 @@
 #include "policy/checkpoint.h"
 #include "scenarios/corridor_builder.h"
 #include "scenarios/corridor_loader.h"
+#include "scenarios/encounter_generator.h"
 #include "scenarios/loader.h"
 #include "scenarios/world_builder.h"
 #include "training/corridor_env.h"
 #include "training/utm_env.h"
-#include "utm/feature_schema.h"
+#include "utm/observation_layout.h"
 #include "utm/rng.h"
 
 namespace utm::training {
@@ -77,9 +78,10 @@ class Window {
   std::deque<Row> rows_;
 };
 
-std::vector<policy::FeatureInfo> schemaOf(const World& world, Phase phase) {
-  const auto features =
-      phase == Phase::kPhase2 ? adversaryFeatureSchema(world) : heroFeatureSchema(world);
+std::vector<policy::FeatureInfo> schemaOf(const World& world, Phase phase,
+                                          ObservationLayout layout) {
+  const auto features = phase == Phase::kPhase2 ? adversaryFeatures(world, layout)
+                                                : heroFeatures(world, layout);
   std::vector<policy::FeatureInfo> out;
   out.reserve(features.size());
   for (const Feature& f : features) out.push_back({f.name, f.group, f.unit, f.lo, f.hi});
@@ -87,6 +89,11 @@ std::vector<policy::FeatureInfo> schemaOf(const World& world, Phase phase) {
 }
 
 policy::Actor actorOf(const policy::Checkpoint& c) { return policy::Actor(c.policy, c.normalizer); }
+
+FrozenPolicy frozenOf(const std::string& path) {
+  const policy::Checkpoint c = policy::loadCheckpoint(path);
+  return {actorOf(c), c.layout};
+}
 
 /// The corridor phase's environments, sharing one fleet pool (built once, read-only).
 std::vector<std::unique_ptr<CorridorEnv>> corridorEnvs(const PhaseSpec& spec,
@@ -220,6 +227,10 @@ PhaseSpec corridorPhase(const std::string& corridor_file, const std::string& pol
 PhaseResult trainPhase(const PhaseSpec& spec, const TrainOptions& options,
                        const ProgressFn& progress) {
   const auto t0 = std::chrono::steady_clock::now();
+  for (const std::string& path : {spec.output, spec.log_csv}) {
+    const std::filesystem::path dir = std::filesystem::path(path).parent_path();
+    if (!dir.empty()) std::filesystem::create_directories(dir);
+  }
   const bool corridor = spec.phase == Phase::kCorridor;
   if (corridor && spec.init_checkpoint.empty()) {
     throw std::runtime_error("the corridor phase fine-tunes a Hero: init_checkpoint is empty");
@@ -231,6 +242,8 @@ PhaseResult trainPhase(const PhaseSpec& spec, const TrainOptions& options,
   // Corridor observations are in the template frame: the checkpoint keeps the schema of the
   // Hero it fine-tunes.
   std::vector<policy::FeatureInfo> init_features;
+  ObservationLayout layout = spec.layout;
+  if (!spec.init_checkpoint.empty()) layout = policy::loadCheckpoint(spec.init_checkpoint).layout;
   if (corridor) {
     const policy::Checkpoint init = policy::loadCheckpoint(spec.init_checkpoint);
     init_features = init.features;
@@ -238,19 +251,37 @@ PhaseResult trainPhase(const PhaseSpec& spec, const TrainOptions& options,
     for (auto& e : corridor_envs) raw.push_back(e.get());
   } else {
     const scenario::Scenario s = scenario::loadScenario(spec.scenario_file);
-    world = std::make_shared<const World>(scenario::buildWorld(s, spec.scenario_file));
+    World base = scenario::buildWorld(s, spec.scenario_file);
+    WorldSampler sampler;
+    if (s.has_encounters()) {
+      auto generator =
+          std::make_shared<const scenario::EncounterGenerator>(s, base, spec.scenario_file);
+      sampler = [generator](std::uint64_t seed) { return generator->generate(seed); };
+      // The schema's bounds and the first reset need a complete World: the first encounter.
+      base = *generator->generate(0);
+    }
+    world = std::make_shared<const World>(std::move(base));
     for (int i = 0; i < std::max(1, options.envs); ++i) {
-      envs.push_back(std::make_unique<UtmEnv>(world, spec.phase));
+      envs.push_back(std::make_unique<UtmEnv>(world, spec.phase, RewardConfig{}, layout));
+      if (sampler) envs.back()->setWorldSampler(sampler);
       raw.push_back(envs.back().get());
     }
   }
   if (!spec.hero_checkpoint.empty()) {
-    const policy::Checkpoint hero = policy::loadCheckpoint(spec.hero_checkpoint);
-    for (auto& e : envs) e->setHeroPolicy(actorOf(hero));
+    const FrozenPolicy hero = frozenOf(spec.hero_checkpoint);
+    for (auto& e : envs) e->setHeroPolicy(hero);
   }
   if (!spec.adversary_checkpoint.empty()) {
-    const policy::Checkpoint adv = policy::loadCheckpoint(spec.adversary_checkpoint);
-    for (auto& e : envs) e->setAdversaryPolicy(actorOf(adv));
+    const FrozenPolicy adv = frozenOf(spec.adversary_checkpoint);
+    for (auto& e : envs) e->setAdversaryPolicy(adv);
+  }
+  if (!spec.adversary_population.empty() || !spec.pursuit_leads.empty()) {
+    std::vector<Opponent> population;
+    for (const double lead : spec.pursuit_leads) population.push_back({std::nullopt, lead});
+    for (const std::string& path : spec.adversary_population) {
+      population.push_back({frozenOf(path), 0.0});
+    }
+    for (auto& e : envs) e->setAdversaryPopulation(population);
   }
 
   PpoConfig cfg = options.ppo;
@@ -289,7 +320,9 @@ PhaseResult trainPhase(const PhaseSpec& spec, const TrainOptions& options,
     policy::Checkpoint ck;
     ck.role = hero_learns ? policy::PolicyRole::kHero : policy::PolicyRole::kAdversary;
     trainer.exportTo(ck);
-    ck.features = corridor ? init_features : schemaOf(*world, spec.phase);
+    ck.layout = layout;
+    ck.features = corridor ? init_features : schemaOf(*world, spec.phase, layout);
+    ck.provenance.rounds = spec.rounds;
     ck.provenance.command_line = options.command_line;
     ck.provenance.seed = options.seed;
     ck.provenance.git_commit = options.git_commit;

@@ -13,6 +13,7 @@
 
 #include "training/ppo.h"
 #include "training/rewards.h"
+#include "utm/observation_layout.h"
 
 namespace utm::training {
 
@@ -32,6 +33,15 @@ struct PhaseSpec {
   /// k < pool_seeds (clear of the seeds `utm sweep` evaluates: corridor seed + 0..N-1).
   std::vector<int> pool_flights;
   int pool_seeds = 0;
+  /// Observation layout of a network trained from scratch (with init_checkpoint the
+  /// checkpoint's own layout is kept).
+  ObservationLayout layout = ObservationLayout::kPaper;
+  /// s1, s2: adversary population instead of adversary_checkpoint: trained Adversaries (paths)
+  /// and scripted pursuers (one per lead time [s]); each episode flies one of them, uniformly.
+  std::vector<std::string> adversary_population;
+  std::vector<double> pursuit_leads;
+  /// Provenance lines of earlier rounds of a multi-round curriculum (Provenance::rounds).
+  std::vector<std::string> rounds;
 };
 
 /// Options shared by every phase.

@@ -8,6 +8,8 @@
 #include "policy/controller_factory.h"
 #include "policy/episode_runner.h"
 #include "policy/policy_controller.h"
+#include "policy/scripted_controllers.h"
+#include "scenarios/encounter_generator.h"
 #include "scenarios/loader.h"
 #include "scenarios/world_builder.h"
 #include "utm/rng.h"
@@ -30,12 +32,23 @@ policy::EpisodeStats evaluate(const EvalSpec& spec) {
       controllers[i] = std::make_unique<policy::PolicyController>(hero, spec.greedy);
     } else if (adversary) {
       controllers[i] = std::make_unique<policy::PolicyController>(*adversary, spec.greedy);
+    } else if (spec.pursuit_lead_s) {
+      controllers[i] = std::make_unique<policy::PursuitInterceptor>(*spec.pursuit_lead_s);
     }
+  }
+  std::unique_ptr<scenario::EncounterGenerator> encounters;
+  if (s.has_encounters()) {
+    encounters = std::make_unique<scenario::EncounterGenerator>(s, world, spec.scenario_file);
   }
   const auto raw = policy::rawPointers(controllers);
   policy::EpisodeStats stats;
   for (int k = 0; k < spec.episodes; ++k) {
-    stats.add(policy::runEpisode(world, raw, deriveSeed(spec.seed, static_cast<std::uint64_t>(k))));
+    const std::uint64_t seed = deriveSeed(spec.seed, static_cast<std::uint64_t>(k));
+    if (encounters) {
+      stats.add(policy::runEpisode(*encounters->generate(seed), raw, seed));
+    } else {
+      stats.add(policy::runEpisode(world, raw, seed));
+    }
   }
   return stats;
 }

@@ -1,8 +1,11 @@
-// Evaluation of trained policies on the paper's four settings (Table I): the Hero (and the
-// Friend, which flies the same Hero policy) and the Adversary are flown by checkpoints.
+// Evaluation of trained policies on the paper's four settings (Table I) and on generated
+// encounters (files with `encounters`: episode k flies the encounter of its seed): the Hero
+// (and the Friend, which flies the same Hero policy) and the Adversary are flown by
+// checkpoints.
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "policy/episode_stats.h"
@@ -17,6 +20,9 @@ struct EvalSpec {
   int episodes = 200;                ///< >= 1
   std::uint64_t seed = 1;            ///< episode k uses deriveSeed(seed, k)
   bool greedy = true;                ///< argmax actions (false: sampled from pi)
+  /// When set (and adversary_checkpoint is empty), the Adversary flies the scripted pursuit
+  /// with this lead time [s] instead of the scenario's own controller.
+  std::optional<double> pursuit_lead_s;
 };
 
 /// Runs the episodes and aggregates them. Throws ScenarioError / std::runtime_error on bad

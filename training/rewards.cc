@@ -45,7 +45,7 @@ double heroReward(Phase phase, const RewardConfig& c, const World& world, const 
     r += 1.0 / ((s.pos[h] - hero.goal).norm() + 1.0) - c.p1_step_penalty;
     if (s.outcome == EpisodeStatus::kGoalReached) {
       r += c.p1_goal + c.p1_speed_bonus * (world.sim.max_steps - s.step);
-    } else if (s.outcome == EpisodeStatus::kTimeout) {
+    } else if (s.outcome == EpisodeStatus::kTimeout && c.time_observed) {
       r += c.p1_timeout;
     } else if (s.outcome == EpisodeStatus::kCollision) {
       r += c.p1_collision;
@@ -78,7 +78,7 @@ double adversaryReward(const RewardConfig& c, const World& world, const RewardMe
     }
   } else if (s.outcome == EpisodeStatus::kGoalReached) {
     r += c.p2_hero_goal;
-  } else if (s.outcome == EpisodeStatus::kTimeout) {
+  } else if (s.outcome == EpisodeStatus::kTimeout && c.time_observed) {
     r += c.p2_timeout;
   }
   return r;

@@ -8,12 +8,13 @@
 // descending, which is how a route-following Hero learns "takeoff, cruise, landing" in order.
 //
 // Phase 1 (Hero, goal seeking):   10 * progress + 1 / (d_goal + 1) - 0.05 per step;
-//                                 goal: +200 + 5 * remaining steps; timeout: -20;
+//                                 goal: +200 + 5 * remaining steps; timeout: -20 (only when the
+//                                 time to go is observed, RewardConfig::time_observed);
 //                                 collision (friend / obstacle; not specified by the paper): -20.
 // Phase 2 (Adversary):            10 * (d_prev - d_now) + 1 / (d_now + 1) per step (d = distance
 //                                 to the Hero); collision with the Hero: +200, +100 more when the
 //                                 Hero is in the cruise zone; Hero reaches its goal: -50;
-//                                 timeout: -20.
+//                                 timeout: -20 (only when the time to go is observed).
 // Phase 3 (Hero, S1 and S2):      10 * progress + 0.5 survival per step; goal +500; collision
 //                                 -300; separation shaping while the adversary is within
 //                                 separation_shaping (10 m): -separation_weight * (1 - d / 10 m)
@@ -51,6 +52,10 @@ struct RewardConfig {
   double p3_collision = -300.0;    ///< Phase 3 collision
   double p3_survival = 0.5;        ///< Phase 3 per step
   double separation_weight = 2.0;  ///< Phase 3 shaping scale per step
+  /// The learner observes its time to go (ego layout): the step limit is then a terminal state
+  /// carrying the timeout penalties. Without it (the paper's layout) a timeout is a time-limit
+  /// truncation and carries no penalty (UtmEnv sets this from the layout).
+  bool time_observed = false;
 };
 
 /// What the reward needs from the state before a step (Hero-centred).

@@ -3,14 +3,18 @@
 #include <stdexcept>
 
 #include "utm/actions.h"
-#include "utm/feature_schema.h"
-#include "utm/observation.h"
+#include "utm/rng.h"
 #include "utm/step.h"
 
 namespace utm::training {
 
-UtmEnv::UtmEnv(std::shared_ptr<const World> world, Phase phase, RewardConfig rewards)
-    : world_(std::move(world)), phase_(phase), rewards_(rewards) {
+namespace {
+constexpr std::uint64_t kOpponentSalt = 0x0990'0e47'0000'0001ull;
+}  // namespace
+
+UtmEnv::UtmEnv(std::shared_ptr<const World> world, Phase phase, RewardConfig rewards,
+               ObservationLayout layout)
+    : world_(std::move(world)), phase_(phase), rewards_(rewards), layout_(layout) {
   if (!world_ || world_->hero < 0) {
     throw std::invalid_argument("training environment needs a scenario with a HERO agent");
   }
@@ -21,27 +25,38 @@ UtmEnv::UtmEnv(std::shared_ptr<const World> world, Phase phase, RewardConfig rew
     throw std::invalid_argument(std::string("phase ") + phaseName(phase_) +
                                 " needs a scenario with an ADVERSARY agent");
   }
+  rewards_.time_observed = layout_ == ObservationLayout::kEgo;
   actions_.assign(world_->size(), 0);
-  scratch_.assign(kHeroObsDim, 0.0f);
+  population_.push_back(Opponent{});
   state_ = resetState(*world_, 1);
 }
 
 int UtmEnv::learner() const { return phase_ == Phase::kPhase2 ? world_->adversary : world_->hero; }
 
-int UtmEnv::obsDim() const { return phase_ == Phase::kPhase2 ? kAdversaryObsDim : kHeroObsDim; }
+int UtmEnv::obsDim() const {
+  return phase_ == Phase::kPhase2 ? adversaryObsDim(layout_) : heroObsDim(layout_);
+}
 
 int UtmEnv::numActions() const { return kNumActions; }
 
-void UtmEnv::setHeroPolicy(const policy::Actor& actor) { hero_policy_.emplace(actor); }
+void UtmEnv::setWorldSampler(WorldSampler sampler) { sampler_ = std::move(sampler); }
+void UtmEnv::setHeroPolicy(FrozenPolicy hero) { hero_policy_.emplace(std::move(hero)); }
 void UtmEnv::setFriendPolicy(const policy::Actor& actor) { friend_policy_.emplace(actor); }
-void UtmEnv::setAdversaryPolicy(const policy::Actor& actor) { adversary_policy_.emplace(actor); }
+void UtmEnv::setAdversaryPolicy(FrozenPolicy adversary) {
+  setAdversaryPopulation({Opponent{std::move(adversary), 0.5}});
+}
+void UtmEnv::setAdversaryPopulation(std::vector<Opponent> population) {
+  if (population.empty()) throw std::invalid_argument("UtmEnv: empty adversary population");
+  population_ = std::move(population);
+}
 
 void UtmEnv::observeLearner(std::span<float> obs) const {
   const World& w = *world_;
   if (phase_ == Phase::kPhase2) {
-    buildAdversaryObservation(w, state_, w.adversary, w.adversaryTarget(w.adversary), obs);
+    buildAdversaryObservation(layout_, w, state_, w.adversary, w.adversaryTarget(w.adversary),
+                              obs);
   } else {
-    buildHeroObservation(w, state_, w.hero, w.adversary, w.friend_, obs);
+    buildHeroObservation(layout_, w, state_, w.hero, w.adversary, w.friend_, obs);
   }
 }
 
@@ -49,22 +64,32 @@ int UtmEnv::otherAction(int i) {
   const World& w = *world_;
   const Role role = w.agents[i].role;
   if (role == Role::kAdversary) {
-    if (!adversary_policy_) return pursuit_.act(w, state_, i, scripted_rng_);
-    scratch_.resize(kAdversaryObsDim);
-    buildAdversaryObservation(w, state_, i, w.adversaryTarget(i), scratch_);
-    return adversary_policy_->greedy(scratch_);
+    Opponent& o = population_[static_cast<std::size_t>(opponent_)];
+    if (!o.policy) return policy::PursuitInterceptor(o.pursuit_lead_s).act(w, state_, i, scripted_rng_);
+    scratch_.resize(adversaryObsDim(o.policy->layout));
+    buildAdversaryObservation(o.policy->layout, w, state_, i, w.adversaryTarget(i), scratch_);
+    return o.policy->actor.greedy(scratch_);
   }
   // Hero (phase 2) or a Friend: the Hero observation from the drone's own point of view.
-  std::optional<policy::Actor>& actor =
-      (role == Role::kHero || phase_ == Phase::kPhase2) ? hero_policy_ : friend_policy_;
-  if (!actor) return route_follower_.act(w, state_, i, scripted_rng_);
   const int partner = i == w.hero ? w.friend_ : w.hero;
-  scratch_.resize(kHeroObsDim);
-  buildHeroObservation(w, state_, i, w.adversary, partner, scratch_);
-  return actor->greedy(scratch_);
+  if (role == Role::kHero || phase_ == Phase::kPhase2) {
+    if (!hero_policy_) return route_follower_.act(w, state_, i, scripted_rng_);
+    scratch_.resize(heroObsDim(hero_policy_->layout));
+    buildHeroObservation(hero_policy_->layout, w, state_, i, w.adversary, partner, scratch_);
+    return hero_policy_->actor.greedy(scratch_);
+  }
+  if (!friend_policy_) return route_follower_.act(w, state_, i, scripted_rng_);
+  scratch_.resize(heroObsDim(layout_));
+  buildHeroObservation(layout_, w, state_, i, w.adversary, partner, scratch_);
+  return friend_policy_->greedy(scratch_);
 }
 
 void UtmEnv::reset(std::uint64_t seed, std::span<float> obs) {
+  if (sampler_) world_ = sampler_(seed);
+  actions_.assign(world_->size(), 0);
+  const double u = counterUniform(seed ^ kOpponentSalt, 0);
+  opponent_ = std::min(static_cast<int>(population_.size()) - 1,
+                       static_cast<int>(u * static_cast<double>(population_.size())));
   state_ = resetState(*world_, seed);
   observeLearner(obs);
 }
@@ -80,9 +105,10 @@ StepResult UtmEnv::step(int action, std::span<float> obs) {
   utm::step(w, state_, actions_);
   StepResult r;
   r.reward = static_cast<float>(stepReward(phase_, rewards_, w, before, state_));
-  r.terminated =
-      state_.outcome == EpisodeStatus::kGoalReached || state_.outcome == EpisodeStatus::kCollision;
-  r.truncated = state_.outcome == EpisodeStatus::kTimeout;
+  const bool timeout = state_.outcome == EpisodeStatus::kTimeout;
+  r.terminated = state_.outcome == EpisodeStatus::kGoalReached ||
+                 state_.outcome == EpisodeStatus::kCollision || (timeout && rewards_.time_observed);
+  r.truncated = timeout && !rewards_.time_observed;
   observeLearner(obs);
   return r;
 }
@@ -98,6 +124,7 @@ EpisodeInfo UtmEnv::episodeInfo() const {
   for (int p : state_.passes) passes += p;
   info.values["passes"] = passes;
   info.values["geofence"] = state_.geofence_hits[world_->hero];
+  info.values["opponent"] = opponent_;
   return info;
 }
 

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "utm/ego_observation.h"
 #include "utm/encounter.h"
 #include "utm/route_progress.h"
 
@@ -25,8 +26,7 @@ void bearing(const Vec3& rel, const Vec3& h, float& sin_out, float& cos_out) {
 }
 
 bool visible(const World& world, const SimState& state, int self, int other) {
-  return other >= 0 && other != self && state.flying(other) &&
-         (state.pos[other] - state.pos[self]).norm() <= world.sensors.camera_range;
+  return cameraSees(world, state, self, other);
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 
 #include "utm/actions.h"
 #include "utm/closest_approach.h"
+#include "utm/rng.h"
 #include "utm/route_progress.h"
 #include "utm/velocity_command.h"
 
@@ -17,6 +18,9 @@ namespace {
 // Below this many drones the swept pair test runs over all pairs; above it a spatial grid
 // finds the candidates (both give the same contacts).
 constexpr int kBruteForcePairs = 64;
+
+// Salt of the gust stream within each drone's noise key (utm/sim_state.h).
+constexpr std::uint64_t kGustSalt = 0x6a57'0000'0000'0001ull;
 
 // The move segment [a, b] touches an obstacle. OctoMap cells (World::octomap_obstacles) are
 // tested at points spaced at most half a voxel apart along the segment.
@@ -53,6 +57,16 @@ void moveAll(const World& world, SimState& s, std::span<const int> actions,
         (raw >= 0 && raw < kNumActions) ? static_cast<Action>(raw) : Action::kForwardLevel;
     const ActionFrame frame = makeActionFrame(referenceDirection(world, s, i), s.heading[i]);
     s.planned[i] = s.pos[i] + actionDisplacement(a, frame, sim.move_delta);
+  }
+  if (sim.gust_sigma > 0.0) {
+    const auto base = 3 * static_cast<std::uint64_t>(s.step);
+    for (int i = 0; i < n; ++i) {
+      if (!s.moving[i]) continue;
+      for (int k = 0; k < 3; ++k) {
+        s.planned[i][k] += sim.gust_sigma * counterNormal(s.noise_key[i] ^ kGustSalt,
+                                                          base + static_cast<std::uint64_t>(k));
+      }
+    }
   }
   s.prev_pos = s.pos;
   for (int i = 0; i < n; ++i) {

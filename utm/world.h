@@ -42,6 +42,9 @@ struct SimParams {
   double cruise_altitude = 10.5;     ///< Hero/Friend cruise altitude [m]
   CollisionScope collision_scope = CollisionScope::kHeroPairs;  ///< pairs that can collide
   VelocityLimits velocity;  ///< envelope of drones with ActionMode::kVelocity
+  /// Wind gusts: std-dev per axis of a random displacement added to every move [m per step],
+  /// >= 0, drawn from each drone's own counter stream (0: calm, the paper).
+  double gust_sigma = 0.0;
 };
 
 /// How a drone is commanded each step.
@@ -57,6 +60,8 @@ struct SensorParams {
   double gps_sigma = 0.0;      ///< std-dev of own-position noise per axis [m], >= 0
   bool v2v = true;             ///< Friend state shared with the Hero by V2V
   double ttc_cap = 10.0;       ///< TTC reported when not on a collision course [s], > 0
+  /// Probability per step and drone that the camera misses every intruder, in [0, 1).
+  double camera_dropout = 0.0;
 };
 
 /// Adversary rules.

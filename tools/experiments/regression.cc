@@ -12,6 +12,7 @@
 #include "scenarios/corridor_builder.h"
 #include "scenarios/corridor_loader.h"
 #include "scenarios/file_kind.h"
+#include "scenarios/encounter_generator.h"
 #include "scenarios/loader.h"
 #include "scenarios/world_builder.h"
 #include "tools/experiments/checksum.h"
@@ -43,9 +44,12 @@ std::map<std::string, std::string> checkpointsOf(const scenario::Scenario& s,
 
 CaseRun runThreeAgent(const fs::path& file) {
   const scenario::Scenario s = scenario::loadScenario(file);
-  const World world = scenario::buildWorld(s, file.string());
+  World world = scenario::buildWorld(s, file.string());
   auto owned = policy::makeControllers(s, world);
   const auto ctrls = policy::rawPointers(owned);
+  if (s.has_encounters()) {
+    world = *scenario::EncounterGenerator(s, world, file.string()).generate(world.seed);
+  }
   const policy::EpisodeSummary e = policy::runEpisode(world, ctrls, world.seed);
   CaseRun run;
   run.metrics = {{"outcome", static_cast<double>(e.outcome)},

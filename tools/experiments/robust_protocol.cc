@@ -1,0 +1,80 @@
+#include "tools/experiments/robust_protocol.h"
+
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <stdexcept>
+
+#include "training/evaluation.h"
+
+namespace utm::experiments {
+
+std::vector<std::string> robustPopulation(const std::string& policy_dir) {
+  std::vector<std::string> out;
+  for (int k = 1;; ++k) {
+    const std::string path = fmt::format("{}/robust/adversary_r{}.ckpt", policy_dir, k);
+    if (!std::filesystem::exists(path)) break;
+    out.push_back(path);
+  }
+  return out;
+}
+
+RobustRow robustRow(std::string key, std::string label, const policy::EpisodeStats& s) {
+  RobustRow row;
+  row.key = std::move(key);
+  row.label = std::move(label);
+  row.episodes = s.episodes;
+  row.goal = wilsonInterval(s.goals, s.episodes);
+  row.collision = wilsonInterval(s.collisions, s.episodes);
+  row.timeout = wilsonInterval(s.timeouts, s.episodes);
+  return row;
+}
+
+std::vector<RobustRow> runRobustProtocol(const RobustConfig& c,
+                                         const std::function<void(int, int)>& on_row) {
+  if (c.episodes < 1) throw std::invalid_argument("robust protocol: episodes must be >= 1");
+  struct Opp {
+    std::string key, label, checkpoint;
+    double lead = 0;
+  };
+  std::vector<Opp> opponents;
+  for (const double lead : c.pursuit_leads) {
+    opponents.push_back({fmt::format("pursuit_{:g}s", lead),
+                         fmt::format("scripted pursuit, lead {:g} s", lead), "", lead});
+  }
+  for (const std::string& path : c.adversaries) {
+    const std::string stem = std::filesystem::path(path).stem().string();
+    opponents.push_back({stem, "trained " + stem, path, 0});
+  }
+  const int modes = c.sampled ? 2 : 1;
+  const int total = static_cast<int>(opponents.size()) * modes;
+  std::vector<RobustRow> rows;
+  policy::EpisodeStats pooled[2];
+  int done = 0;
+  for (int m = 0; m < modes; ++m) {
+    const bool greedy = m == 0;
+    for (const Opp& o : opponents) {
+      training::EvalSpec spec;
+      spec.scenario_file = c.scenario;
+      spec.hero_checkpoint = c.hero;
+      spec.adversary_checkpoint = o.checkpoint;
+      if (o.checkpoint.empty()) spec.pursuit_lead_s = o.lead;
+      spec.episodes = c.episodes;
+      spec.seed = c.seed;
+      spec.greedy = greedy;
+      const policy::EpisodeStats s = training::evaluate(spec);
+      pooled[m].episodes += s.episodes;
+      pooled[m].goals += s.goals;
+      pooled[m].collisions += s.collisions;
+      pooled[m].timeouts += s.timeouts;
+      rows.push_back(robustRow(greedy ? o.key : o.key + "_sampled",
+                               o.label + (greedy ? "" : " (sampled Hero)"), s));
+      if (on_row) on_row(++done, total);
+    }
+  }
+  rows.push_back(robustRow("pooled", "all opponents", pooled[0]));
+  if (c.sampled) rows.push_back(robustRow("pooled_sampled", "all opponents (sampled Hero)", pooled[1]));
+  return rows;
+}
+
+}  // namespace utm::experiments

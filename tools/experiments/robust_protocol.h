@@ -1,0 +1,46 @@
+// The robust evaluation protocol (`utm evaluate --protocol robust`): a Hero on generated
+// encounters (scenarios/stock/robust.pbtxt by default) against every opponent of the robust
+// curriculum's population — the scripted pursuers and each round's trained Adversary — on
+// held-out seeds (the evaluation seed stream is disjoint from training's), greedy and sampled,
+// every rate with its Wilson 95 % interval. The pooled row sums all opponents.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "policy/episode_stats.h"
+#include "tools/experiments/wilson.h"
+
+namespace utm::experiments {
+
+struct RobustConfig {
+  std::string scenario = "scenarios/stock/robust.pbtxt";  ///< a file with `encounters`
+  std::string hero = "policy/hero_robust.ckpt";           ///< flies Hero and Friend
+  std::vector<std::string> adversaries;  ///< trained opponents (default: policy/robust/adversary_r*)
+  std::vector<double> pursuit_leads = {0.0, 0.5, 1.0};  ///< scripted opponents [s]
+  int episodes = 1000;                                  ///< encounters per opponent, >= 1
+  std::uint64_t seed = 7'000'001;  ///< base of the held-out seeds (deriveSeed(seed, k))
+  bool sampled = true;             ///< also run with sampled Hero actions
+};
+
+/// Rates of one row with their intervals.
+struct RobustRow {
+  std::string key;    ///< JSON key, e.g. "pursuit_0.5s", "adversary_r2_sampled", "pooled"
+  std::string label;  ///< printed label
+  long episodes = 0;
+  RateInterval goal, collision, timeout;
+};
+
+/// The trained adversaries of `policy_dir`/robust (adversary_r1.ckpt, r2, ... while present).
+std::vector<std::string> robustPopulation(const std::string& policy_dir);
+
+/// Runs every (opponent, action mode) row, then the pooled rows. `on_row(done, total)`.
+std::vector<RobustRow> runRobustProtocol(const RobustConfig& config,
+                                         const std::function<void(int, int)>& on_row = {});
+
+/// The row of `stats` (rates and intervals).
+RobustRow robustRow(std::string key, std::string label, const policy::EpisodeStats& stats);
+
+}  // namespace utm::experiments

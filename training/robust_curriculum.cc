@@ -1,0 +1,89 @@
+#include "training/robust_curriculum.h"
+
+#include <fmt/format.h>
+
+#include <stdexcept>
+
+namespace utm::training {
+
+namespace {
+
+std::string roundPath(const RobustPlan& p, const char* who, int k) {
+  return fmt::format("{}/robust/{}_r{}.ckpt", p.policy_dir, who, k);
+}
+
+std::string logPath(const RobustPlan& p, const char* who, int k) {
+  return fmt::format("{}/robust/train_{}_r{}.csv", p.policy_dir, who, k);
+}
+
+std::string leads(const RobustPlan& p) {
+  std::string out;
+  for (const double l : p.pursuit_leads) out += fmt::format("{}pursuit({:g} s)", out.empty() ? "" : ", ", l);
+  return out;
+}
+
+}  // namespace
+
+std::vector<PhaseSpec> robustCurriculum(const RobustPlan& plan) {
+  if (plan.rounds < 1) throw std::invalid_argument("the robust curriculum needs rounds >= 1");
+  std::vector<PhaseSpec> out;
+  std::vector<std::string> history;
+  PhaseSpec hero0;
+  hero0.phase = Phase::kScenario2;
+  hero0.scenario_file = plan.scenario_file;
+  hero0.episodes = plan.hero_episodes0;
+  hero0.learning_rate = 3e-4;
+  hero0.output = roundPath(plan, "hero", 0);
+  hero0.log_csv = logPath(plan, "hero", 0);
+  hero0.layout = ObservationLayout::kEgo;
+  hero0.pursuit_leads = plan.pursuit_leads;
+  history.push_back(fmt::format("round 0: hero from scratch, {} episodes vs {}",
+                                plan.hero_episodes0, leads(plan)));
+  hero0.rounds = history;
+  out.push_back(hero0);
+  std::vector<std::string> population;
+  for (int k = 1; k <= plan.rounds; ++k) {
+    PhaseSpec adv;
+    adv.phase = Phase::kPhase2;
+    adv.scenario_file = plan.scenario_file;
+    adv.episodes = plan.adversary_episodes;
+    adv.learning_rate = 3e-4;
+    adv.output = roundPath(plan, "adversary", k);
+    adv.log_csv = logPath(plan, "adversary", k);
+    adv.layout = ObservationLayout::kEgo;
+    adv.hero_checkpoint = roundPath(plan, "hero", k - 1);
+    if (k > 1) adv.init_checkpoint = roundPath(plan, "adversary", k - 1);
+    history.push_back(fmt::format("round {}: adversary {} vs frozen hero_r{}, {} episodes", k,
+                                  k > 1 ? fmt::format("from adversary_r{}", k - 1) : "fresh",
+                                  k - 1, plan.adversary_episodes));
+    adv.rounds = history;
+    out.push_back(adv);
+    population.push_back(adv.output);
+
+    PhaseSpec hero;
+    hero.phase = Phase::kScenario2;
+    hero.scenario_file = plan.scenario_file;
+    hero.episodes = plan.hero_episodes;
+    hero.learning_rate = 1e-4;
+    hero.output = roundPath(plan, "hero", k);
+    hero.log_csv = logPath(plan, "hero", k);
+    hero.init_checkpoint = roundPath(plan, "hero", k - 1);
+    hero.pursuit_leads = plan.pursuit_leads;
+    hero.adversary_population = population;
+    std::string names;
+    for (int j = 1; j <= k; ++j) names += fmt::format(", adversary_r{}", j);
+    history.push_back(fmt::format("round {}: hero from hero_r{}, {} episodes vs {}{}", k, k - 1,
+                                  plan.hero_episodes, leads(plan), names));
+    hero.rounds = history;
+    out.push_back(hero);
+  }
+  return out;
+}
+
+std::string robustHeroPath(const RobustPlan& plan) { return plan.policy_dir + "/hero_robust.ckpt"; }
+
+std::string robustAdversaryPath(const RobustPlan& plan) {
+  return plan.policy_dir + "/adversary_robust.ckpt";
+}
+
+}  // namespace utm::training

@@ -1,0 +1,42 @@
+// The robust curriculum (`utm train --robust`): a Hero that must avoid any attacker rather than
+// remember one trajectory. Every phase trains on generated encounters (scenarios/
+// encounter_generator.h) with the ego-centric observation (utm/ego_observation.h):
+//
+//   round 0   Hero from scratch against scripted pursuers (lead times 0, 0.5, 1 s);
+//   round k   (k = 1..rounds) an Adversary, initialised from the previous round's (fresh in
+//             round 1), trains against the frozen Hero of round k-1 to find its holes; then
+//             the Hero of round k-1 is fine-tuned against the population of every Adversary so
+//             far plus the scripted pursuers (fictitious play: each episode draws one opponent).
+//
+// Checkpoints go to <policy_dir>/robust/{hero,adversary}_r<k>.ckpt; the final Hero is copied to
+// <policy_dir>/hero_robust.ckpt and the last Adversary to <policy_dir>/adversary_robust.ckpt.
+// Each Hero checkpoint lists the rounds before it in Provenance::rounds.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "training/curriculum.h"
+
+namespace utm::training {
+
+/// What the robust curriculum trains.
+struct RobustPlan {
+  std::string scenario_file = "scenarios/stock/robust.pbtxt";  ///< a file with `encounters`
+  std::string policy_dir = "policy";
+  int rounds = 3;                          ///< adversarial rounds after round 0, >= 1
+  std::uint64_t hero_episodes0 = 12000;    ///< round 0 Hero episodes
+  std::uint64_t adversary_episodes = 4000;  ///< per round
+  std::uint64_t hero_episodes = 8000;      ///< per round
+  std::vector<double> pursuit_leads = {0.0, 0.5, 1.0};  ///< scripted pursuers [s]
+};
+
+/// The phases of `plan` in training order (their rounds provenance filled in as they will be
+/// when trained in this order).
+std::vector<PhaseSpec> robustCurriculum(const RobustPlan& plan);
+
+/// Path of the final Hero / Adversary of `plan`.
+std::string robustHeroPath(const RobustPlan& plan);
+std::string robustAdversaryPath(const RobustPlan& plan);
+
+}  // namespace utm::training
