@@ -22,6 +22,7 @@ struct TrainCliOptions {
   bool curriculum = false;
   bool robust = false;
   int rounds = 3;
+  double entropy = 0.01;
   std::string robust_scenario = "scenarios/stock/robust.pbtxt";
   std::uint64_t episodes = 0;
   double episode_scale = 1.0;
@@ -52,6 +53,7 @@ int runTrain(const TrainCliOptions& o, const std::string& command_line) {
     plan.scenario_file = o.robust_scenario;
     plan.policy_dir = o.policy_dir;
     plan.rounds = o.rounds;
+    plan.entropy_coef = o.entropy;
     const auto scaled = [&](std::uint64_t n) {
       return std::max<std::uint64_t>(1, std::llround(static_cast<double>(n) * o.episode_scale));
     };
@@ -132,6 +134,8 @@ void addTrainCommand(CLI::App& app, int& exit_code) {
                 "Train the robust curriculum: a Hero on generated encounters with the ego-centric "
                 "observation, then adversarial rounds (docs/robust.md)");
   cmd->add_option("--rounds", o->rounds, "--robust: adversarial rounds after round 0")
+      ->capture_default_str();
+  cmd->add_option("--entropy", o->entropy, "--robust: PPO entropy coefficient")
       ->capture_default_str();
   cmd->add_option("--robust-scenario", o->robust_scenario,
                   "--robust: scenario file with generated encounters")

@@ -262,7 +262,7 @@ PhaseResult trainPhase(const PhaseSpec& spec, const TrainOptions& options,
     }
     world = std::make_shared<const World>(std::move(base));
     for (int i = 0; i < std::max(1, options.envs); ++i) {
-      envs.push_back(std::make_unique<UtmEnv>(world, spec.phase, RewardConfig{}, layout));
+      envs.push_back(std::make_unique<UtmEnv>(world, spec.phase, spec.rewards, layout));
       if (sampler) envs.back()->setWorldSampler(sampler);
       raw.push_back(envs.back().get());
     }
@@ -286,6 +286,7 @@ PhaseResult trainPhase(const PhaseSpec& spec, const TrainOptions& options,
 
   PpoConfig cfg = options.ppo;
   cfg.learning_rate = spec.learning_rate;
+  if (spec.entropy_coef) cfg.entropy_coef = *spec.entropy_coef;
   cfg.seed = deriveSeed(options.seed, static_cast<std::uint64_t>(spec.phase));
   cfg.num_threads = std::clamp(options.threads, 1, static_cast<int>(raw.size()));
   PpoTrainer trainer(raw, cfg);

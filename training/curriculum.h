@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -40,6 +41,10 @@ struct PhaseSpec {
   /// and scripted pursuers (one per lead time [s]); each episode flies one of them, uniformly.
   std::vector<std::string> adversary_population;
   std::vector<double> pursuit_leads;
+  /// Rewards of the learner (time_observed is set by the environment from the layout).
+  RewardConfig rewards;
+  /// PPO entropy coefficient of this phase (unset: TrainOptions::ppo's, the paper's 0.05).
+  std::optional<double> entropy_coef;
   /// Provenance lines of earlier rounds of a multi-round curriculum (Provenance::rounds).
   std::vector<std::string> rounds;
 };

@@ -24,6 +24,14 @@ const char* phaseName(Phase p) {
   return "?";
 }
 
+RewardConfig robustRewards() {
+  RewardConfig c;
+  c.progress_total = 100.0;
+  c.p3_survival = 0.0;
+  c.p3_timeout = -100.0;
+  return c;
+}
+
 RewardMemo rewardMemo(const World& world, const SimState& s) {
   RewardMemo m;
   const int h = world.hero;
@@ -40,7 +48,10 @@ double heroReward(Phase phase, const RewardConfig& c, const World& world, const 
   const int h = world.hero;
   const AgentSpec& hero = world.agents[h];
   const double remaining = remainingRouteLength(hero, s.waypoint[h], s.pos[h]);
-  double r = c.progress_per_m * (before.hero_remaining - remaining);
+  const double per_m = c.progress_total > 0.0 && hero.nominal_length > 0.0
+                           ? c.progress_total / hero.nominal_length
+                           : c.progress_per_m;
+  double r = per_m * (before.hero_remaining - remaining);
   if (phase == Phase::kPhase1) {
     r += 1.0 / ((s.pos[h] - hero.goal).norm() + 1.0) - c.p1_step_penalty;
     if (s.outcome == EpisodeStatus::kGoalReached) {
@@ -55,6 +66,7 @@ double heroReward(Phase phase, const RewardConfig& c, const World& world, const 
   r += c.p3_survival;
   if (s.outcome == EpisodeStatus::kGoalReached) r += c.p3_goal;
   if (s.outcome == EpisodeStatus::kCollision) r += c.p3_collision;
+  if (s.outcome == EpisodeStatus::kTimeout && c.time_observed) r += c.p3_timeout;
   const int a = world.adversary;
   if (a >= 0 && s.flying(a) && s.outcome == EpisodeStatus::kRunning) {
     const double d = (s.pos[a] - s.pos[h]).norm();

@@ -15,6 +15,7 @@
 //                                 to the Hero); collision with the Hero: +200, +100 more when the
 //                                 Hero is in the cruise zone; Hero reaches its goal: -50;
 //                                 timeout: -20 (only when the time to go is observed).
+// Robust curriculum (Hero):       robustRewards(): Phase 3 with progress normalised per mission.
 // Phase 3 (Hero, S1 and S2):      10 * progress + 0.5 survival per step; goal +500; collision
 //                                 -300; separation shaping while the adversary is within
 //                                 separation_shaping (10 m): -separation_weight * (1 - d / 10 m)
@@ -51,12 +52,21 @@ struct RewardConfig {
   double p3_goal = 500.0;          ///< Phase 3 goal
   double p3_collision = -300.0;    ///< Phase 3 collision
   double p3_survival = 0.5;        ///< Phase 3 per step
+  double p3_timeout = 0.0;         ///< Phase 3 timeout (only when time_observed; paper: none)
+  /// When > 0, progress pays this much for the whole nominal route instead of progress_per_m
+  /// per metre, so missions of any length are worth the same (generated encounters).
+  double progress_total = 0.0;
   double separation_weight = 2.0;  ///< Phase 3 shaping scale per step
   /// The learner observes its time to go (ego layout): the step limit is then a terminal state
   /// carrying the timeout penalties. Without it (the paper's layout) a timeout is a time-limit
   /// truncation and carries no penalty (UtmEnv sets this from the layout).
   bool time_observed = false;
 };
+
+/// The robust curriculum's Hero rewards: Phase 3's with progress worth 100 per mission
+/// (progress_total), no survival bonus (time is observed instead) and -100 for a timeout, so
+/// that goal (+500) and collision (-300) dominate on missions of any length.
+RewardConfig robustRewards();
 
 /// What the reward needs from the state before a step (Hero-centred).
 struct RewardMemo {

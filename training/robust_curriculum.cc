@@ -37,6 +37,8 @@ std::vector<PhaseSpec> robustCurriculum(const RobustPlan& plan) {
   hero0.log_csv = logPath(plan, "hero", 0);
   hero0.layout = ObservationLayout::kEgo;
   hero0.pursuit_leads = plan.pursuit_leads;
+  hero0.entropy_coef = plan.entropy_coef;
+  hero0.rewards = robustRewards();
   history.push_back(fmt::format("round 0: hero from scratch, {} episodes vs {}",
                                 plan.hero_episodes0, leads(plan)));
   hero0.rounds = history;
@@ -52,6 +54,7 @@ std::vector<PhaseSpec> robustCurriculum(const RobustPlan& plan) {
     adv.log_csv = logPath(plan, "adversary", k);
     adv.layout = ObservationLayout::kEgo;
     adv.hero_checkpoint = roundPath(plan, "hero", k - 1);
+    adv.entropy_coef = plan.entropy_coef;
     if (k > 1) adv.init_checkpoint = roundPath(plan, "adversary", k - 1);
     history.push_back(fmt::format("round {}: adversary {} vs frozen hero_r{}, {} episodes", k,
                                   k > 1 ? fmt::format("from adversary_r{}", k - 1) : "fresh",
@@ -70,6 +73,8 @@ std::vector<PhaseSpec> robustCurriculum(const RobustPlan& plan) {
     hero.init_checkpoint = roundPath(plan, "hero", k - 1);
     hero.pursuit_leads = plan.pursuit_leads;
     hero.adversary_population = population;
+    hero.entropy_coef = plan.entropy_coef;
+    hero.rewards = robustRewards();
     std::string names;
     for (int j = 1; j <= k; ++j) names += fmt::format(", adversary_r{}", j);
     history.push_back(fmt::format("round {}: hero from hero_r{}, {} episodes vs {}{}", k, k - 1,

@@ -283,5 +283,17 @@ TEST_F(CheckpointTest, WrongShapeIsAnError) {
   EXPECT_NO_THROW(parseCheckpoint(rewrap(payloadOf(good)), "ok"));
 }
 
+TEST_F(CheckpointTest, LayoutAndRoundsRoundTrip) {
+  Checkpoint c = sample();
+  EXPECT_EQ(loadCheckpoint((saveCheckpoint(path("p.ckpt"), c), path("p.ckpt"))).layout,
+            ObservationLayout::kPaper);
+  c.layout = ObservationLayout::kEgo;
+  c.provenance.rounds = {"round 0: hero", "round 1: adversary"};
+  saveCheckpoint(path("e.ckpt"), c);
+  const Checkpoint d = loadCheckpoint(path("e.ckpt"));
+  EXPECT_EQ(d.layout, ObservationLayout::kEgo);
+  EXPECT_EQ(d.provenance.rounds, c.provenance.rounds);
+}
+
 }  // namespace
 }  // namespace utm::policy

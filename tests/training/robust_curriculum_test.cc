@@ -1,0 +1,62 @@
+// A small version of `utm train --robust`: round 0 and one adversarial round at a few episodes
+// each, on the stock generated-encounter file.
+#include "training/robust_curriculum.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "policy/checkpoint.h"
+#include "utm/ego_observation.h"
+
+namespace utm::training {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST(RobustCurriculumTest, PhasesChainTheRoundsAndRecordThem) {
+  RobustPlan plan;
+  plan.policy_dir = "p";
+  plan.rounds = 3;
+  const auto specs = robustCurriculum(plan);
+  ASSERT_EQ(specs.size(), 7u);
+  EXPECT_EQ(specs[0].output, "p/robust/hero_r0.ckpt");
+  EXPECT_TRUE(specs[0].init_checkpoint.empty());
+  EXPECT_EQ(specs[5].phase, Phase::kPhase2);
+  EXPECT_EQ(specs[5].init_checkpoint, "p/robust/adversary_r2.ckpt");
+  EXPECT_EQ(specs[5].hero_checkpoint, "p/robust/hero_r2.ckpt");
+  EXPECT_EQ(specs[6].adversary_population.size(), 3u);
+  EXPECT_EQ(specs[6].pursuit_leads.size(), 3u);
+  EXPECT_EQ(specs[6].rounds.size(), 7u);
+}
+
+TEST(RobustCurriculumTest, SmallRunTrainsEgoPoliciesWithTheirRounds) {
+  const fs::path dir = fs::temp_directory_path() / "utm_robust_smoke";
+  fs::remove_all(dir);
+  RobustPlan plan;
+  plan.scenario_file = std::string(UTM_SOURCE_DIR) + "/scenarios/stock/robust.pbtxt";
+  plan.policy_dir = dir.string();
+  plan.rounds = 1;
+  plan.hero_episodes0 = 4;
+  plan.adversary_episodes = 3;
+  plan.hero_episodes = 3;
+  TrainOptions options;
+  options.ppo.episodes_per_update = 2;
+  for (const PhaseSpec& spec : robustCurriculum(plan)) {
+    const PhaseResult r = trainPhase(spec, options);
+    EXPECT_EQ(r.episodes, spec.episodes);
+  }
+  const policy::Checkpoint hero = policy::loadCheckpoint(dir / "robust/hero_r1.ckpt");
+  EXPECT_EQ(hero.layout, ObservationLayout::kEgo);
+  EXPECT_EQ(hero.obsDim(), kEgoHeroObsDim);
+  EXPECT_EQ(hero.features.size(), static_cast<std::size_t>(kEgoHeroObsDim));
+  ASSERT_EQ(hero.provenance.rounds.size(), 3u);
+  EXPECT_NE(hero.provenance.rounds[2].find("adversary_r1"), std::string::npos);
+  const policy::Checkpoint adv = policy::loadCheckpoint(dir / "robust/adversary_r1.ckpt");
+  EXPECT_EQ(adv.role, policy::PolicyRole::kAdversary);
+  EXPECT_EQ(adv.obsDim(), kEgoAdversaryObsDim);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace utm::training
