@@ -322,7 +322,8 @@ Checkpoint parseCheckpoint(const std::string& bytes, const std::string& origin) 
   ckpt.provenance.rounds.assign(prov.rounds().begin(), prov.rounds().end());
   if (!payload.observation_layout().empty()) {
     const auto layout = parseLayout(payload.observation_layout());
-    if (!layout) invalid(origin, "unknown observation layout '" + payload.observation_layout() + "'");
+    if (!layout)
+      invalid(origin, "unknown observation layout '" + payload.observation_layout() + "'");
     ckpt.layout = *layout;
   }
   ckpt.provenance.created_utc = prov.created_utc();

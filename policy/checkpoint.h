@@ -36,8 +36,8 @@ struct Provenance {
   std::string git_commit;
   std::uint64_t episodes_trained = 0;
   std::map<std::string, double> final_metrics;
-  std::string phase;        ///< "1", "2", "s1", "s2", ...
-  std::string created_utc;  ///< ISO 8601; filled by saveCheckpoint() when empty
+  std::string phase;                ///< "1", "2", "s1", "s2", ...
+  std::string created_utc;          ///< ISO 8601; filled by saveCheckpoint() when empty
   std::vector<std::string> rounds;  ///< multi-round curricula: one line per round, in order
 };
 
@@ -60,10 +60,10 @@ struct ResumeState {
 struct Checkpoint {
   PolicyRole role = PolicyRole::kHero;
   ObservationLayout layout = ObservationLayout::kPaper;  ///< what the network reads
-  Mlp<float> policy;                  ///< obs_dim -> ... -> act_dim logits
-  Mlp<float> value;                   ///< obs_dim -> ... -> 1
-  Normalizer normalizer;              ///< dim == obs_dim
-  std::vector<FeatureInfo> features;  ///< empty or obs_dim entries
+  Mlp<float> policy;                                     ///< obs_dim -> ... -> act_dim logits
+  Mlp<float> value;                                      ///< obs_dim -> ... -> 1
+  Normalizer normalizer;                                 ///< dim == obs_dim
+  std::vector<FeatureInfo> features;                     ///< empty or obs_dim entries
   Provenance provenance;
   std::optional<ResumeState> resume;
 

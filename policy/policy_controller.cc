@@ -14,8 +14,7 @@ PolicyController::PolicyController(const Checkpoint& checkpoint, bool greedy)
       role_(checkpoint.role),
       layout_(checkpoint.layout),
       greedy_(greedy) {
-  const int want =
-      role_ == PolicyRole::kHero ? heroObsDim(layout_) : adversaryObsDim(layout_);
+  const int want = role_ == PolicyRole::kHero ? heroObsDim(layout_) : adversaryObsDim(layout_);
   if (checkpoint.obsDim() != want || checkpoint.actDim() != kNumActions) {
     throw std::invalid_argument(fmt::format(
         "policy checkpoint has {} inputs and {} actions; a {} policy on the {} layout needs {} "

@@ -86,7 +86,9 @@ std::shared_ptr<const World> EncounterGenerator::generate(std::uint64_t episode_
 
 bool EncounterGenerator::tryDraw(std::uint64_t key, std::uint64_t attempt, World& w) const {
   std::uint64_t slot = attempt * kDrawsPerAttempt;
-  const auto draw = [&](const Interval& i) { return lerp(i.lo, i.hi, counterUniform(key, slot++)); };
+  const auto draw = [&](const Interval& i) {
+    return lerp(i.lo, i.hi, counterUniform(key, slot++));
+  };
   constexpr double kDeg = std::numbers::pi / 180.0;
   const double psi = draw(heading_) * kDeg;
   const double length = draw(length_);
@@ -124,7 +126,8 @@ bool EncounterGenerator::tryDraw(std::uint64_t key, std::uint64_t attempt, World
   const auto fly = [&](AgentSpec& spec, const utm::Vec3& start, const utm::Vec3& goal) {
     spec.start = start;
     spec.goal = goal;
-    spec.route = {utm::Vec3(start.x(), start.y(), cruise), utm::Vec3(goal.x(), goal.y(), cruise), goal};
+    spec.route = {utm::Vec3(start.x(), start.y(), cruise), utm::Vec3(goal.x(), goal.y(), cruise),
+                  goal};
     spec.nominal_length = polylineLength(start, spec.route);
   };
   const auto clear = [&](const AgentSpec& spec) {
@@ -160,11 +163,12 @@ bool EncounterGenerator::tryDraw(std::uint64_t key, std::uint64_t attempt, World
     prev = p;
   }
   w.rules.target_zone = target;
-  w.rules.mode = modes_[std::min(modes_.size() - 1, static_cast<std::size_t>(mode_draw * modes_.size()))];
+  w.rules.mode =
+      modes_[std::min(modes_.size() - 1, static_cast<std::size_t>(mode_draw * modes_.size()))];
   if (w.adversary >= 0) {
     const double bearing = psi + adv_bearing;
-    utm::Vec3 start(target.x() + adv_range * std::cos(bearing), target.y() + adv_range * std::sin(bearing),
-               cruise + adv_alt);
+    utm::Vec3 start(target.x() + adv_range * std::cos(bearing),
+                    target.y() + adv_range * std::sin(bearing), cruise + adv_alt);
     start.z() = std::clamp(start.z(), a.lo.z(), a.hi.z());
     if (start.x() < a.lo.x() + margin_ || start.x() > a.hi.x() - margin_ ||
         start.y() < a.lo.y() + margin_ || start.y() > a.hi.y() - margin_) {

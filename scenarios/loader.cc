@@ -259,8 +259,9 @@ class Validator {
       }
       if (a.role() == HERO || a.role() == FRIEND) {
         if (!a.has_goal()) {
-          if (!generated) d_.complain(at("goal"),
-                      std::string("missing (a ") + roleName(a.role()) + " needs a landing point)");
+          if (!generated)
+            d_.complain(at("goal"), std::string("missing (a ") + roleName(a.role()) +
+                                        " needs a landing point)");
         } else {
           checkPlacement(a.goal(), at("goal"));
         }
@@ -410,25 +411,28 @@ class Validator {
     const auto positive = [](double v) { return v > 0.0; };
     const auto nonNegative = [](double v) { return v >= 0.0; };
     checkRange(e, "mission_length_m", positive, "must be > 0");
-    checkRange(e, "heading_deg", [](double v) { return v >= -360.0 && v <= 720.0; },
-               "must be in [-360, 720] degrees");
+    checkRange(
+        e, "heading_deg", [](double v) { return v >= -360.0 && v <= 720.0; },
+        "must be in [-360, 720] degrees");
     if (airspace_) {
       const double lo = airspace_->lo.z();
       const double hi = airspace_->hi.z();
-      checkRange(e, "cruise_altitude_m", [&](double v) { return v > lo && v <= hi; },
-                 "outside the airspace's z range (" + formatNumber(lo) + ", " + formatNumber(hi) +
-                     "]");
+      checkRange(
+          e, "cruise_altitude_m", [&](double v) { return v > lo && v <= hi; },
+          "outside the airspace's z range (" + formatNumber(lo) + ", " + formatNumber(hi) + "]");
     }
-    checkRange(e, "target_fraction", [](double v) { return v >= 0.0 && v <= 1.0; },
-               "must be in [0, 1]");
+    checkRange(
+        e, "target_fraction", [](double v) { return v >= 0.0 && v <= 1.0; }, "must be in [0, 1]");
     checkRange(e, "adversary_range_m", positive, "must be > 0");
-    checkRange(e, "adversary_bearing_deg", [](double v) { return std::abs(v) <= 360.0; },
-               "must be in [-360, 360] degrees");
-    checkRange(e, "adversary_altitude_m", [](double) { return true; }, "");
+    checkRange(
+        e, "adversary_bearing_deg", [](double v) { return std::abs(v) <= 360.0; },
+        "must be in [-360, 360] degrees");
+    checkRange(
+        e, "adversary_altitude_m", [](double) { return true; }, "");
     checkRange(e, "friend_offset_m", nonNegative, "must be >= 0");
     checkRange(e, "gps_noise_sigma_m", nonNegative, "must be >= 0");
-    checkRange(e, "camera_dropout", [](double v) { return v >= 0.0 && v < 1.0; },
-               "must be in [0, 1)");
+    checkRange(
+        e, "camera_dropout", [](double v) { return v >= 0.0 && v < 1.0; }, "must be in [0, 1)");
     checkRange(e, "gust_sigma_m", nonNegative, "must be >= 0");
     d_.nonNegative(e, at, "boundary_margin_m");
     if (e.friend_side() == Encounters::SIDE_UNSPECIFIED) {

@@ -3,9 +3,9 @@
 namespace utm::scenario {
 
 void checkMotion(Diagnostics& d, const Simulation& sim, const FieldPath& at) {
-  for (const char* name : {"dt_s", "move_delta_m", "collision_radius_m", "goal_radius_m",
-                           "evasion_range_m", "max_speed_mps", "max_climb_rate_mps",
-                           "max_accel_mps2"}) {
+  for (const char* name :
+       {"dt_s", "move_delta_m", "collision_radius_m", "goal_radius_m", "evasion_range_m",
+        "max_speed_mps", "max_climb_rate_mps", "max_accel_mps2"}) {
     d.positive(sim, at, name);
   }
   d.nonNegative(sim, at, "gust_sigma_m");

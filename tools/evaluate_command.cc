@@ -33,8 +33,8 @@ int runRobust(EvaluateOptions& o) {
   if (c.adversaries.empty()) c.adversaries = experiments::robustPopulation(o.config.policy_dir);
   std::vector<experiments::RobustRow> rows;
   try {
-    const auto total = static_cast<long>((c.pursuit_leads.size() + c.adversaries.size()) *
-                                         (c.sampled ? 2 : 1));
+    const auto total =
+        static_cast<long>((c.pursuit_leads.size() + c.adversaries.size()) * (c.sampled ? 2 : 1));
     ProgressBar bar(std::max(1L, total), "robust");
     rows = experiments::runRobustProtocol(c, [&](int done, int) { bar.update(done); });
   } catch (const scenario::ScenarioError& e) {

@@ -12,8 +12,8 @@
 
 #include "scenarios/corridor_builder.h"
 #include "scenarios/corridor_loader.h"
-#include "scenarios/file_kind.h"
 #include "scenarios/encounter_generator.h"
+#include "scenarios/file_kind.h"
 #include "scenarios/loader.h"
 #include "scenarios/world_builder.h"
 #include "tools/commands.h"

@@ -80,8 +80,8 @@ class Window {
 
 std::vector<policy::FeatureInfo> schemaOf(const World& world, Phase phase,
                                           ObservationLayout layout) {
-  const auto features = phase == Phase::kPhase2 ? adversaryFeatures(world, layout)
-                                                : heroFeatures(world, layout);
+  const auto features =
+      phase == Phase::kPhase2 ? adversaryFeatures(world, layout) : heroFeatures(world, layout);
   std::vector<policy::FeatureInfo> out;
   out.reserve(features.size());
   for (const Feature& f : features) out.push_back({f.name, f.group, f.unit, f.lo, f.hi});

@@ -18,7 +18,8 @@ std::string logPath(const RobustPlan& p, const char* who, int k) {
 
 std::string leads(const RobustPlan& p) {
   std::string out;
-  for (const double l : p.pursuit_leads) out += fmt::format("{}pursuit({:g} s)", out.empty() ? "" : ", ", l);
+  for (const double l : p.pursuit_leads)
+    out += fmt::format("{}pursuit({:g} s)", out.empty() ? "" : ", ", l);
   return out;
 }
 
@@ -57,8 +58,8 @@ std::vector<PhaseSpec> robustCurriculum(const RobustPlan& plan) {
     adv.entropy_coef = plan.entropy_coef;
     if (k > 1) adv.init_checkpoint = roundPath(plan, "adversary", k - 1);
     history.push_back(fmt::format("round {}: adversary {} vs frozen hero_r{}, {} episodes", k,
-                                  k > 1 ? fmt::format("from adversary_r{}", k - 1) : "fresh",
-                                  k - 1, plan.adversary_episodes));
+                                  k > 1 ? fmt::format("from adversary_r{}", k - 1) : "fresh", k - 1,
+                                  plan.adversary_episodes));
     adv.rounds = history;
     out.push_back(adv);
     population.push_back(adv.output);

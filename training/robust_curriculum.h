@@ -24,10 +24,10 @@ namespace utm::training {
 struct RobustPlan {
   std::string scenario_file = "scenarios/stock/robust.pbtxt";  ///< a file with `encounters`
   std::string policy_dir = "policy";
-  int rounds = 3;                          ///< adversarial rounds after round 0, >= 1
-  std::uint64_t hero_episodes0 = 20000;    ///< round 0 Hero episodes
-  std::uint64_t adversary_episodes = 4000;  ///< per round
-  std::uint64_t hero_episodes = 8000;      ///< per round
+  int rounds = 3;                                       ///< adversarial rounds after round 0, >= 1
+  std::uint64_t hero_episodes0 = 20000;                 ///< round 0 Hero episodes
+  std::uint64_t adversary_episodes = 4000;              ///< per round
+  std::uint64_t hero_episodes = 8000;                   ///< per round
   std::vector<double> pursuit_leads = {0.0, 0.5, 1.0};  ///< scripted pursuers [s]
   /// PPO entropy bonus of every phase: 0.01 (CleanRL's), not the paper's 0.05, which kept the
   /// round-0 Hero 5-10 points lower in a side-by-side run (docs/robust.md).

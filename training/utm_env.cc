@@ -53,8 +53,7 @@ void UtmEnv::setAdversaryPopulation(std::vector<Opponent> population) {
 void UtmEnv::observeLearner(std::span<float> obs) const {
   const World& w = *world_;
   if (phase_ == Phase::kPhase2) {
-    buildAdversaryObservation(layout_, w, state_, w.adversary, w.adversaryTarget(w.adversary),
-                              obs);
+    buildAdversaryObservation(layout_, w, state_, w.adversary, w.adversaryTarget(w.adversary), obs);
   } else {
     buildHeroObservation(layout_, w, state_, w.hero, w.adversary, w.friend_, obs);
   }
@@ -65,7 +64,8 @@ int UtmEnv::otherAction(int i) {
   const Role role = w.agents[i].role;
   if (role == Role::kAdversary) {
     Opponent& o = population_[static_cast<std::size_t>(opponent_)];
-    if (!o.policy) return policy::PursuitInterceptor(o.pursuit_lead_s).act(w, state_, i, scripted_rng_);
+    if (!o.policy)
+      return policy::PursuitInterceptor(o.pursuit_lead_s).act(w, state_, i, scripted_rng_);
     scratch_.resize(adversaryObsDim(o.policy->layout));
     buildAdversaryObservation(o.policy->layout, w, state_, i, w.adversaryTarget(i), scratch_);
     return o.policy->actor.greedy(scratch_);

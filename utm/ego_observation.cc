@@ -116,8 +116,8 @@ std::vector<Feature> egoAdversaryFeatureSchema(const World& w) {
   return f;
 }
 
-void buildEgoHeroObservation(const World& w, const SimState& s, int self, int intruder,
-                             int partner, std::span<float> out) noexcept {
+void buildEgoHeroObservation(const World& w, const SimState& s, int self, int intruder, int partner,
+                             std::span<float> out) noexcept {
   const SensorParams& sensors = w.sensors;
   const Vec3& p = s.pos[self];
   const Vec3 gps = p + s.gps_error[self];
@@ -137,8 +137,8 @@ void buildEgoHeroObservation(const World& w, const SimState& s, int self, int in
   if (cameraSees(w, s, self, intruder)) {
     const Vec3 r = s.pos[intruder] - p;
     const Vec3 v = s.vel[intruder] - s.vel[self];
-    const Encounter e = evaluateEncounter(r, v, w.sim.collision_radius, sensors.ttc_cap,
-                                          w.sim.separation_shaping);
+    const Encounter e =
+        evaluateEncounter(r, v, w.sim.collision_radius, sensors.ttc_cap, w.sim.separation_shaping);
     out[kEgoAdvVisible] = 1.0f;
     put(out, kEgoAdvRelF, view(r));
     put(out, kEgoAdvRelVelF, view(v));
@@ -189,8 +189,8 @@ void buildEgoAdversaryObservation(const World& w, const SimState& s, int self, i
   if (cameraSees(w, s, self, target)) {
     const Vec3 r = s.pos[target] - p;
     const Vec3 v = s.vel[target] - s.vel[self];
-    const Encounter e = evaluateEncounter(r, v, w.sim.collision_radius, sensors.ttc_cap,
-                                          w.sim.separation_shaping);
+    const Encounter e =
+        evaluateEncounter(r, v, w.sim.collision_radius, sensors.ttc_cap, w.sim.separation_shaping);
     const Vec3 rel = view(r);
     out[kEgoAHeroVisible] = 1.0f;
     out[kEgoAHeroRelF] = static_cast<float>(rel.x());

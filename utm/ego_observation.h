@@ -79,8 +79,8 @@ std::vector<Feature> egoAdversaryFeatureSchema(const World& world);
 void buildEgoHeroObservation(const World& world, const SimState& state, int self, int intruder,
                              int partner, std::span<float> out) noexcept;
 /// Fills `out` (size kEgoAdversaryObsDim) for adversary `self` chasing `target` (-1: none).
-void buildEgoAdversaryObservation(const World& world, const SimState& state, int self,
-                                  int target, std::span<float> out) noexcept;
+void buildEgoAdversaryObservation(const World& world, const SimState& state, int self, int target,
+                                  std::span<float> out) noexcept;
 
 /// True when drone `self` sees `other` this step: both flying, within camera range and no
 /// camera dropout (SensorParams::camera_dropout, drawn from self's noise stream per step).

@@ -24,8 +24,7 @@ int adversaryObsDim(ObservationLayout layout) {
 }
 
 std::vector<Feature> heroFeatures(const World& world, ObservationLayout layout) {
-  return layout == ObservationLayout::kEgo ? egoHeroFeatureSchema(world)
-                                           : heroFeatureSchema(world);
+  return layout == ObservationLayout::kEgo ? egoHeroFeatureSchema(world) : heroFeatureSchema(world);
 }
 
 std::vector<Feature> adversaryFeatures(const World& world, ObservationLayout layout) {
@@ -42,9 +41,8 @@ void buildHeroObservation(ObservationLayout layout, const World& world, const Si
   }
 }
 
-void buildAdversaryObservation(ObservationLayout layout, const World& world,
-                               const SimState& state, int self, int target,
-                               std::span<float> out) noexcept {
+void buildAdversaryObservation(ObservationLayout layout, const World& world, const SimState& state,
+                               int self, int target, std::span<float> out) noexcept {
   if (layout == ObservationLayout::kEgo) {
     buildEgoAdversaryObservation(world, state, self, target, out);
   } else {

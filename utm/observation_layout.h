@@ -42,8 +42,7 @@ std::vector<Feature> adversaryFeatures(const World& world, ObservationLayout lay
 void buildHeroObservation(ObservationLayout layout, const World& world, const SimState& state,
                           int self, int intruder, int partner, std::span<float> out) noexcept;
 /// Fills `out` (size adversaryObsDim(layout)) for adversary `self` chasing `target` (-1: none).
-void buildAdversaryObservation(ObservationLayout layout, const World& world,
-                               const SimState& state, int self, int target,
-                               std::span<float> out) noexcept;
+void buildAdversaryObservation(ObservationLayout layout, const World& world, const SimState& state,
+                               int self, int target, std::span<float> out) noexcept;
 
 }  // namespace utm

@@ -21,7 +21,8 @@ using testing::expectError;
 const std::string kRobust = std::string(UTM_SOURCE_DIR) + "/scenarios/stock/robust.pbtxt";
 
 // A generated-encounter file with an obstacle in the middle of the airspace.
-constexpr const char* kWithTower = R"(airspace { min { x: -40 y: -40 z: 0 } max { x: 40 y: 40 z: 20 } }
+constexpr const char* kWithTower =
+    R"(airspace { min { x: -40 y: -40 z: 0 } max { x: 40 y: 40 z: 20 } }
 obstacle { id: "tower" box { min { x: -5 y: -5 z: 0 } max { x: 5 y: 5 z: 20 } } }
 agent { id: "hero" role: HERO }
 agent { id: "friend" role: FRIEND }

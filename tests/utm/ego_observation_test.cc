@@ -60,7 +60,8 @@ TEST(EgoObservationTest, RotatedAndMovedEncounterGivesTheSameObservations) {
   for (int k = 0; k < 30; ++k) {
     const std::vector<float> ha = egoHero(a, sa), hb = egoHero(b, sb);
     const std::vector<float> aa = egoAdversary(a, sa), ab = egoAdversary(b, sb);
-    for (int f = 0; f < kEgoHeroObsDim; ++f) EXPECT_NEAR(ha[f], hb[f], 1e-3) << "step " << k << " f " << f;
+    for (int f = 0; f < kEgoHeroObsDim; ++f)
+      EXPECT_NEAR(ha[f], hb[f], 1e-3) << "step " << k << " f " << f;
     for (int f = 0; f < kEgoAdversaryObsDim; ++f) EXPECT_NEAR(aa[f], ab[f], 1e-3) << "step " << k;
     const std::vector<int>& act = plan[k % plan.size()];
     step(a, sa, act);

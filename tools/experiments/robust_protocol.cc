@@ -73,7 +73,8 @@ std::vector<RobustRow> runRobustProtocol(const RobustConfig& c,
     }
   }
   rows.push_back(robustRow("pooled", "all opponents", pooled[0]));
-  if (c.sampled) rows.push_back(robustRow("pooled_sampled", "all opponents (sampled Hero)", pooled[1]));
+  if (c.sampled)
+    rows.push_back(robustRow("pooled_sampled", "all opponents (sampled Hero)", pooled[1]));
   return rows;
 }
 

@@ -18,7 +18,8 @@ namespace utm::experiments {
 struct RobustConfig {
   std::string scenario = "scenarios/stock/robust.pbtxt";  ///< a file with `encounters`
   std::string hero = "policy/hero_robust.ckpt";           ///< flies Hero and Friend
-  std::vector<std::string> adversaries;  ///< trained opponents (default: policy/robust/adversary_r*)
+  std::vector<std::string>
+      adversaries;  ///< trained opponents (default: policy/robust/adversary_r*)
   std::vector<double> pursuit_leads = {0.0, 0.5, 1.0};  ///< scripted opponents [s]
   int episodes = 1000;                                  ///< encounters per opponent, >= 1
   std::uint64_t seed = 7'000'001;  ///< base of the held-out seeds (deriveSeed(seed, k))
