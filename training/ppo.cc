@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "policy/categorical.h"
+#include "training/gae.h"
 #include "utm/rng.h"
 
 namespace utm::training {
@@ -279,26 +280,19 @@ UpdateStats PpoTrainer::update(int count) {
     b.final_values.assign(fv.data(), fv.data() + count);
   }
 
-  // GAE(lambda), per episode, backwards. A terminated episode's successor value is 0; a
+  // GAE(lambda) per episode (training/gae.h). A terminated episode's successor value is 0; a
   // truncated one bootstraps from V(final observation).
   b.advantages.resize(n);
   b.returns.resize(n);
-  const auto gamma = static_cast<float>(config_.gamma);
-  const auto gl = static_cast<float>(config_.gamma * config_.gae_lambda);
   for (int j = 0, off = 0; j < count; ++j) {
     const EpisodeStats& st = episodes_[j].stats;
-    const int len = st.length;
-    float next_value = st.terminated ? 0.0f : b.final_values[j];
-    float gae = 0.0f;
-    for (int t = len - 1; t >= 0; --t) {
-      const int i = off + t;
-      const float delta = b.rewards[i] + gamma * next_value - b.values[i];
-      gae = delta + gl * gae;
-      b.advantages[i] = gae;
-      b.returns[i] = gae + b.values[i];
-      next_value = b.values[i];
-    }
-    off += len;
+    const auto first = static_cast<std::size_t>(off);
+    const auto len = static_cast<std::size_t>(st.length);
+    computeGae(std::span(b.rewards).subspan(first, len), std::span(b.values).subspan(first, len),
+               st.terminated ? 0.0f : b.final_values[j], config_.gamma, config_.gae_lambda,
+               std::span(b.advantages).subspan(first, len),
+               std::span(b.returns).subspan(first, len));
+    off += st.length;
   }
 
   UpdateStats stats;
