@@ -7,20 +7,29 @@
 
 namespace utm::policy {
 
-Actor::Actor(Mlp<float> policy, Normalizer normalizer)
+Actor::Actor(Mlp<float> policy, Normalizer normalizer, DenseKernel kernel)
     : policy_(std::move(policy)), normalizer_(std::move(normalizer)) {
   if (normalizer_.dim() != policy_.inputDim()) {
     throw std::invalid_argument("Actor: normalizer has " + std::to_string(normalizer_.dim()) +
                                 " features but the policy takes " +
                                 std::to_string(policy_.inputDim()));
   }
+  if (!denseKernelAvailable(kernel)) {
+    throw std::invalid_argument(std::string("Actor: kernel ") + denseKernelName(kernel) +
+                                " is not available on this CPU");
+  }
+  if (kernel == DenseKernel::kAvx2) packed_.emplace(policy_);
   obs_.resize(static_cast<std::size_t>(policy_.inputDim()));
   logits_.resize(static_cast<std::size_t>(policy_.outputDim()));
 }
 
 std::span<const float> Actor::logits(std::span<const float> raw_obs) {
   normalizer_.normalize(raw_obs, obs_);
-  policy_.forward(obs_, logits_, ws_);
+  if (packed_) {
+    packed_->forward(obs_, logits_);
+  } else {
+    policy_.forward(obs_, logits_, ws_);
+  }
   return logits_;
 }
 

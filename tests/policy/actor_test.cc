@@ -45,6 +45,39 @@ TEST(ActorTest, GreedyIsArgmaxOfNormalisedForward) {
   EXPECT_NEAR(sum, 1.0, 1e-6);
 }
 
+// Single decisions on every available kernel against the reference (normalise + Mlp::forward)
+// on the paper's 36-256-128-6 shape.
+TEST(ActorTest, SingleDecisionLogitsAgreeWithMlpForwardOnEveryKernel) {
+  auto net = Mlp<float>::orthogonal(paperSizes(36, 6), std::sqrt(2.0), 1.0, 8);
+  utm::Rng rng(10);
+  for (float& p : net.params()) p += static_cast<float>(rng.uniform(-0.01, 0.01));  // biases too
+  Normalizer norm(36);
+  for (int k = 0; k < 100; ++k) {
+    std::vector<float> x(36);
+    for (float& v : x) v = static_cast<float>(rng.uniform(-20.0, 20.0));
+    norm.update(x);
+  }
+  norm.freeze();
+  for (const DenseKernel kernel : {DenseKernel::kPortable, DenseKernel::kAvx2}) {
+    if (!denseKernelAvailable(kernel)) continue;
+    Actor actor(net, norm, kernel);
+    EXPECT_EQ(actor.kernel(), kernel);
+    Mlp<float>::Workspace ws;
+    std::vector<float> raw(36), normalised(36), want(6);
+    for (int trial = 0; trial < 200; ++trial) {
+      for (float& v : raw) v = static_cast<float>(rng.uniform(-40.0, 40.0));
+      norm.normalize(raw, normalised);
+      net.forward(normalised, want, ws);
+      const std::span<const float> got = actor.logits(raw);
+      for (int k = 0; k < 6; ++k) {
+        EXPECT_NEAR(got[k], want[k], 1e-5 * (1.0f + std::abs(want[k])))
+            << denseKernelName(kernel) << " trial " << trial << " logit " << k;
+      }
+      EXPECT_EQ(actor.greedy(raw), argmax<float>(want)) << denseKernelName(kernel) << trial;
+    }
+  }
+}
+
 TEST(ActorTest, BatchGreedyMatchesSingleDecisions) {
   Actor actor = makeActor();
   utm::Rng rng(9);
