@@ -1,7 +1,9 @@
 // `utm bench [--json]`: Table II decision latency and batched throughput
-// (tools/experiments/decision_bench.h); `--fleet` runs the fleet step benchmark instead.
+// (tools/experiments/decision_bench.h) with the PyTorch eager anchor when torch is importable
+// (`--no-torch` skips it); `--fleet` runs the fleet step benchmark instead.
 #include <fmt/format.h>
 
+#include <cstdint>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -37,6 +39,19 @@ void printJson(const experiments::DecisionBenchConfig& c,
                   {"paper_mean_us", r.paper_mean_us},
                   {"paper_std_us", r.paper_std_us},
                   {"paper_decision_rate_hz", r.paper_rate_hz}};
+    if (c.torch) {
+      nlohmann::ordered_json t = {{"available", r.torch.available}, {"note", r.torch.note}};
+      if (r.torch.available) {
+        t["mean_us"] = r.torch.single.mean_us;
+        t["std_us"] = r.torch.single.std_us;
+        t["min_us"] = r.torch.single.min_us;
+        t["speedup"] = r.torch_speedup;
+        t["greedy_agreeing"] = r.torch.agreeing;
+        t["compared"] = r.torch.compared;
+        t["max_logit_diff"] = r.torch.max_logit_diff;
+      }
+      out[r.key]["torch"] = t;
+    }
   }
   std::cout << out.dump(2) << "\n";
 }
@@ -67,6 +82,24 @@ void printTable(const experiments::DecisionBenchConfig& c,
   std::cout << fmt::format("{:<28} {:>22} {:>22}\n", "real-time capable (>= 10 Hz)",
                            s1.decision_rate_hz >= 10 ? "yes" : "no",
                            s2.decision_rate_hz >= 10 ? "yes" : "no");
+  if (!c.torch) return;
+  const experiments::TorchAnchorResult& t1 = res.rows[0].torch;
+  const experiments::TorchAnchorResult& t2 = res.rows[1].torch;
+  if (!t1.available || !t2.available) {
+    std::cout << "PyTorch eager anchor skipped: " << (t1.available ? t2.note : t1.note) << "\n";
+    return;
+  }
+  std::cout << fmt::format("{:<28} {:>22} {:>22}\n", "PyTorch eager, same net",
+                           fmt::format("{:.2f} ± {:.2f} µs", t1.single.mean_us, t1.single.std_us),
+                           fmt::format("{:.2f} ± {:.2f} µs", t2.single.mean_us, t2.single.std_us));
+  std::cout << fmt::format("{:<28} {:>22} {:>22}\n", "speed-up vs PyTorch eager",
+                           fmt::format("{:.1f}x", res.rows[0].torch_speedup),
+                           fmt::format("{:.1f}x", res.rows[1].torch_speedup));
+  std::cout << fmt::format("{:<28} {:>22} {:>22}\n", "greedy agrees with PyTorch",
+                           fmt::format("{}/{}", t1.agreeing, t1.compared),
+                           fmt::format("{}/{}", t2.agreeing, t2.compared));
+  std::cout << fmt::format("({}; max |logit difference| {:.2g} / {:.2g})\n", t1.note,
+                           t1.max_logit_diff, t2.max_logit_diff);
 }
 
 int runBench(const BenchOptions& o) {
@@ -99,6 +132,12 @@ void addBenchCommand(CLI::App& app, int& exit_code) {
   cmd->add_flag("--fleet", o->fleet,
                 "Fleet step benchmark instead: 100/1,000/10,000 drones, spatial index vs "
                 "brute force (JSON: fleet.<N>.step_ms, fleet.<N>.bruteforce_step_ms)");
+  cmd->add_flag_function(
+      "--no-torch", [&c](std::int64_t) { c.torch = false; },
+      "Skip the PyTorch eager anchor (tools/torch_anchor.py, $UTM_PYTHON or "
+      "/usr/bin/python3 with torch; skipped anyway when torch is missing)");
+  cmd->add_option("--torch-script", c.torch_script, "The PyTorch anchor's script")
+      ->capture_default_str();
   cmd->add_option("--trials", c.trials, "Timed decisions per policy")->capture_default_str();
   cmd->add_option("--warmup", c.warmup, "Untimed warm-up decisions")->capture_default_str();
   cmd->add_option("--batch", c.batch, "Batch size of the throughput test")->capture_default_str();

@@ -94,8 +94,19 @@ DecisionBenchResult runDecisionBench(const DecisionBenchConfig& config) {
       throw std::runtime_error(fmt::format("{}: {}", s.key, e.what()));
     }
     policy::Actor actor(ck.policy, ck.normalizer);
-    res.rows.push_back({s.key, timeDecisions(actor, obs, config), s.paper_mean_us, s.paper_std_us,
-                        s.paper_rate_hz});
+    DecisionBenchRow row;
+    row.key = s.key;
+    row.timing = timeDecisions(actor, obs, config);
+    row.paper_mean_us = s.paper_mean_us;
+    row.paper_std_us = s.paper_std_us;
+    row.paper_rate_hz = s.paper_rate_hz;
+    if (config.torch) {
+      row.torch = runTorchAnchor(actor, obs, config.warmup, config.trials, config.torch_script);
+      if (row.torch.available) {
+        row.torch_speedup = row.torch.single.mean_us / row.timing.single.mean_us;
+      }
+    }
+    res.rows.push_back(std::move(row));
   }
   return res;
 }

@@ -5,12 +5,15 @@
 // timed one by one with std::chrono::steady_clock by xai::measureLatency after untimed warm-up
 // decisions, cycling through the recorded observations. Batched throughput: 20 timed
 // policy::Actor::greedyBatch calls on a batch of recorded observations after one untimed call.
+// Optional anchor: the same decisions in PyTorch eager mode (tools/experiments/torch_anchor.h),
+// timed in the same run, and their latency ratio to ours.
 #pragma once
 
 #include <string>
 #include <vector>
 
 #include "policy/actor.h"
+#include "tools/experiments/torch_anchor.h"
 #include "xai/latency.h"
 
 namespace utm::experiments {
@@ -21,6 +24,8 @@ struct DecisionBenchConfig {
   int batch = 1024;                              ///< observations per batched forward pass, >= 1
   std::string scenario_dir = "scenarios/stock";  ///< folder of scenario1/2.pbtxt
   std::string policy_dir = "policy";             ///< folder of hero_scenario1/2.ckpt
+  bool torch = true;  ///< also time the PyTorch eager anchor (skipped when torch is missing)
+  std::string torch_script = "tools/torch_anchor.py";  ///< the anchor's script
 };
 
 /// Timing of one policy.
@@ -36,6 +41,8 @@ struct DecisionBenchRow {
   double paper_mean_us = 0;  ///< paper's mean latency [us]
   double paper_std_us = 0;   ///< paper's latency standard deviation [us]
   double paper_rate_hz = 0;  ///< paper's maximum decision rate [Hz]
+  TorchAnchorResult torch;   ///< PyTorch eager on the same network (when config.torch)
+  double torch_speedup = 0;  ///< torch mean latency / our mean latency; 0 when unavailable
 };
 
 struct DecisionBenchResult {
@@ -54,8 +61,9 @@ DecisionTiming timeDecisions(policy::Actor& actor,
                              const std::vector<std::vector<float>>& observations,
                              const DecisionBenchConfig& config);
 
-/// Runs Table II. Throws std::invalid_argument for a config outside the ranges above, and
-/// std::runtime_error "<key>: <reason>" when a setting's scenario or checkpoint fails to load.
+/// Runs Table II (and the PyTorch anchor when config.torch). Throws std::invalid_argument for a
+/// config outside the ranges above, and std::runtime_error "<key>: <reason>" when a setting's
+/// scenario or checkpoint fails to load.
 DecisionBenchResult runDecisionBench(const DecisionBenchConfig& config);
 
 }  // namespace utm::experiments

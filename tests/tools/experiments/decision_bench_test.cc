@@ -3,9 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <span>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
+#include "policy/categorical.h"
 #include "policy/checkpoint.h"
 #include "utm/feature_schema.h"
 
@@ -17,6 +20,7 @@ DecisionBenchConfig tinyConfig() {
   c.trials = 5;
   c.warmup = 1;
   c.batch = 8;
+  c.torch = false;
   return c;
 }
 
@@ -24,6 +28,29 @@ TEST(DecisionBenchTest, RecordsOneHeroObservationPerFlyingStep) {
   const auto obs = recordHeroObservations("scenarios/stock/scenario1.pbtxt");
   ASSERT_GT(obs.size(), 10u);
   for (const auto& o : obs) EXPECT_EQ(o.size(), static_cast<std::size_t>(kHeroObsDim));
+}
+
+// The benchmarked single decision (Actor::greedy on the kernel the benchmark uses) against the
+// reference normalise + Mlp::forward, on every recorded observation of both settings.
+TEST(DecisionBenchTest, TimedDecisionsMatchTheReferenceForwardOnTheRecordedObservations) {
+  for (const char* setting : {"scenario1", "scenario2"}) {
+    const auto obs = recordHeroObservations(std::string("scenarios/stock/") + setting + ".pbtxt");
+    const policy::Checkpoint ck =
+        policy::loadCheckpoint(std::string("policy/hero_") + setting + ".ckpt");
+    policy::Actor actor(ck.policy, ck.normalizer);
+    policy::Mlp<float>::Workspace ws;
+    std::vector<float> norm(kHeroObsDim), want(static_cast<std::size_t>(actor.numActions()));
+    for (std::size_t i = 0; i < obs.size(); ++i) {
+      ck.normalizer.normalize(obs[i], norm);
+      ck.policy.forward(norm, want, ws);
+      const std::span<const float> got = actor.logits(obs[i]);
+      for (std::size_t k = 0; k < want.size(); ++k) {
+        ASSERT_NEAR(got[k], want[k], 1e-5 * (1.0f + std::abs(want[k])))
+            << setting << " observation " << i << " logit " << k;
+      }
+      ASSERT_EQ(actor.greedy(obs[i]), policy::argmax<float>(want)) << setting << " " << i;
+    }
+  }
 }
 
 TEST(DecisionBenchTest, TinyRunGivesPositiveFiniteTimingsAndTheRightCounts) {
@@ -63,6 +90,22 @@ TEST(DecisionBenchTest, RejectsConfigsOutsideTheRanges) {
     EXPECT_THROW(runDecisionBench(c), std::invalid_argument);
   }
   EXPECT_THROW(timeDecisions(actor, {}, tinyConfig()), std::invalid_argument);
+}
+
+TEST(DecisionBenchTest, TorchAnchorAgreesWithTheActorOrIsSkippedCleanly) {
+  const auto obs = recordHeroObservations("scenarios/stock/scenario1.pbtxt");
+  const policy::Checkpoint ck = policy::loadCheckpoint("policy/hero_scenario1.ckpt");
+  policy::Actor actor(ck.policy, ck.normalizer);
+  const TorchAnchorResult missing = runTorchAnchor(actor, obs, 1, 5, "/nonexistent/anchor.py");
+  EXPECT_FALSE(missing.available);
+  EXPECT_FALSE(missing.note.empty());
+  const TorchAnchorResult r = runTorchAnchor(actor, obs, 1, 5, "tools/torch_anchor.py");
+  if (!r.available) GTEST_SKIP() << "PyTorch anchor unavailable: " << r.note;
+  EXPECT_EQ(r.single.trials, 5);
+  EXPECT_GT(r.single.mean_us, 0);
+  EXPECT_EQ(r.compared, static_cast<int>(obs.size()));
+  EXPECT_EQ(r.agreeing, r.compared);
+  EXPECT_LT(r.max_logit_diff, 1e-4);
 }
 
 TEST(DecisionBenchTest, NamesTheSettingWhoseCheckpointIsMissing) {
