@@ -34,6 +34,7 @@ void printJson(const experiments::DecisionBenchConfig& c,
     out[r.key] = {{"mean_us", r.timing.single.mean_us},
                   {"std_us", r.timing.single.std_us},
                   {"min_us", r.timing.single.min_us},
+                  {"median_us", r.timing.single.median_us},
                   {"decision_rate_hz", r.timing.single.decision_rate_hz},
                   {"batch_decisions_per_s", r.timing.batch_decisions_per_s},
                   {"paper_mean_us", r.paper_mean_us},
@@ -45,6 +46,7 @@ void printJson(const experiments::DecisionBenchConfig& c,
         t["mean_us"] = r.torch.single.mean_us;
         t["std_us"] = r.torch.single.std_us;
         t["min_us"] = r.torch.single.min_us;
+        t["median_us"] = r.torch.single.median_us;
         t["speedup"] = r.torch_speedup;
         t["greedy_agreeing"] = r.torch.agreeing;
         t["compared"] = r.torch.compared;

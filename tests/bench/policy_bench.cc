@@ -1,5 +1,6 @@
 // Policy and PPO micro-benchmarks (Google Benchmark):
-//   BM_SingleDecision     normalise + batch-1 forward + argmax of the 36 -> 256 -> 128 -> 6 policy
+//   BM_SingleDecision     normalise + batch-1 forward + argmax of the 36 -> 256 -> 128 -> 6 policy,
+//                         portable vs AVX2 single-decision kernel
 //   BM_PolicyForward1     batch-1 forward only
 //   BM_PolicyForwardBatch batched forward (items/s = decisions/s)
 //   BM_GreedyBatchKernel  the fleet's batched forward through denseAffine, portable vs AVX2
@@ -47,15 +48,23 @@ utm::policy::Normalizer someNormalizer() {
   return n;
 }
 
+// Actor::greedy with the single-decision kernel of range(0) (0 portable: Mlp::forward; 1 AVX2 +
+// FMA: PackedMlp; skipped where unavailable).
 void BM_SingleDecision(benchmark::State& state) {
-  utm::policy::Actor actor(paperPolicy(), someNormalizer());
+  const auto kernel = static_cast<utm::policy::DenseKernel>(state.range(0));
+  if (!utm::policy::denseKernelAvailable(kernel)) {
+    state.SkipWithError("kernel not available on this CPU");
+    return;
+  }
+  utm::policy::Actor actor(paperPolicy(), someNormalizer(), kernel);
   const std::vector<float> obs = randomObs(kObs, 2);
   for (auto _ : state) {
     benchmark::DoNotOptimize(actor.greedy(obs));
   }
   state.SetItemsProcessed(state.iterations());
+  state.SetLabel(utm::policy::denseKernelName(kernel));
 }
-BENCHMARK(BM_SingleDecision);
+BENCHMARK(BM_SingleDecision)->Arg(0)->Arg(1);
 
 void BM_PolicyForward1(benchmark::State& state) {
   const Mlp<float> net = paperPolicy();
