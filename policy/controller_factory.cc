@@ -7,6 +7,7 @@
 
 #include "policy/checkpoint.h"
 #include "policy/policy_controller.h"
+#include "policy/reference_evader.h"
 #include "policy/scripted_controllers.h"
 
 namespace utm::policy {
@@ -31,6 +32,20 @@ std::vector<std::unique_ptr<Controller>> makeControllers(const scenario::Scenari
         out.push_back(std::make_unique<PolicyController>(it->second, c.policy().greedy()));
       } catch (const std::invalid_argument& e) {
         throw std::runtime_error(fmt::format("{}: {}", path, e.what()));
+      }
+    } else if (c.has_reference_evader()) {
+      if (adversary) {
+        throw std::runtime_error(fmt::format(
+            "agent '{}': reference_evader flies HERO and FRIEND agents only (this agent is "
+            "ADVERSARY; use pursuit or policy)",
+            world.agents[i].id));
+      }
+      const scenario::ReferenceEvader& e = c.reference_evader();
+      try {
+        out.push_back(std::make_unique<ReferenceEvader>(
+            ReferenceEvaderParams{e.depth(), e.safety_margin_m(), e.separation_weight()}));
+      } catch (const std::invalid_argument& err) {
+        throw std::runtime_error(fmt::format("agent '{}': {}", world.agents[i].id, err.what()));
       }
     } else if (c.has_pursuit() || (adversary && !c.has_route_follower())) {
       out.push_back(std::make_unique<PursuitInterceptor>(c.pursuit().lead_time_s()));

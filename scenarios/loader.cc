@@ -309,7 +309,9 @@ class Validator {
     const bool known_role = a.role() == HERO || a.role() == FRIEND || a.role() == ADVERSARY;
     switch (c.kind_case()) {
       case Controller::KIND_NOT_SET:
-        d_.complain(at, "empty (set route_follower, pursuit or policy, or omit controller)");
+        d_.complain(at,
+                    "empty (set route_follower, pursuit, policy or reference_evader, or omit "
+                    "controller)");
         break;
       case Controller::kRouteFollower:
         if (a.role() == ADVERSARY) {
@@ -324,6 +326,22 @@ class Validator {
         }
         d_.nonNegative(c.pursuit(), at("pursuit"), "lead_time_s");
         break;
+      case Controller::kReferenceEvader: {
+        const FieldPath p = at("reference_evader");
+        if (a.role() == ADVERSARY) {
+          d_.complain(p, "only for HERO and FRIEND agents (this agent is ADVERSARY; use pursuit)");
+        }
+        const ReferenceEvader& e = c.reference_evader();
+        d_.atLeast(e, p, "depth", 1);
+        // policy::ReferenceEvaderParams::kMaxDepth: the search grows as 36^depth.
+        if (e.depth() > 6) {
+          d_.fail(p("depth"), std::to_string(e.depth()),
+                  "must be <= 6 (the search grows as 36^depth)");
+        }
+        d_.positive(e, p, "safety_margin_m");
+        d_.nonNegative(e, p, "separation_weight");
+        break;
+      }
       case Controller::kPolicy: {
         const FieldPath p = at("policy")("checkpoint");
         PolicyController& policy = *c.mutable_policy();

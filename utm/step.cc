@@ -18,21 +18,6 @@ namespace {
 // finds the candidates (both give the same contacts).
 constexpr int kBruteForcePairs = 64;
 
-// The move segment [a, b] touches an obstacle. OctoMap cells (World::octomap_obstacles) are
-// tested at points spaced at most half a voxel apart along the segment.
-bool segmentHitsObstacle(const World& world, const Vec3& a, const Vec3& b) {
-  for (const Obstacle& o : world.obstacles) {
-    if (o.intersectsSegment(a, b)) return true;
-  }
-  if (!world.octomap_obstacles) return false;
-  const double spacing = 0.5 * world.clearance->resolution();
-  const int samples = std::max(1, static_cast<int>(std::ceil((b - a).norm() / spacing)));
-  for (int k = 0; k <= samples; ++k) {
-    if (world.clearance->occupied(a + (b - a) * (static_cast<double>(k) / samples))) return true;
-  }
-  return false;
-}
-
 // Phase 1: every flying drone's displacement from the pre-step state, then all moves at once.
 void moveAll(const World& world, SimState& s, std::span<const int> actions,
              std::span<const Vec3> velocities, StepEvents& ev) {
@@ -238,6 +223,19 @@ void heroOutcome(const World& world, SimState& s) {
 }
 
 }  // namespace
+
+bool segmentHitsObstacle(const World& world, const Vec3& a, const Vec3& b) {
+  for (const Obstacle& o : world.obstacles) {
+    if (o.intersectsSegment(a, b)) return true;
+  }
+  if (!world.octomap_obstacles) return false;
+  const double spacing = 0.5 * world.clearance->resolution();
+  const int samples = std::max(1, static_cast<int>(std::ceil((b - a).norm() / spacing)));
+  for (int k = 0; k <= samples; ++k) {
+    if (world.clearance->occupied(a + (b - a) * (static_cast<double>(k) / samples))) return true;
+  }
+  return false;
+}
 
 Vec3 referenceDirection(const World& world, const SimState& state, int i) {
   const AgentSpec& a = world.agents[i];

@@ -27,6 +27,12 @@ struct StepEvents {
 /// point), else toward rules.target_zone.
 Vec3 referenceDirection(const World& world, const SimState& state, int i);
 
+/// True when the move segment [a, b] [m] touches an obstacle: a declared one
+/// (World::obstacles) or, when World::octomap_obstacles, an occupied cell of the clearance map
+/// (tested at points spaced at most half a voxel apart along the segment). The obstacle test of
+/// step()'s swept collisions.
+bool segmentHitsObstacle(const World& world, const Vec3& a, const Vec3& b);
+
 /// Advances `state` by one step of world.sim.dt. Drones with ActionMode::kDiscrete take
 /// `actions[i]` (0..5; missing or out-of-range entries count as forward-level); drones with
 /// ActionMode::kVelocity take the commanded velocity `velocities[i]` [m/s] (missing or

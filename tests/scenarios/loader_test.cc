@@ -179,6 +179,11 @@ const BadCase kBadCases[] = {
      "agent[0].controller.pursuit: only for ADVERSARY agents (this agent is HERO"},
     {"route_follower_for_adversary", 17, 5, "agent[1].controller.route_follower",
      "agent[1].controller.route_follower: only for HERO and FRIEND agents"},
+    {"reference_evader_for_adversary", 17, 5, "agent[1].controller.reference_evader",
+     "agent[1].controller.reference_evader: only for HERO and FRIEND agents (this agent is "
+     "ADVERSARY"},
+    {"reference_evader_depth_too_large", 12, 24, "agent[0].controller.reference_evader.depth",
+     "agent[0].controller.reference_evader.depth = 9: must be <= 6"},
     {"controller_empty", 11, 3, "agent[0].controller", "agent[0].controller: empty"},
     {"policy_checkpoint_empty", 13, 7, "agent[0].controller.policy.checkpoint",
      "agent[0].controller.policy.checkpoint = \"\": empty policy checkpoint path"},
