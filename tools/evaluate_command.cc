@@ -33,8 +33,8 @@ int runRobust(EvaluateOptions& o) {
   if (c.adversaries.empty()) c.adversaries = experiments::robustPopulation(o.config.policy_dir);
   std::vector<experiments::RobustRow> rows;
   try {
-    const auto total =
-        static_cast<long>((c.pursuit_leads.size() + c.adversaries.size()) * (c.sampled ? 2 : 1));
+    const auto modes = 1 + (c.sampled ? 1 : 0) + (c.reference ? 1 : 0);
+    const auto total = static_cast<long>((c.pursuit_leads.size() + c.adversaries.size()) * modes);
     ProgressBar bar(std::max(1L, total), "robust");
     rows = experiments::runRobustProtocol(c, [&](int done, int) { bar.update(done); });
   } catch (const scenario::ScenarioError& e) {
@@ -176,6 +176,8 @@ void addEvaluateCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--hero", o->robust.hero, "Hero checkpoint (robust)")->capture_default_str();
   cmd->add_option("--scenario", o->robust.scenario, "Generated-encounter file (robust)")
       ->capture_default_str();
+  cmd->add_flag("!--no-reference", o->robust.reference,
+                "Skip the reference evader's rows (robust)");
   cmd->add_option("--adversary", o->robust.adversaries,
                   "Trained opponents (robust; default: <policy-dir>/robust/adversary_r*.ckpt)");
   cmd->add_option("--seed", c.seed, "Base seed (paper)")->capture_default_str();

@@ -8,6 +8,7 @@
 #include "policy/controller_factory.h"
 #include "policy/episode_runner.h"
 #include "policy/policy_controller.h"
+#include "policy/reference_evader.h"
 #include "policy/scripted_controllers.h"
 #include "scenarios/encounter_generator.h"
 #include "scenarios/loader.h"
@@ -28,7 +29,9 @@ policy::EpisodeStats evaluate(const EvalSpec& spec) {
         std::make_unique<policy::Checkpoint>(policy::loadCheckpoint(spec.adversary_checkpoint));
   }
   for (int i = 0; i < world.size(); ++i) {
-    if (world.agents[i].role != Role::kAdversary) {
+    if (spec.reference_hero && i == world.hero) {
+      controllers[i] = std::make_unique<policy::ReferenceEvader>();
+    } else if (world.agents[i].role != Role::kAdversary) {
       controllers[i] = std::make_unique<policy::PolicyController>(hero, spec.greedy);
     } else if (adversary) {
       controllers[i] = std::make_unique<policy::PolicyController>(*adversary, spec.greedy);

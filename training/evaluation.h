@@ -23,6 +23,9 @@ struct EvalSpec {
   /// When set (and adversary_checkpoint is empty), the Adversary flies the scripted pursuit
   /// with this lead time [s] instead of the scenario's own controller.
   std::optional<double> pursuit_lead_s;
+  /// The Hero (not the Friend) flies the reference evader (policy/reference_evader.h) with its
+  /// default parameters instead of hero_checkpoint: the yardstick row of a table.
+  bool reference_hero = false;
 };
 
 /// Runs the episodes and aggregates them. Throws ScenarioError / std::runtime_error on bad

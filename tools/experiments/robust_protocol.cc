@@ -46,13 +46,19 @@ std::vector<RobustRow> runRobustProtocol(const RobustConfig& c,
     const std::string stem = std::filesystem::path(path).stem().string();
     opponents.push_back({stem, "trained " + stem, path, 0});
   }
-  const int modes = c.sampled ? 2 : 1;
-  const int total = static_cast<int>(opponents.size()) * modes;
+  // Modes: 0 greedy Hero, 1 sampled Hero, 2 reference evader.
+  std::vector<int> modes = {0};
+  if (c.sampled) modes.push_back(1);
+  if (c.reference) modes.push_back(2);
+  const int total = static_cast<int>(opponents.size() * modes.size());
+  static constexpr const char* kSuffix[] = {"", "_sampled", ""};
+  static constexpr const char* kPrefix[] = {"", "", "reference_"};
+  static constexpr const char* kLabel[] = {"", " (sampled Hero)", " vs reference evader"};
   std::vector<RobustRow> rows;
-  policy::EpisodeStats pooled[2];
+  policy::EpisodeStats pooled[3];
   int done = 0;
-  for (int m = 0; m < modes; ++m) {
-    const bool greedy = m == 0;
+  for (const int m : modes) {
+    const bool greedy = m != 1;
     for (const Opp& o : opponents) {
       training::EvalSpec spec;
       spec.scenario_file = c.scenario;
@@ -62,19 +68,20 @@ std::vector<RobustRow> runRobustProtocol(const RobustConfig& c,
       spec.episodes = c.episodes;
       spec.seed = c.seed;
       spec.greedy = greedy;
+      spec.reference_hero = m == 2;
       const policy::EpisodeStats s = training::evaluate(spec);
       pooled[m].episodes += s.episodes;
       pooled[m].goals += s.goals;
       pooled[m].collisions += s.collisions;
       pooled[m].timeouts += s.timeouts;
-      rows.push_back(robustRow(greedy ? o.key : o.key + "_sampled",
-                               o.label + (greedy ? "" : " (sampled Hero)"), s));
+      rows.push_back(robustRow(kPrefix[m] + o.key + kSuffix[m], o.label + kLabel[m], s));
       if (on_row) on_row(++done, total);
     }
   }
-  rows.push_back(robustRow("pooled", "all opponents", pooled[0]));
-  if (c.sampled)
-    rows.push_back(robustRow("pooled_sampled", "all opponents (sampled Hero)", pooled[1]));
+  for (const int m : modes) {
+    rows.push_back(robustRow(std::string(kPrefix[m]) + "pooled" + kSuffix[m],
+                             std::string("all opponents") + kLabel[m], pooled[m]));
+  }
   return rows;
 }
 

@@ -24,6 +24,7 @@ struct RobustConfig {
   int episodes = 1000;                                  ///< encounters per opponent, >= 1
   std::uint64_t seed = 7'000'001;  ///< base of the held-out seeds (deriveSeed(seed, k))
   bool sampled = true;             ///< also run with sampled Hero actions
+  bool reference = true;           ///< also fly the reference evader as the Hero (its own rows)
 };
 
 /// Rates of one row with their intervals.
@@ -37,7 +38,8 @@ struct RobustRow {
 /// The trained adversaries of `policy_dir`/robust (adversary_r1.ckpt, r2, ... while present).
 std::vector<std::string> robustPopulation(const std::string& policy_dir);
 
-/// Runs every (opponent, action mode) row, then the pooled rows. `on_row(done, total)`.
+/// Runs every (opponent, action mode) row, the reference evader's rows (key
+/// "reference_<opponent>"), then the pooled rows. `on_row(done, total)`.
 std::vector<RobustRow> runRobustProtocol(const RobustConfig& config,
                                          const std::function<void(int, int)>& on_row = {});
 
