@@ -10,6 +10,8 @@
 #include "tools/commands.h"
 #include "tools/progress.h"
 #include "tools/provenance.h"
+#include "policy/checkpoint.h"
+#include "training/behaviour_cloning.h"
 #include "training/curriculum.h"
 #include "training/robust_curriculum.h"
 
@@ -23,6 +25,7 @@ struct TrainCliOptions {
   bool robust = false;
   int rounds = 3;
   double entropy = 0.01;
+  int clone_episodes = 2000;
   std::string robust_scenario = "scenarios/stock/robust.pbtxt";
   std::uint64_t episodes = 0;
   double episode_scale = 1.0;
@@ -54,6 +57,7 @@ int runTrain(const TrainCliOptions& o, const std::string& command_line) {
     plan.policy_dir = o.policy_dir;
     plan.rounds = o.rounds;
     plan.entropy_coef = o.entropy;
+    plan.clone_episodes = o.clone_episodes;
     const auto scaled = [&](std::uint64_t n) {
       return std::max<std::uint64_t>(1, std::llround(static_cast<double>(n) * o.episode_scale));
     };
@@ -86,6 +90,29 @@ int runTrain(const TrainCliOptions& o, const std::string& command_line) {
   opt.git_commit = gitCommit();
   opt.ppo.reward_scale = 0.01;
 
+  if (o.robust && plan.clone_episodes > 0) {
+    training::CloneSpec clone;
+    clone.scenario_file = plan.scenario_file;
+    clone.pursuit_leads = plan.pursuit_leads;
+    clone.episodes = plan.clone_episodes;
+    clone.seed = o.seed;
+    try {
+      std::cout << fmt::format("cloning the reference evader over {} episodes...\n",
+                               clone.episodes);
+      training::CloneResult r = training::cloneReferenceEvader(clone);
+      r.checkpoint.provenance.command_line = command_line;
+      r.checkpoint.provenance.git_commit = gitCommit();
+      const std::string path = training::robustClonePath(plan);
+      std::filesystem::create_directories(std::filesystem::path(path).parent_path());
+      policy::saveCheckpoint(path, r.checkpoint);
+      std::cout << fmt::format(
+          "hero_clone   : {} decisions, teacher goal {:.1f}%, agreement {:.1f}%, {:.1f} s  -> {}\n",
+          r.decisions, 100 * r.teacher_goal_rate, 100 * r.accuracy, r.seconds, path);
+    } catch (const std::exception& e) {
+      std::cerr << "utm train: clone: " << e.what() << "\n";
+      return kExitFailure;
+    }
+  }
   for (const training::PhaseSpec& spec : specs) {
     const std::string label =
         o.robust ? fmt::format("{:<13}", std::filesystem::path(spec.output).stem().string())
@@ -134,6 +161,10 @@ void addTrainCommand(CLI::App& app, int& exit_code) {
                 "Train the robust curriculum: a Hero on generated encounters with the ego-centric "
                 "observation, then adversarial rounds (docs/robust.md)");
   cmd->add_option("--rounds", o->rounds, "--robust: adversarial rounds after round 0")
+      ->capture_default_str();
+  cmd->add_option("--clone-episodes", o->clone_episodes,
+                  "--robust: start round 0 from the reference evader cloned over N episodes "
+                  "(0: from scratch)")
       ->capture_default_str();
   cmd->add_option("--entropy", o->entropy, "--robust: PPO entropy coefficient")
       ->capture_default_str();

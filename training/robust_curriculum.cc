@@ -38,9 +38,17 @@ std::vector<PhaseSpec> robustCurriculum(const RobustPlan& plan) {
   hero0.log_csv = logPath(plan, "hero", 0);
   hero0.layout = ObservationLayout::kEgo;
   hero0.pursuit_leads = plan.pursuit_leads;
+  if (plan.clone_episodes > 0) {
+    hero0.init_checkpoint = robustClonePath(plan);
+    hero0.learning_rate = 1e-4;
+    history.push_back(fmt::format("round 0a: hero cloned from the reference evader, {} teacher "
+                                  "episodes vs {}",
+                                  plan.clone_episodes, leads(plan)));
+  }
   hero0.entropy_coef = plan.entropy_coef;
   hero0.rewards = robustRewards();
-  history.push_back(fmt::format("round 0: hero from scratch, {} episodes vs {}",
+  history.push_back(fmt::format("round 0: hero from {}, {} episodes vs {}",
+                                plan.clone_episodes > 0 ? "the clone" : "scratch",
                                 plan.hero_episodes0, leads(plan)));
   hero0.rounds = history;
   out.push_back(hero0);
@@ -84,6 +92,10 @@ std::vector<PhaseSpec> robustCurriculum(const RobustPlan& plan) {
     out.push_back(hero);
   }
   return out;
+}
+
+std::string robustClonePath(const RobustPlan& plan) {
+  return plan.policy_dir + "/robust/hero_clone.ckpt";
 }
 
 std::string robustHeroPath(const RobustPlan& plan) { return plan.policy_dir + "/hero_robust.ckpt"; }

@@ -29,6 +29,9 @@ struct RobustPlan {
   std::uint64_t adversary_episodes = 4000;              ///< per round
   std::uint64_t hero_episodes = 8000;                   ///< per round
   std::vector<double> pursuit_leads = {0.0, 0.5, 1.0};  ///< scripted pursuers [s]
+  /// Round 0 starts from the reference evader cloned over this many teacher episodes
+  /// (training/behaviour_cloning.h) instead of from scratch; 0 = from scratch.
+  int clone_episodes = 2000;
   /// PPO entropy bonus of every phase: 0.01 (CleanRL's), not the paper's 0.05, which kept the
   /// round-0 Hero 5-10 points lower in a side-by-side run (docs/robust.md).
   double entropy_coef = 0.01;
@@ -37,6 +40,9 @@ struct RobustPlan {
 /// The phases of `plan` in training order (their rounds provenance filled in as they will be
 /// when trained in this order).
 std::vector<PhaseSpec> robustCurriculum(const RobustPlan& plan);
+
+/// Path of the cloned round-0 start (clone_episodes > 0).
+std::string robustClonePath(const RobustPlan& plan);
 
 /// Path of the final Hero / Adversary of `plan`.
 std::string robustHeroPath(const RobustPlan& plan);
