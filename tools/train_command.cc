@@ -10,8 +10,6 @@
 #include "tools/commands.h"
 #include "tools/progress.h"
 #include "tools/provenance.h"
-#include "policy/checkpoint.h"
-#include "training/behaviour_cloning.h"
 #include "training/curriculum.h"
 #include "training/robust_curriculum.h"
 
@@ -91,20 +89,12 @@ int runTrain(const TrainCliOptions& o, const std::string& command_line) {
   opt.ppo.reward_scale = 0.01;
 
   if (o.robust && plan.clone_episodes > 0) {
-    training::CloneSpec clone;
-    clone.scenario_file = plan.scenario_file;
-    clone.pursuit_leads = plan.pursuit_leads;
-    clone.episodes = plan.clone_episodes;
-    clone.seed = o.seed;
     try {
       std::cout << fmt::format("cloning the reference evader over {} episodes...\n",
-                               clone.episodes);
-      training::CloneResult r = training::cloneReferenceEvader(clone);
-      r.checkpoint.provenance.command_line = command_line;
-      r.checkpoint.provenance.git_commit = gitCommit();
+                               plan.clone_episodes);
+      const training::CloneResult r =
+          training::cloneRound0(plan, o.seed, command_line, gitCommit());
       const std::string path = training::robustClonePath(plan);
-      std::filesystem::create_directories(std::filesystem::path(path).parent_path());
-      policy::saveCheckpoint(path, r.checkpoint);
       std::cout << fmt::format(
           "hero_clone   : {} decisions, teacher goal {:.1f}%, agreement {:.1f}%, {:.1f} s  -> {}\n",
           r.decisions, 100 * r.teacher_goal_rate, 100 * r.accuracy, r.seconds, path);

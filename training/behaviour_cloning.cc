@@ -50,8 +50,9 @@ class Recorder final : public policy::Controller {
 CloneResult cloneReferenceEvader(const CloneSpec& spec) {
   if (spec.episodes < 1 || spec.epochs < 1 || spec.minibatch < 1 || !(spec.learning_rate > 0) ||
       spec.pursuit_leads.empty()) {
-    throw std::invalid_argument("behaviour cloning: episodes, epochs, minibatch >= 1, lr > 0 and "
-                                "at least one pursuit lead");
+    throw std::invalid_argument(
+        "behaviour cloning: episodes, epochs, minibatch >= 1, lr > 0 and "
+        "at least one pursuit lead");
   }
   const auto t0 = std::chrono::steady_clock::now();
   const scenario::Scenario s = scenario::loadScenario(spec.scenario_file);
@@ -74,8 +75,8 @@ CloneResult cloneReferenceEvader(const CloneSpec& spec) {
       if (i == world->hero) {
         owned.push_back(std::make_unique<Recorder>(spec.layout, obs, labels));
       } else if (world->agents[i].role == Role::kAdversary) {
-        const double lead = spec.pursuit_leads[static_cast<std::size_t>(k) %
-                                               spec.pursuit_leads.size()];
+        const double lead =
+            spec.pursuit_leads[static_cast<std::size_t>(k) % spec.pursuit_leads.size()];
         owned.push_back(std::make_unique<policy::PursuitInterceptor>(lead));
       } else {
         owned.push_back(std::make_unique<policy::ReferenceEvader>());
@@ -105,10 +106,10 @@ CloneResult cloneReferenceEvader(const CloneSpec& spec) {
   std::vector<int> value_sizes = sizes;
   sizes.push_back(kNumActions);
   value_sizes.push_back(1);
-  policy::Mlp<float> student = policy::Mlp<float>::orthogonal(
-      sizes, std::sqrt(2.0), 0.01, deriveSeed(spec.seed, 1));
-  policy::Mlp<float> value = policy::Mlp<float>::orthogonal(
-      value_sizes, std::sqrt(2.0), 1.0, deriveSeed(spec.seed, 2));
+  policy::Mlp<float> student =
+      policy::Mlp<float>::orthogonal(sizes, std::sqrt(2.0), 0.01, deriveSeed(spec.seed, 1));
+  policy::Mlp<float> value =
+      policy::Mlp<float>::orthogonal(value_sizes, std::sqrt(2.0), 1.0, deriveSeed(spec.seed, 2));
   Adam adam(student.numParams());
   std::vector<float> grad(student.numParams());
   policy::Mlp<float>::BatchCache cache;
@@ -165,8 +166,7 @@ CloneResult cloneReferenceEvader(const CloneSpec& spec) {
   ck.provenance.final_metrics = {{"teacher_goal_rate", result.teacher_goal_rate},
                                  {"clone_accuracy", result.accuracy},
                                  {"decisions", static_cast<double>(n)}};
-  result.seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result;
 }
 

@@ -19,13 +19,13 @@
 namespace utm::training {
 
 struct CloneSpec {
-  std::string scenario_file;                ///< a generated-encounter file
+  std::string scenario_file;                            ///< a generated-encounter file
   std::vector<double> pursuit_leads = {0.0, 0.5, 1.0};  ///< opponents, one per episode [s]
-  int episodes = 2000;                      ///< teacher episodes, >= 1
-  int epochs = 10;                          ///< passes over the recorded decisions, >= 1
-  int minibatch = 256;                      ///< decisions per gradient step, >= 1
-  double learning_rate = 1e-3;              ///< Adam step size, > 0
-  std::vector<int> hidden = {256, 128};     ///< student's hidden widths
+  int episodes = 2000;                                  ///< teacher episodes, >= 1
+  int epochs = 10;                       ///< passes over the recorded decisions, >= 1
+  int minibatch = 256;                   ///< decisions per gradient step, >= 1
+  double learning_rate = 1e-3;           ///< Adam step size, > 0
+  std::vector<int> hidden = {256, 128};  ///< student's hidden widths
   ObservationLayout layout = ObservationLayout::kEgo;
   std::uint64_t seed = 1;
 };

@@ -2,7 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <filesystem>
 #include <stdexcept>
+
+#include "policy/checkpoint.h"
 
 namespace utm::training {
 
@@ -41,9 +44,10 @@ std::vector<PhaseSpec> robustCurriculum(const RobustPlan& plan) {
   if (plan.clone_episodes > 0) {
     hero0.init_checkpoint = robustClonePath(plan);
     hero0.learning_rate = 1e-4;
-    history.push_back(fmt::format("round 0a: hero cloned from the reference evader, {} teacher "
-                                  "episodes vs {}",
-                                  plan.clone_episodes, leads(plan)));
+    history.push_back(
+        fmt::format("round 0a: hero cloned from the reference evader, {} teacher "
+                    "episodes vs {}",
+                    plan.clone_episodes, leads(plan)));
   }
   hero0.entropy_coef = plan.entropy_coef;
   hero0.rewards = robustRewards();
@@ -96,6 +100,25 @@ std::vector<PhaseSpec> robustCurriculum(const RobustPlan& plan) {
 
 std::string robustClonePath(const RobustPlan& plan) {
   return plan.policy_dir + "/robust/hero_clone.ckpt";
+}
+
+CloneResult cloneRound0(const RobustPlan& plan, std::uint64_t seed, const std::string& command_line,
+                        const std::string& git_commit) {
+  CloneSpec clone;
+  clone.scenario_file = plan.scenario_file;
+  clone.pursuit_leads = plan.pursuit_leads;
+  clone.episodes = plan.clone_episodes;
+  clone.seed = seed;
+  CloneResult r = cloneReferenceEvader(clone);
+  r.checkpoint.provenance.command_line = command_line;
+  r.checkpoint.provenance.git_commit = git_commit;
+  r.checkpoint.provenance.rounds = {
+      fmt::format("round 0a: hero cloned from the reference evader, {} teacher episodes vs {}",
+                  plan.clone_episodes, leads(plan))};
+  const std::string path = robustClonePath(plan);
+  std::filesystem::create_directories(std::filesystem::path(path).parent_path());
+  policy::saveCheckpoint(path, r.checkpoint);
+  return r;
 }
 
 std::string robustHeroPath(const RobustPlan& plan) { return plan.policy_dir + "/hero_robust.ckpt"; }

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "training/behaviour_cloning.h"
 #include "training/curriculum.h"
 
 namespace utm::training {
@@ -24,10 +25,10 @@ namespace utm::training {
 struct RobustPlan {
   std::string scenario_file = "scenarios/stock/robust.pbtxt";  ///< a file with `encounters`
   std::string policy_dir = "policy";
-  int rounds = 3;                                       ///< adversarial rounds after round 0, >= 1
-  std::uint64_t hero_episodes0 = 20000;                 ///< round 0 Hero episodes
-  std::uint64_t adversary_episodes = 4000;              ///< per round
-  std::uint64_t hero_episodes = 8000;                   ///< per round
+  int rounds = 3;                           ///< adversarial rounds after round 0, >= 1
+  std::uint64_t hero_episodes0 = 20000;     ///< round 0 Hero episodes (PPO from the clone)
+  std::uint64_t adversary_episodes = 4000;  ///< per round
+  std::uint64_t hero_episodes = 8000;       ///< per round
   std::vector<double> pursuit_leads = {0.0, 0.5, 1.0};  ///< scripted pursuers [s]
   /// Round 0 starts from the reference evader cloned over this many teacher episodes
   /// (training/behaviour_cloning.h) instead of from scratch; 0 = from scratch.
@@ -43,6 +44,12 @@ std::vector<PhaseSpec> robustCurriculum(const RobustPlan& plan);
 
 /// Path of the cloned round-0 start (clone_episodes > 0).
 std::string robustClonePath(const RobustPlan& plan);
+
+/// Round 0a: clones the reference evader over plan.clone_episodes teacher episodes (seed
+/// `seed`) and saves the student to robustClonePath(plan) with `command_line` / `git_commit` in
+/// its provenance. Run it before the phases of robustCurriculum(plan) when clone_episodes > 0.
+CloneResult cloneRound0(const RobustPlan& plan, std::uint64_t seed, const std::string& command_line,
+                        const std::string& git_commit);
 
 /// Path of the final Hero / Adversary of `plan`.
 std::string robustHeroPath(const RobustPlan& plan);

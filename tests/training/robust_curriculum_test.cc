@@ -21,13 +21,15 @@ TEST(RobustCurriculumTest, PhasesChainTheRoundsAndRecordThem) {
   const auto specs = robustCurriculum(plan);
   ASSERT_EQ(specs.size(), 7u);
   EXPECT_EQ(specs[0].output, "p/robust/hero_r0.ckpt");
-  EXPECT_TRUE(specs[0].init_checkpoint.empty());
+  EXPECT_EQ(specs[0].init_checkpoint, "p/robust/hero_clone.ckpt");
   EXPECT_EQ(specs[5].phase, Phase::kPhase2);
   EXPECT_EQ(specs[5].init_checkpoint, "p/robust/adversary_r2.ckpt");
   EXPECT_EQ(specs[5].hero_checkpoint, "p/robust/hero_r2.ckpt");
   EXPECT_EQ(specs[6].adversary_population.size(), 3u);
   EXPECT_EQ(specs[6].pursuit_leads.size(), 3u);
-  EXPECT_EQ(specs[6].rounds.size(), 7u);
+  EXPECT_EQ(specs[6].rounds.size(), 8u);  // 0a clone, 0, then two per round
+  plan.clone_episodes = 0;
+  EXPECT_TRUE(robustCurriculum(plan)[0].init_checkpoint.empty());
 }
 
 TEST(RobustCurriculumTest, SmallRunTrainsEgoPoliciesWithTheirRounds) {
@@ -40,6 +42,10 @@ TEST(RobustCurriculumTest, SmallRunTrainsEgoPoliciesWithTheirRounds) {
   plan.hero_episodes0 = 4;
   plan.adversary_episodes = 3;
   plan.hero_episodes = 3;
+  plan.clone_episodes = 2;
+  const CloneResult clone = cloneRound0(plan, 1, "test", "none");
+  EXPECT_GT(clone.decisions, 20);
+  EXPECT_TRUE(fs::exists(robustClonePath(plan)));
   TrainOptions options;
   options.ppo.episodes_per_update = 2;
   for (const PhaseSpec& spec : robustCurriculum(plan)) {
@@ -50,8 +56,9 @@ TEST(RobustCurriculumTest, SmallRunTrainsEgoPoliciesWithTheirRounds) {
   EXPECT_EQ(hero.layout, ObservationLayout::kEgo);
   EXPECT_EQ(hero.obsDim(), kEgoHeroObsDim);
   EXPECT_EQ(hero.features.size(), static_cast<std::size_t>(kEgoHeroObsDim));
-  ASSERT_EQ(hero.provenance.rounds.size(), 3u);
-  EXPECT_NE(hero.provenance.rounds[2].find("adversary_r1"), std::string::npos);
+  ASSERT_EQ(hero.provenance.rounds.size(), 4u);
+  EXPECT_NE(hero.provenance.rounds[0].find("cloned from the reference evader"), std::string::npos);
+  EXPECT_NE(hero.provenance.rounds[3].find("adversary_r1"), std::string::npos);
   const policy::Checkpoint adv = policy::loadCheckpoint(dir / "robust/adversary_r1.ckpt");
   EXPECT_EQ(adv.role, policy::PolicyRole::kAdversary);
   EXPECT_EQ(adv.obsDim(), kEgoAdversaryObsDim);
