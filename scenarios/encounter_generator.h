@@ -35,9 +35,6 @@ class EncounterGenerator {
   /// std::runtime_error after kMaxAttempts rejected draws.
   std::shared_ptr<const World> generate(std::uint64_t episode_seed) const;
 
-  /// The file's World (agents at their declared positions).
-  const World& base() const { return base_; }
-
  private:
   struct Interval {
     double lo = 0, hi = 0;
