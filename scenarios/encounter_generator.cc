@@ -50,6 +50,8 @@ EncounterGenerator::EncounterGenerator(const Scenario& s, World base,
   set(dropout_, rangeOr(e.camera_dropout(), e.has_camera_dropout(), dropout, dropout));
   const double gust = base_.sim.gust_sigma;
   set(gust_, rangeOr(e.gust_sigma_m(), e.has_gust_sigma_m(), gust, gust));
+  box_ = e.has_airspace_margin_m();
+  set(box_margin_, rangeOr(e.airspace_margin_m(), box_, 0, 0));
   side_ = e.friend_side();
   for (const int m : e.adversary_mode()) {
     modes_.push_back(toAdversaryMode(static_cast<AdversaryRules::Mode>(m)));
@@ -105,6 +107,7 @@ bool EncounterGenerator::tryDraw(std::uint64_t key, std::uint64_t attempt, World
   const double gps = draw(gps_);
   const double dropout = draw(dropout_);
   const double gust = draw(gust_);
+  const double box_margin = draw(box_margin_);
 
   const utm::Vec3 dir(std::cos(psi), std::sin(psi), 0.0);
   const utm::Vec3 left(-dir.y(), dir.x(), 0.0);
@@ -117,7 +120,7 @@ bool EncounterGenerator::tryDraw(std::uint64_t key, std::uint64_t attempt, World
   // Horizontal extent of the four route ends around the mission centre.
   utm::Vec3 rlo = (-half).cwiseMin(half).cwiseMin(lateral - half).cwiseMin(lateral + half);
   utm::Vec3 rhi = (-half).cwiseMax(half).cwiseMax(lateral - half).cwiseMax(lateral + half);
-  const Aabb& a = w.airspace;
+  const Aabb& a = base_.airspace;
   const double x0 = a.lo.x() + margin_ - rlo.x(), x1 = a.hi.x() - margin_ - rhi.x();
   const double y0 = a.lo.y() + margin_ - rlo.y(), y1 = a.hi.y() - margin_ - rhi.y();
   if (x0 > x1 || y0 > y1 || cruise < a.lo.z() || cruise > a.hi.z()) return false;
@@ -182,6 +185,23 @@ bool EncounterGenerator::tryDraw(std::uint64_t key, std::uint64_t attempt, World
     if (has_friend && (start - w.agents[w.friend_].start).norm() < keep) return false;
     w.agents[w.adversary].start = start;
     w.agents[w.adversary].goal = start;
+  }
+  if (box_) {
+    utm::Vec3 lo = target, hi = target;
+    const auto grow = [&](const utm::Vec3& p) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    };
+    for (const AgentSpec& spec : w.agents) {
+      grow(spec.start);
+      grow(spec.goal);
+    }
+    const utm::Vec3 m(box_margin, box_margin, 0.0);
+    const Aabb file = base_.airspace;
+    w.airspace.lo = (lo - m).cwiseMax(file.lo);
+    w.airspace.hi = (hi + m).cwiseMin(file.hi);
+    w.airspace.lo.z() = file.lo.z();
+    w.airspace.hi.z() = file.hi.z();
   }
   w.sim.cruise_altitude = cruise;
   w.sensors.gps_sigma = gps;

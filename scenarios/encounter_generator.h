@@ -10,6 +10,8 @@
 // uniformly among the positions that keep both ends boundary_margin_m inside the airspace.
 // Draws whose straight route comes closer than planning.clearance_margin_m to an obstacle, or
 // whose adversary starts inside one, are redrawn (same seed stream, up to kMaxAttempts).
+// With airspace_margin_m the episode's airspace (the geofence the engine clamps to) shrinks to
+// the encounter's horizontal bounding box grown by the drawn margin, within the file's airspace.
 #pragma once
 
 #include <cstdint>
@@ -44,6 +46,8 @@ class EncounterGenerator {
   World base_;
   Interval length_, heading_, cruise_, target_, adv_range_, adv_bearing_, adv_alt_, offset_;
   Interval gps_, dropout_, gust_;
+  Interval box_margin_;
+  bool box_ = false;  ///< airspace_margin_m set: per-episode flyable box
   Encounters::Side side_ = Encounters::EITHER;
   std::vector<AdversaryMode> modes_;
   double margin_ = 2.0;

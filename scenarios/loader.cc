@@ -452,6 +452,7 @@ class Validator {
     checkRange(
         e, "camera_dropout", [](double v) { return v >= 0.0 && v < 1.0; }, "must be in [0, 1)");
     checkRange(e, "gust_sigma_m", nonNegative, "must be >= 0");
+    checkRange(e, "airspace_margin_m", positive, "must be > 0");
     d_.nonNegative(e, at, "boundary_margin_m");
     if (e.friend_side() == Encounters::SIDE_UNSPECIFIED) {
       d_.fail(at("friend_side"), "SIDE_UNSPECIFIED", "must be LEFT, RIGHT or EITHER");

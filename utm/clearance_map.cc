@@ -395,8 +395,10 @@ double ClearanceMap::clearance(const Vec3& p, const Vec3& unit_dir,
   return obstacleDistance(p, d, cap);
 }
 
-std::array<double, 6> ClearanceMap::sectors(const Vec3& p, const Vec3& heading_unit_horizontal,
-                                            double max_range_m) const noexcept {
+namespace {
+
+// Sector directions of ClearanceMap::sectors() in their documented order.
+std::array<Vec3, 6> sectorDirections(const Vec3& heading_unit_horizontal) {
   Vec3 fwd(heading_unit_horizontal.x(), heading_unit_horizontal.y(), 0.0);
   const double n = fwd.norm();
   if (n > 0.0 && std::isfinite(n)) {
@@ -405,9 +407,28 @@ std::array<double, 6> ClearanceMap::sectors(const Vec3& p, const Vec3& heading_u
     fwd = Vec3::UnitX();
   }
   const Vec3 left(-fwd.y(), fwd.x(), 0.0);  // z x forward
-  return {clearance(p, fwd, max_range_m),           clearance(p, -fwd, max_range_m),
-          clearance(p, left, max_range_m),          clearance(p, -left, max_range_m),
-          clearance(p, Vec3::UnitZ(), max_range_m), clearance(p, -Vec3::UnitZ(), max_range_m)};
+  return {fwd, -fwd, left, -left, Vec3::UnitZ(), -Vec3::UnitZ()};
+}
+
+}  // namespace
+
+std::array<double, 6> ClearanceMap::sectors(const Vec3& p, const Vec3& heading_unit_horizontal,
+                                            double max_range_m) const noexcept {
+  const std::array<Vec3, 6> dirs = sectorDirections(heading_unit_horizontal);
+  std::array<double, 6> out{};
+  for (std::size_t k = 0; k < dirs.size(); ++k) out[k] = clearance(p, dirs[k], max_range_m);
+  return out;
+}
+
+std::array<double, 6> ClearanceMap::sectors(const Vec3& p, const Vec3& heading_unit_horizontal,
+                                            double max_range_m, const Aabb& walls) const noexcept {
+  std::array<double, 6> out{};
+  if (!walls.contains(p)) return out;
+  const std::array<Vec3, 6> dirs = sectorDirections(heading_unit_horizontal);
+  for (std::size_t k = 0; k < dirs.size(); ++k) {
+    out[k] = clearance(p, dirs[k], std::min(max_range_m, walls.exitDistance(p, dirs[k])));
+  }
+  return out;
 }
 
 bool ClearanceMap::occupied(const Vec3& p) const noexcept {

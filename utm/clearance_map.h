@@ -71,6 +71,11 @@ class ClearanceMap {
   /// plane and normalised; if its horizontal part is zero, forward = +x.
   std::array<double, 6> sectors(const Vec3& p, const Vec3& heading_unit_horizontal,
                                 double max_range_m) const noexcept;
+  /// sectors() inside a smaller flyable box `walls` (e.g. an episode's geofence within the
+  /// map's airspace): each ray is also capped where it leaves `walls`; all six are 0 when p is
+  /// outside `walls`.
+  std::array<double, 6> sectors(const Vec3& p, const Vec3& heading_unit_horizontal,
+                                double max_range_m, const Aabb& walls) const noexcept;
 
   /// Indices into the array returned by sectors().
   enum Sector : int { kForward = 0, kBack = 1, kLeft = 2, kRight = 3, kUp = 4, kDown = 5 };

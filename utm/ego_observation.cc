@@ -170,7 +170,7 @@ void buildEgoHeroObservation(const World& w, const SimState& s, int self, int in
     put(out, kEgoFriendRelVelF, Vec3::Zero());
   }
 
-  const auto cl = w.clearance->sectors(p, view.f, sensors.lidar_range);
+  const auto cl = w.clearance->sectors(p, view.f, sensors.lidar_range, w.airspace);
   for (int k = 0; k < 6; ++k) out[kEgoClForward + k] = static_cast<float>(cl[k]);
   out[kEgoAltitude] = static_cast<float>(gps.z() - w.airspace.lo.z());
 }

@@ -85,7 +85,7 @@ void buildHeroObservation(const World& world, const SimState& s, int self, int i
   const Vec3 waypoint = spec.route.empty() ? spec.goal : spec.route[s.waypoint[self]];
   put(out, kWaypointRelX, waypoint - gps);
 
-  const auto cl = world.clearance->sectors(p, h, sensors.lidar_range);
+  const auto cl = world.clearance->sectors(p, h, sensors.lidar_range, world.airspace);
   for (int k = 0; k < 6; ++k) out[kClForward + k] = static_cast<float>(cl[k]);
 }
 

@@ -108,6 +108,56 @@ TEST(EncounterGeneratorTest, EveryDrawRespectsRangesAirspaceAndObstacles) {
   EXPECT_LT(single, 200);
 }
 
+TEST(EncounterGeneratorTest, AirspaceMarginShrinksTheGeofenceAroundTheEncounter) {
+  std::string text = kWithTower;
+  text.replace(text.find("encounters {") + 12, 0, "\n  airspace_margin_m { min: 3 max: 6 }");
+  const Generated g = load(text);
+  const Generated whole = load(kWithTower);
+  for (std::uint64_t seed = 0; seed < 200; ++seed) {
+    const auto w = g.gen->generate(seed);
+    const auto u = whole.gen->generate(seed);
+    // The same encounter as without the field: only the geofence changes.
+    for (std::size_t i = 0; i < w->agents.size(); ++i) {
+      EXPECT_EQ(w->agents[i].start, u->agents[i].start);
+      EXPECT_EQ(w->agents[i].goal, u->agents[i].goal);
+    }
+    EXPECT_EQ(u->airspace.lo, utm::Vec3(-40, -40, 0));  // unset: the file's airspace
+    EXPECT_EQ(u->airspace.hi, utm::Vec3(40, 40, 20));
+    // Inside the file's airspace, same z range, and every start, goal and the target zone at
+    // least 3 m (the smallest margin) from the walls unless the file's wall is nearer.
+    EXPECT_TRUE((w->airspace.lo.array() >= u->airspace.lo.array()).all());
+    EXPECT_TRUE((w->airspace.hi.array() <= u->airspace.hi.array()).all());
+    EXPECT_EQ(w->airspace.lo.z(), u->airspace.lo.z());
+    EXPECT_EQ(w->airspace.hi.z(), u->airspace.hi.z());
+    utm::Vec3 lo = w->rules.target_zone, hi = w->rules.target_zone;
+    for (const AgentSpec& a : w->agents) {
+      for (const utm::Vec3& p : {a.start, a.goal}) {
+        lo = lo.cwiseMin(p);
+        hi = hi.cwiseMax(p);
+      }
+    }
+    for (int k = 0; k < 2; ++k) {
+      const double below = lo[k] - w->airspace.lo[k];
+      const double above = w->airspace.hi[k] - hi[k];
+      EXPECT_TRUE((below >= 3.0 - 1e-9 && below <= 6.0 + 1e-9) ||
+                  w->airspace.lo[k] == u->airspace.lo[k])
+          << "seed " << seed << " axis " << k << " margin " << below;
+      EXPECT_TRUE((above >= 3.0 - 1e-9 && above <= 6.0 + 1e-9) ||
+                  w->airspace.hi[k] == u->airspace.hi[k])
+          << "seed " << seed << " axis " << k << " margin " << above;
+      // Both sides of an axis use the same drawn margin when neither is clipped.
+      if (w->airspace.lo[k] != u->airspace.lo[k] && w->airspace.hi[k] != u->airspace.hi[k]) {
+        EXPECT_NEAR(below, above, 1e-9);
+      }
+    }
+  }
+  std::string bad = kWithTower;
+  bad.replace(bad.find("encounters {") + 12, 0, "\n  airspace_margin_m { min: 0 max: 6 }");
+  const ScenarioError e = expectError([&] { parseScenario(bad, "inline.pbtxt", ""); });
+  EXPECT_EQ(e.field_path(), "encounters.airspace_margin_m.min");
+  EXPECT_EQ(e.line(), 7);
+}
+
 TEST(EncounterGeneratorTest, StockRobustFileCoversEveryMissionDirection) {
   const Scenario s = loadScenario(kRobust);
   const EncounterGenerator gen(s, buildWorld(s, kRobust), kRobust);

@@ -89,6 +89,24 @@ TEST(ClearanceMapTest, OpenAirspaceEqualsBoundaryDistances) {
   EXPECT_EQ(map.sectors(p, Vec3(0, 0, 1), kFar), map.sectors(p, Vec3::UnitX(), kFar));
 }
 
+TEST(ClearanceMapTest, InnerWallsCapEveryRay) {
+  const ClearanceMap map(templateAirspace(), {box("b", Vec3(4, -1, 0), Vec3(6, 1, 20))}, kRes);
+  const Aabb walls{Vec3(-2, -3, 0), Vec3(12, 5, 15)};
+  const Vec3 p(0, 0, 10.5);
+  const auto s = map.sectors(p, Vec3::UnitX(), kFar, walls);
+  const auto whole = map.sectors(p, Vec3::UnitX(), kFar);
+  EXPECT_DOUBLE_EQ(s[ClearanceMap::kForward], whole[ClearanceMap::kForward]);  // building first
+  EXPECT_LT(s[ClearanceMap::kForward], 4.0 + kRes);
+  EXPECT_DOUBLE_EQ(s[ClearanceMap::kBack], 2.0);
+  EXPECT_DOUBLE_EQ(s[ClearanceMap::kLeft], 5.0);
+  EXPECT_DOUBLE_EQ(s[ClearanceMap::kRight], 3.0);
+  EXPECT_DOUBLE_EQ(s[ClearanceMap::kUp], 4.5);
+  EXPECT_DOUBLE_EQ(s[ClearanceMap::kDown], 10.5);
+  // The map's own airspace as walls changes nothing; outside the walls everything is 0.
+  EXPECT_EQ(map.sectors(p, Vec3::UnitX(), kFar, templateAirspace()), whole);
+  for (double c : map.sectors(Vec3(20, 0, 10), Vec3::UnitX(), kFar, walls)) EXPECT_EQ(c, 0.0);
+}
+
 TEST(ClearanceMapTest, CappedAtMaxRange) {
   const ClearanceMap open(templateAirspace(), {}, kRes);
   for (double c : open.sectors(Vec3(10, 10, 10), Vec3::UnitX(), 2.0)) EXPECT_DOUBLE_EQ(c, 2.0);
