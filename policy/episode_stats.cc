@@ -37,6 +37,25 @@ void EpisodeStats::add(const EpisodeSummary& e) {
   }
 }
 
+void EpisodeStats::merge(const EpisodeStats& o) {
+  episodes += o.episodes;
+  goals += o.goals;
+  collisions += o.collisions;
+  timeouts += o.timeouts;
+  adversary_collisions += o.adversary_collisions;
+  friend_collisions += o.friend_collisions;
+  obstacle_collisions += o.obstacle_collisions;
+  evasions += o.evasions;
+  engaged += o.engaged;
+  total_steps += o.total_steps;
+  geofence_hits += o.geofence_hits;
+  passes += o.passes;
+  min_sep_adversary = std::min(min_sep_adversary, o.min_sep_adversary);
+  min_sep_friend = std::min(min_sep_friend, o.min_sep_friend);
+  sum_closest_adversary += o.sum_closest_adversary;
+  closest_adversary_count += o.closest_adversary_count;
+}
+
 double EpisodeStats::minSeparation() const { return std::min(min_sep_adversary, min_sep_friend); }
 
 }  // namespace utm::policy

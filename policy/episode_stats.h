@@ -30,6 +30,8 @@ struct EpisodeStats {
 
   /// Adds one episode.
   void add(const EpisodeSummary& e);
+  /// Adds every episode of `other` (totals summed, minima combined).
+  void merge(const EpisodeStats& other);
   double goalRate() const { return rate(goals); }
   double collisionRate() const { return rate(collisions); }
   double timeoutRate() const { return rate(timeouts); }

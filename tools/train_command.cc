@@ -86,7 +86,6 @@ int runTrain(const TrainCliOptions& o, const std::string& command_line) {
   opt.checkpoint_every = std::max(1, o.checkpoint_every);
   opt.command_line = command_line;
   opt.git_commit = gitCommit();
-  opt.ppo.reward_scale = 0.01;
 
   if (o.robust && plan.clone_episodes > 0) {
     try {

@@ -24,6 +24,12 @@
 
 namespace utm::training {
 
+PpoConfig curriculumPpo() {
+  PpoConfig c;
+  c.reward_scale = 0.01;
+  return c;
+}
+
 namespace {
 
 const char* scenarioLabel(Phase p) {

@@ -49,16 +49,20 @@ struct PhaseSpec {
   std::vector<std::string> rounds;
 };
 
+/// PPO settings of every phase: PpoConfig's defaults with reward_scale 0.01 (the phases' rewards
+/// reach several hundred per episode; scaled, the value targets stay near 1).
+PpoConfig curriculumPpo();
+
 /// Options shared by every phase.
 struct TrainOptions {
-  std::uint64_t seed = 1;     ///< PPO seed of phase 1; later phases use derived seeds
-  int envs = 2;               ///< environment instances collected in parallel, >= 1
-  int threads = 2;            ///< collection threads, 1..envs
-  int checkpoint_every = 10;  ///< updates between resume checkpoints, >= 1
-  bool resume = false;        ///< continue from `<output>.resume` when present
-  std::string command_line;   ///< recorded in the provenance
-  std::string git_commit;     ///< recorded in the provenance
-  PpoConfig ppo;              ///< base PPO settings (learning rate and seed set per phase)
+  std::uint64_t seed = 1;           ///< PPO seed of phase 1; later phases use derived seeds
+  int envs = 2;                     ///< environment instances collected in parallel, >= 1
+  int threads = 2;                  ///< collection threads, 1..envs
+  int checkpoint_every = 10;        ///< updates between resume checkpoints, >= 1
+  bool resume = false;              ///< continue from `<output>.resume` when present
+  std::string command_line;         ///< recorded in the provenance
+  std::string git_commit;           ///< recorded in the provenance
+  PpoConfig ppo = curriculumPpo();  ///< base PPO settings (learning rate, seed set per phase)
 };
 
 /// Progress of a running phase, reported after every episode.

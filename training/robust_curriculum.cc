@@ -26,6 +26,11 @@ std::string leads(const RobustPlan& p) {
   return out;
 }
 
+std::string cloneRoundLine(const RobustPlan& p) {
+  return fmt::format("round 0a: hero cloned from the reference evader, {} teacher episodes vs {}",
+                     p.clone_episodes, leads(p));
+}
+
 }  // namespace
 
 std::vector<PhaseSpec> robustCurriculum(const RobustPlan& plan) {
@@ -44,10 +49,7 @@ std::vector<PhaseSpec> robustCurriculum(const RobustPlan& plan) {
   if (plan.clone_episodes > 0) {
     hero0.init_checkpoint = robustClonePath(plan);
     hero0.learning_rate = 1e-4;
-    history.push_back(
-        fmt::format("round 0a: hero cloned from the reference evader, {} teacher "
-                    "episodes vs {}",
-                    plan.clone_episodes, leads(plan)));
+    history.push_back(cloneRoundLine(plan));
   }
   hero0.entropy_coef = plan.entropy_coef;
   hero0.rewards = robustRewards();
@@ -112,9 +114,7 @@ CloneResult cloneRound0(const RobustPlan& plan, std::uint64_t seed, const std::s
   CloneResult r = cloneReferenceEvader(clone);
   r.checkpoint.provenance.command_line = command_line;
   r.checkpoint.provenance.git_commit = git_commit;
-  r.checkpoint.provenance.rounds = {
-      fmt::format("round 0a: hero cloned from the reference evader, {} teacher episodes vs {}",
-                  plan.clone_episodes, leads(plan))};
+  r.checkpoint.provenance.rounds = {cloneRoundLine(plan)};
   const std::string path = robustClonePath(plan);
   std::filesystem::create_directories(std::filesystem::path(path).parent_path());
   policy::saveCheckpoint(path, r.checkpoint);

@@ -67,6 +67,35 @@ TEST(EpisodeStatsTest, RatesCountsAndSeparations) {
   EXPECT_DOUBLE_EQ(s.sum_closest_adversary, 6.0 + 1.2 + 9.0 + 4.5);
 }
 
+TEST(EpisodeStatsTest, MergeEqualsAddingEveryEpisodeToOne) {
+  const EpisodeSummary eps[] = {
+      episode(EpisodeStatus::kGoalReached, CollisionKind::kNone, 63, 6.0, 3.0, true, 1, 1),
+      episode(EpisodeStatus::kCollision, CollisionKind::kAdversary, 40, 1.2, 3.1, true),
+      episode(EpisodeStatus::kCollision, CollisionKind::kFriend, 30, 9.0, 1.4),
+      episode(EpisodeStatus::kTimeout, CollisionKind::kNone, 300, kInf, kInf, true, 2, 3)};
+  EpisodeStats all, first, second;
+  for (int k = 0; k < 4; ++k) {
+    all.add(eps[k]);
+    (k < 2 ? first : second).add(eps[k]);
+  }
+  first.merge(second);
+  EXPECT_EQ(first.episodes, all.episodes);
+  EXPECT_EQ(first.goals, all.goals);
+  EXPECT_EQ(first.collisions, all.collisions);
+  EXPECT_EQ(first.timeouts, all.timeouts);
+  EXPECT_EQ(first.adversary_collisions, all.adversary_collisions);
+  EXPECT_EQ(first.friend_collisions, all.friend_collisions);
+  EXPECT_EQ(first.engaged, all.engaged);
+  EXPECT_EQ(first.evasions, all.evasions);
+  EXPECT_EQ(first.total_steps, all.total_steps);
+  EXPECT_EQ(first.geofence_hits, all.geofence_hits);
+  EXPECT_EQ(first.passes, all.passes);
+  EXPECT_EQ(first.min_sep_adversary, all.min_sep_adversary);
+  EXPECT_EQ(first.min_sep_friend, all.min_sep_friend);
+  EXPECT_EQ(first.sum_closest_adversary, all.sum_closest_adversary);
+  EXPECT_EQ(first.closest_adversary_count, all.closest_adversary_count);
+}
+
 TEST(EpisodeStatsTest, WithoutAdversaryTheSeparationIsTheFriends) {
   EpisodeStats s;
   s.add(episode(EpisodeStatus::kGoalReached, CollisionKind::kNone, 65, kInf, 3.0));

@@ -34,7 +34,6 @@ TEST(CurriculumTest, EveryPhaseTrainsAndWritesCheckpointLogAndProvenance) {
   opt.threads = 2;
   opt.command_line = "curriculum_test";
   opt.git_commit = "test";
-  opt.ppo.reward_scale = 0.01;
   for (const PhaseSpec& spec : specs) {
     SCOPED_TRACE(phaseName(spec.phase));
     std::uint64_t last_episode = 0;
@@ -68,7 +67,6 @@ TEST(CurriculumTest, PhaseThreeStartsFromThePhaseOneHero) {
   auto specs =
       stockCurriculum(std::string(UTM_SOURCE_DIR) + "/scenarios/stock", dir.string(), 0.002);
   TrainOptions opt;
-  opt.ppo.reward_scale = 0.01;
   trainPhase(specs[0], opt);
   trainPhase(specs[1], opt);
   // Zero episodes of Scenario 1: the written checkpoint must be the Phase 1 Hero unchanged.
@@ -98,7 +96,6 @@ TEST(CurriculumTest, CorridorPhaseFineTunesTheScenarioTwoHero) {
   spec.pool_seeds = 2;
   TrainOptions opt;
   opt.seed = 3;
-  opt.ppo.reward_scale = 0.01;
   const PhaseResult r = trainPhase(spec, opt);
   EXPECT_EQ(r.episodes, 12u);
   EXPECT_EQ(countLines(spec.log_csv), 13);

@@ -70,10 +70,7 @@ std::vector<RobustRow> runRobustProtocol(const RobustConfig& c,
       spec.greedy = greedy;
       spec.reference_hero = m == 2;
       const policy::EpisodeStats s = training::evaluate(spec);
-      pooled[m].episodes += s.episodes;
-      pooled[m].goals += s.goals;
-      pooled[m].collisions += s.collisions;
-      pooled[m].timeouts += s.timeouts;
+      pooled[m].merge(s);
       rows.push_back(robustRow(kPrefix[m] + o.key + kSuffix[m], o.label + kLabel[m], s));
       if (on_row) on_row(++done, total);
     }
