@@ -43,10 +43,12 @@ policy::EpisodeStats evaluate(const EvalSpec& spec) {
   if (s.has_encounters()) {
     encounters = std::make_unique<scenario::EncounterGenerator>(s, world, spec.scenario_file);
   }
-  const auto raw = policy::rawPointers(controllers);
+  auto raw = policy::rawPointers(controllers);
+  if (spec.hero_controller != nullptr) raw[world.hero] = spec.hero_controller;
   policy::EpisodeStats stats;
   for (int k = 0; k < spec.episodes; ++k) {
     const std::uint64_t seed = deriveSeed(spec.seed, static_cast<std::uint64_t>(k));
+    if (spec.on_episode) spec.on_episode(k);
     if (encounters) {
       stats.add(policy::runEpisode(*encounters->generate(seed), raw, seed));
     } else {

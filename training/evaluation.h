@@ -5,9 +5,11 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 
+#include "policy/controller.h"
 #include "policy/episode_stats.h"
 
 namespace utm::training {
@@ -26,6 +28,11 @@ struct EvalSpec {
   /// The Hero (not the Friend) flies the reference evader (policy/reference_evader.h) with its
   /// default parameters instead of hero_checkpoint: the yardstick row of a table.
   bool reference_hero = false;
+  /// When non-null, flies the Hero (not the Friend) instead of hero_checkpoint or the
+  /// reference evader. Not owned; must outlive evaluate(). Lets a caller record decisions.
+  policy::Controller* hero_controller = nullptr;
+  /// Called with the episode index k (0-based) before episode k is flown.
+  std::function<void(int)> on_episode;
 };
 
 /// Runs the episodes and aggregates them. Throws ScenarioError / std::runtime_error on bad

@@ -14,39 +14,12 @@
 #include "policy/policy_controller.h"
 #include "scenarios/loader.h"
 #include "scenarios/world_builder.h"
+#include "tools/experiments/decision_recorder.h"
 #include "utm/actions.h"
 #include "utm/rng.h"
 #include "xai/mlp_policy_model.h"
 
 namespace utm::experiments {
-namespace {
-
-/// Flies the Hero with its policy and records every decision (observation as the policy saw it,
-/// action, true adversary distance).
-class RecordingController final : public policy::Controller {
- public:
-  RecordingController(const policy::Checkpoint& ck, std::vector<xai::Decision>& out)
-      : inner_(ck, true), out_(out) {}
-  void setEpisode(int e) { episode_ = e; }
-  int act(const World& world, const SimState& state, int self, Rng& rng) override {
-    xai::Decision d;
-    d.episode = episode_;
-    d.step = state.step;
-    inner_.observe(world, state, self, d.obs);
-    d.action = inner_.act(world, state, self, rng);
-    const int a = world.adversary;
-    if (a >= 0 && state.flying(a)) d.adversary_distance = (state.pos[a] - state.pos[self]).norm();
-    out_.push_back(std::move(d));
-    return out_.back().action;
-  }
-
- private:
-  policy::PolicyController inner_;
-  std::vector<xai::Decision>& out_;
-  int episode_ = 0;
-};
-
-}  // namespace
 
 xai::ExplainReport runExplain(const ExplainRunConfig& config,
                               const std::function<void(int)>& on_episode) {
@@ -71,7 +44,7 @@ xai::ExplainReport runExplain(const ExplainRunConfig& config,
   std::vector<xai::Decision> decisions;
   std::vector<xai::TrajectoryPoint> trajectory;
   std::map<std::string, int> outcomes;
-  auto recorder = std::make_unique<RecordingController>(hero_ck, decisions);
+  auto recorder = std::make_unique<DecisionRecorder>(hero_ck, true, decisions);
   std::vector<std::unique_ptr<policy::Controller>> owned;
   std::vector<policy::Controller*> controllers;
   for (int i = 0; i < world.size(); ++i) {

@@ -5,8 +5,6 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "training/evaluation.h"
-
 namespace utm::experiments {
 
 std::vector<std::string> robustPopulation(const std::string& policy_dir) {
@@ -30,14 +28,8 @@ RobustRow robustRow(std::string key, std::string label, const policy::EpisodeSta
   return row;
 }
 
-std::vector<RobustRow> runRobustProtocol(const RobustConfig& c,
-                                         const std::function<void(int, int)>& on_row) {
-  if (c.episodes < 1) throw std::invalid_argument("robust protocol: episodes must be >= 1");
-  struct Opp {
-    std::string key, label, checkpoint;
-    double lead = 0;
-  };
-  std::vector<Opp> opponents;
+std::vector<RobustOpponent> robustOpponents(const RobustConfig& c) {
+  std::vector<RobustOpponent> opponents;
   for (const double lead : c.pursuit_leads) {
     opponents.push_back({fmt::format("pursuit_{:g}s", lead),
                          fmt::format("scripted pursuit, lead {:g} s", lead), "", lead});
@@ -46,6 +38,25 @@ std::vector<RobustRow> runRobustProtocol(const RobustConfig& c,
     const std::string stem = std::filesystem::path(path).stem().string();
     opponents.push_back({stem, "trained " + stem, path, 0});
   }
+  return opponents;
+}
+
+training::EvalSpec robustEvalSpec(const RobustConfig& c, const RobustOpponent& o, bool greedy) {
+  training::EvalSpec spec;
+  spec.scenario_file = c.scenario;
+  spec.hero_checkpoint = c.hero;
+  spec.adversary_checkpoint = o.checkpoint;
+  if (o.checkpoint.empty()) spec.pursuit_lead_s = o.lead_s;
+  spec.episodes = c.episodes;
+  spec.seed = c.seed;
+  spec.greedy = greedy;
+  return spec;
+}
+
+std::vector<RobustRow> runRobustProtocol(const RobustConfig& c,
+                                         const std::function<void(int, int)>& on_row) {
+  if (c.episodes < 1) throw std::invalid_argument("robust protocol: episodes must be >= 1");
+  const std::vector<RobustOpponent> opponents = robustOpponents(c);
   // Modes: 0 greedy Hero, 1 sampled Hero, 2 reference evader.
   std::vector<int> modes = {0};
   if (c.sampled) modes.push_back(1);
@@ -59,15 +70,8 @@ std::vector<RobustRow> runRobustProtocol(const RobustConfig& c,
   int done = 0;
   for (const int m : modes) {
     const bool greedy = m != 1;
-    for (const Opp& o : opponents) {
-      training::EvalSpec spec;
-      spec.scenario_file = c.scenario;
-      spec.hero_checkpoint = c.hero;
-      spec.adversary_checkpoint = o.checkpoint;
-      if (o.checkpoint.empty()) spec.pursuit_lead_s = o.lead;
-      spec.episodes = c.episodes;
-      spec.seed = c.seed;
-      spec.greedy = greedy;
+    for (const RobustOpponent& o : opponents) {
+      training::EvalSpec spec = robustEvalSpec(c, o, greedy);
       spec.reference_hero = m == 2;
       const policy::EpisodeStats s = training::evaluate(spec);
       pooled[m].episodes += s.episodes;

@@ -12,6 +12,7 @@
 
 #include "policy/episode_stats.h"
 #include "tools/experiments/wilson.h"
+#include "training/evaluation.h"
 
 namespace utm::experiments {
 
@@ -34,6 +35,22 @@ struct RobustRow {
   long episodes = 0;
   RateInterval goal, collision, timeout;
 };
+
+/// One opponent of the population: a scripted pursuer or a trained Adversary.
+struct RobustOpponent {
+  std::string key;         ///< JSON key stem, e.g. "pursuit_0.5s", "adversary_r2"
+  std::string label;       ///< printed label
+  std::string checkpoint;  ///< trained Adversary ("" = scripted pursuit)
+  double lead_s = 0.0;     ///< pursuit lead time [s] (scripted only)
+};
+
+/// The opponents of `config`: one scripted pursuer per lead, then each trained Adversary.
+std::vector<RobustOpponent> robustOpponents(const RobustConfig& config);
+
+/// The evaluation of `config`'s Hero against `opponent` on the held-out encounters
+/// (config.episodes of them, episode k on seed deriveSeed(config.seed, k)), greedy or sampled.
+training::EvalSpec robustEvalSpec(const RobustConfig& config, const RobustOpponent& opponent,
+                                  bool greedy);
 
 /// The trained adversaries of `policy_dir`/robust (adversary_r1.ckpt, r2, ... while present).
 std::vector<std::string> robustPopulation(const std::string& policy_dir);
