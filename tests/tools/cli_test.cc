@@ -478,4 +478,25 @@ TEST_F(CliTest, ExplainShippedPoliciesPassTheSanityChecks) {
   }
 }
 
+// `utm explain --protocol robust` end to end on a few encounters: exit code, the robust.* keys,
+// the positive control failing; bad protocol names and a paper run without --scenario are
+// invalid input.
+TEST_F(CliTest, ExplainRobustProtocolPrintsTheRobustKeys) {
+  const fs::path out = path("explain_robust");
+  const Result r =
+      utm("explain --protocol robust --encounters 2 --draws 3 --splits 3 "
+          "--max-decisions 200 --json --out " +
+          quote(out.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["robust"]["protocol"]["encounters"].get<int>(), 2);
+  EXPECT_TRUE(j["robust"]["table3"]["hero"].contains("consistency_rho"));
+  EXPECT_TRUE(j["robust"]["table3"]["random_control"].contains("transparency"));
+  EXPECT_DOUBLE_EQ(j["robust"]["positive_control"]["p_value"].get<double>(), 1.0);
+  EXPECT_TRUE(fs::exists(out / "table3.csv"));
+  EXPECT_EQ(utm("explain --protocol nonsense").exit_code, 2);
+  EXPECT_EQ(utm("explain --out " + quote(path("explain_none").string())).exit_code, 2);
+  EXPECT_EQ(utm("explain --protocol robust --encounters 1").exit_code, 2);
+}
+
 }  // namespace
