@@ -50,6 +50,16 @@ xai::AttributionMatrix scaledSaliency(const xai::PolicyModel& model,
   return m;
 }
 
+/// The kFeatureStd variant: |d chosen logit / d x_j| x sigma_j (std of feature j over the
+/// decisions); sigma_j / s_j is shared by every network behind the normaliser.
+xai::AttributionMatrix featureStdSaliency(const xai::PolicyModel& model,
+                                          std::span<const xai::Decision> decisions) {
+  xai::AttributionMatrix m =
+      xai::saliencyMatrix(model, decisions, xai::AttributionTarget::kChosenLogit);
+  xai::scaleColumns(m, xai::featureStd(decisions, model.obsDim()));
+  return m;
+}
+
 xai::AttributionMatrix dataOnly(const xai::PolicyModel& model,
                                 std::span<const xai::Decision> decisions) {
   return xai::dataDeviationAttribution(decisions, model.obsDim());
@@ -175,6 +185,8 @@ RobustExplainResult runRobustExplain(const RobustExplainConfig& config,
   std::vector<xai::Decision> sampled;
   for (const int i : sample) sampled.push_back(hero_decisions[i]);
   r.positive_control = xai::modelDependenceTest(dataOnly, hero, draw_models, sampled, config.test);
+  r.feature_std_saliency =
+      xai::modelDependenceTest(featureStdSaliency, hero, draw_models, sampled, config.test);
   r.hero_control_spearman = xai::spearman(r.hero.mean_saliency, r.random_control.mean_saliency);
   return r;
 }
@@ -215,6 +227,7 @@ nlohmann::ordered_json robustExplainJson(const RobustExplainResult& r) {
   robust["random_control_randomisation"] = testJson(r.random_control.randomisation);
   robust["positive_control"] = testJson(r.positive_control);
   robust["positive_control"]["fails_as_required"] = !r.positive_control.pass;
+  robust["feature_std_saliency"] = testJson(r.feature_std_saliency);
   nlohmann::ordered_json top = nlohmann::ordered_json::array();
   for (const int j : xai::descendingOrder(r.hero.mean_saliency)) {
     if (top.size() == 10) break;
@@ -269,10 +282,11 @@ void writeRobustExplain(const RobustExplainResult& r, const std::string& dir) {
   }
   t3.close();
   xai::CsvWriter rnd(dir + "/randomisation.csv",
-                     "draw,hero_spearman,random_control_spearman,positive_control_spearman");
+                     "draw,hero_spearman,random_control_spearman,positive_control_spearman,"
+                     "feature_std_spearman");
   for (int k = 0; k < r.hero.randomisation.draws; ++k) {
     rnd.row(k + 1, r.hero.randomisation.similarity[k], r.random_control.randomisation.similarity[k],
-            r.positive_control.similarity[k]);
+            r.positive_control.similarity[k], r.feature_std_saliency.similarity[k]);
   }
   rnd.close();
   xai::CsvWriter sp(dir + "/consistency_splits.csv", "split,hero_spearman,random_control_spearman");

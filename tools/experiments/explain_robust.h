@@ -82,7 +82,10 @@ struct RobustExplainResult {
   std::vector<xai::FeatureInfo> features;
   RobustTable3Row hero, random_control;
   xai::ModelDependenceTest positive_control;  ///< the data-only attribution's test
-  double hero_control_spearman = 0.0;         ///< of the two rows' mean saliency
+  /// The test of saliency scaled by the feature std over the decisions (saliency.h's
+  /// kFeatureStd), an attribution part model, part data.
+  xai::ModelDependenceTest feature_std_saliency;
+  double hero_control_spearman = 0.0;  ///< of the two rows' mean saliency
 };
 
 /// Flies the episodes and runs every analysis. `on_episode(started, total)` before each episode.

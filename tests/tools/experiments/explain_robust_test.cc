@@ -52,11 +52,12 @@ TEST(ExplainRobustTest, SmallRunHasTheStructureAndTheHeroDiffersFromTheControl) 
   EXPECT_GT(r.hero.transparency - r.random_control.transparency, 0.05);
 
   const nlohmann::ordered_json j = robustExplainJson(r);
-  for (const char* key : {"/robust/table3/hero/consistency_rho", "/robust/table3/hero/transparency",
-                          "/robust/table3/random_control/consistency_rho",
-                          "/robust/table3/random_control/confident_ratio",
-                          "/robust/randomisation/p_value", "/robust/positive_control/p_value",
-                          "/robust/protocol/decisions", "/robust/outcomes/pursuit_0.5s"}) {
+  for (const char* key :
+       {"/robust/table3/hero/consistency_rho", "/robust/table3/hero/transparency",
+        "/robust/table3/random_control/consistency_rho",
+        "/robust/table3/random_control/confident_ratio", "/robust/randomisation/p_value",
+        "/robust/positive_control/p_value", "/robust/feature_std_saliency/p_value",
+        "/robust/protocol/decisions", "/robust/outcomes/pursuit_0.5s"}) {
     EXPECT_TRUE(j.contains(nlohmann::ordered_json::json_pointer(key))) << key;
   }
   EXPECT_TRUE(j["robust"]["positive_control"]["fails_as_required"].get<bool>());
