@@ -23,6 +23,7 @@ struct TrainCliOptions {
   bool robust = false;
   int rounds = 3;
   double entropy = 0.01;
+  double paper_fraction = training::RobustPlan{}.paper_fraction;
   int clone_episodes = 2000;
   std::string robust_scenario = "scenarios/stock/robust.pbtxt";
   std::uint64_t episodes = 0;
@@ -56,6 +57,10 @@ int runTrain(const TrainCliOptions& o, const std::string& command_line) {
     plan.rounds = o.rounds;
     plan.entropy_coef = o.entropy;
     plan.clone_episodes = o.clone_episodes;
+    plan.hero_paper_files = {o.scenario_dir + "/scenario1.pbtxt",
+                             o.scenario_dir + "/scenario2.pbtxt"};
+    plan.adversary_paper_files = {o.scenario_dir + "/phase2.pbtxt"};
+    plan.paper_fraction = o.paper_fraction;
     const auto scaled = [&](std::uint64_t n) {
       return std::max<std::uint64_t>(1, std::llround(static_cast<double>(n) * o.episode_scale));
     };
@@ -157,6 +162,11 @@ void addTrainCommand(CLI::App& app, int& exit_code) {
       ->capture_default_str();
   cmd->add_option("--entropy", o->entropy, "--robust: PPO entropy coefficient")
       ->capture_default_str();
+  cmd->add_option("--paper-fraction", o->paper_fraction,
+                  "--robust: fraction of every phase's episodes flown on the paper's own "
+                  "encounters (scenario1/2 for the Hero, phase2 for the Adversary), in [0, 1]")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
   cmd->add_option("--robust-scenario", o->robust_scenario,
                   "--robust: scenario file with generated encounters")
       ->capture_default_str();

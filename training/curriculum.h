@@ -41,6 +41,10 @@ struct PhaseSpec {
   /// and scripted pursuers (one per lead time [s]); each episode flies one of them, uniformly.
   std::vector<std::string> adversary_population;
   std::vector<double> pursuit_leads;
+  /// Fixed encounters mixed into the episodes: each episode flies one of these scenario files
+  /// (uniformly) with probability mixed_fraction in [0, 1], else `scenario_file`'s encounter.
+  std::vector<std::string> mixed_scenarios;
+  double mixed_fraction = 0.0;
   /// Rewards of the learner (time_observed is set by the environment from the layout).
   RewardConfig rewards;
   /// PPO entropy coefficient of this phase (unset: TrainOptions::ppo's, the paper's 0.05).

@@ -26,6 +26,16 @@ std::string leads(const RobustPlan& p) {
   return out;
 }
 
+// ", 25 % of the episodes on scenario1, scenario2" (empty without paper encounters).
+std::string paperNote(const RobustPlan& p, const std::vector<std::string>& files) {
+  if (p.paper_fraction <= 0.0 || files.empty()) return "";
+  std::string stems;
+  for (const std::string& f : files) {
+    stems += (stems.empty() ? "" : ", ") + std::filesystem::path(f).stem().string();
+  }
+  return fmt::format(", {:g} % of the episodes on {}", 100 * p.paper_fraction, stems);
+}
+
 std::string cloneRoundLine(const RobustPlan& p) {
   return fmt::format("round 0a: hero cloned from the reference evader, {} teacher episodes vs {}",
                      p.clone_episodes, leads(p));
@@ -53,9 +63,12 @@ std::vector<PhaseSpec> robustCurriculum(const RobustPlan& plan) {
   }
   hero0.entropy_coef = plan.entropy_coef;
   hero0.rewards = robustRewards();
-  history.push_back(fmt::format("round 0: hero from {}, {} episodes vs {}",
+  history.push_back(fmt::format("round 0: hero from {}, {} episodes vs {}{}",
                                 plan.clone_episodes > 0 ? "the clone" : "scratch",
-                                plan.hero_episodes0, leads(plan)));
+                                plan.hero_episodes0, leads(plan),
+                                paperNote(plan, plan.hero_paper_files)));
+  hero0.mixed_scenarios = plan.hero_paper_files;
+  hero0.mixed_fraction = plan.paper_fraction;
   hero0.rounds = history;
   out.push_back(hero0);
   std::vector<std::string> population;
@@ -71,9 +84,12 @@ std::vector<PhaseSpec> robustCurriculum(const RobustPlan& plan) {
     adv.hero_checkpoint = roundPath(plan, "hero", k - 1);
     adv.entropy_coef = plan.entropy_coef;
     if (k > 1) adv.init_checkpoint = roundPath(plan, "adversary", k - 1);
-    history.push_back(fmt::format("round {}: adversary {} vs frozen hero_r{}, {} episodes", k,
+    history.push_back(fmt::format("round {}: adversary {} vs frozen hero_r{}, {} episodes{}", k,
                                   k > 1 ? fmt::format("from adversary_r{}", k - 1) : "fresh", k - 1,
-                                  plan.adversary_episodes));
+                                  plan.adversary_episodes,
+                                  paperNote(plan, plan.adversary_paper_files)));
+    adv.mixed_scenarios = plan.adversary_paper_files;
+    adv.mixed_fraction = plan.paper_fraction;
     adv.rounds = history;
     out.push_back(adv);
     population.push_back(adv.output);
@@ -92,8 +108,11 @@ std::vector<PhaseSpec> robustCurriculum(const RobustPlan& plan) {
     hero.rewards = robustRewards();
     std::string names;
     for (int j = 1; j <= k; ++j) names += fmt::format(", adversary_r{}", j);
-    history.push_back(fmt::format("round {}: hero from hero_r{}, {} episodes vs {}{}", k, k - 1,
-                                  plan.hero_episodes, leads(plan), names));
+    history.push_back(fmt::format("round {}: hero from hero_r{}, {} episodes vs {}{}{}", k, k - 1,
+                                  plan.hero_episodes, leads(plan), names,
+                                  paperNote(plan, plan.hero_paper_files)));
+    hero.mixed_scenarios = plan.hero_paper_files;
+    hero.mixed_fraction = plan.paper_fraction;
     hero.rounds = history;
     out.push_back(hero);
   }

@@ -2,11 +2,15 @@
 // remember one trajectory. Every phase trains on generated encounters (scenarios/
 // encounter_generator.h) with the ego-centric observation (utm/ego_observation.h):
 //
-//   round 0   Hero from scratch against scripted pursuers (lead times 0, 0.5, 1 s);
+//   round 0a  the reference evader cloned into the Hero's network (training/behaviour_cloning.h);
+//   round 0   Hero (PPO from the clone) against scripted pursuers (lead times 0, 0.5, 1 s);
 //   round k   (k = 1..rounds) an Adversary, initialised from the previous round's (fresh in
 //             round 1), trains against the frozen Hero of round k-1 to find its holes; then
 //             the Hero of round k-1 is fine-tuned against the population of every Adversary so
 //             far plus the scripted pursuers (fictitious play: each episode draws one opponent).
+//
+// A fraction of every phase's episodes (RobustPlan::paper_fraction) flies the paper's own fixed
+// encounters instead of generated ones.
 //
 // Checkpoints go to <policy_dir>/robust/{hero,adversary}_r<k>.ckpt; the final Hero is copied to
 // <policy_dir>/hero_robust.ckpt and the last Adversary to <policy_dir>/adversary_robust.ckpt.
@@ -36,6 +40,13 @@ struct RobustPlan {
   /// PPO entropy bonus of every phase: 0.01 (CleanRL's), not the paper's 0.05, which kept the
   /// round-0 Hero 5-10 points lower in a side-by-side run (docs/robust.md).
   double entropy_coef = 0.01;
+  /// The paper's own fixed encounters, flown in `paper_fraction` of every phase's episodes
+  /// (PhaseSpec::mixed_scenarios): the Hero's phases mix Scenario 1 and Scenario 2, the
+  /// Adversary's Phase 2, so that adversaries also hunt for holes in the paper's geometry.
+  std::vector<std::string> hero_paper_files = {"scenarios/stock/scenario1.pbtxt",
+                                               "scenarios/stock/scenario2.pbtxt"};
+  std::vector<std::string> adversary_paper_files = {"scenarios/stock/phase2.pbtxt"};
+  double paper_fraction = 0.25;  ///< in [0, 1]; 0 = generated encounters only
 };
 
 /// The phases of `plan` in training order (their rounds provenance filled in as they will be
