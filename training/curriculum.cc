@@ -19,6 +19,7 @@
 #include "scenarios/world_builder.h"
 #include "training/corridor_env.h"
 #include "training/utm_env.h"
+#include "training/world_mix.h"
 #include "utm/observation_layout.h"
 #include "utm/rng.h"
 
@@ -230,36 +231,6 @@ PhaseSpec corridorPhase(const std::string& corridor_file, const std::string& pol
   return p;
 }
 
-namespace {
-
-// Per-episode choice between `main` and the fixed Worlds of spec.mixed_scenarios (see
-// PhaseSpec::mixed_fraction), a pure function of the episode seed.
-WorldSampler mixedSampler(const PhaseSpec& spec, WorldSampler main) {
-  if (spec.mixed_fraction < 0.0 || spec.mixed_fraction > 1.0) {
-    throw std::invalid_argument(
-        fmt::format("mixed_fraction must be in [0, 1], got {}", spec.mixed_fraction));
-  }
-  std::vector<std::shared_ptr<const World>> fixed;
-  for (const std::string& path : spec.mixed_scenarios) {
-    const scenario::Scenario m = scenario::loadScenario(path);
-    if (m.has_encounters()) {
-      throw std::invalid_argument(path + ": a mixed-in scenario must be a fixed encounter");
-    }
-    fixed.push_back(std::make_shared<const World>(scenario::buildWorld(m, path)));
-  }
-  constexpr std::uint64_t kMixSalt = 0x6d69786564ULL;  // "mixed"
-  return [fixed = std::move(fixed), main = std::move(main),
-          fraction = spec.mixed_fraction](std::uint64_t seed) -> std::shared_ptr<const World> {
-    const double u = counterUniform(seed ^ kMixSalt, 0);
-    if (u >= fraction) return main(seed);
-    const auto k =
-        std::min(fixed.size() - 1, static_cast<std::size_t>(u / fraction * fixed.size()));
-    return fixed[k];
-  };
-}
-
-}  // namespace
-
 PhaseResult trainPhase(const PhaseSpec& spec, const TrainOptions& options,
                        const ProgressFn& progress) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -299,7 +270,8 @@ PhaseResult trainPhase(const PhaseSpec& spec, const TrainOptions& options,
     world = std::make_shared<const World>(std::move(base));
     if (!spec.mixed_scenarios.empty() && spec.mixed_fraction > 0.0) {
       sampler = mixedSampler(
-          spec, sampler ? sampler : [world](std::uint64_t) { return world; });
+          spec.mixed_scenarios, spec.mixed_fraction,
+          sampler ? sampler : [world](std::uint64_t) { return world; });
     }
     for (int i = 0; i < std::max(1, options.envs); ++i) {
       envs.push_back(std::make_unique<UtmEnv>(world, spec.phase, spec.rewards, layout));

@@ -28,6 +28,14 @@ TEST(RobustCurriculumTest, PhasesChainTheRoundsAndRecordThem) {
   EXPECT_EQ(specs[6].adversary_population.size(), 3u);
   EXPECT_EQ(specs[6].pursuit_leads.size(), 3u);
   EXPECT_EQ(specs[6].rounds.size(), 8u);  // 0a clone, 0, then two per round
+  // A quarter of every phase's episodes flies the paper's own encounters.
+  EXPECT_EQ(specs[0].mixed_scenarios.size(), 2u);
+  EXPECT_EQ(specs[1].mixed_scenarios, plan.adversary_paper_files);
+  EXPECT_EQ(specs[6].mixed_scenarios, plan.hero_paper_files);
+  EXPECT_DOUBLE_EQ(specs[6].mixed_fraction, 0.25);
+  EXPECT_NE(specs[6].rounds[1].find("25 % of the episodes on scenario1, scenario2"),
+            std::string::npos);
+  EXPECT_NE(specs[6].rounds[2].find("on phase2"), std::string::npos);
   plan.clone_episodes = 0;
   EXPECT_TRUE(robustCurriculum(plan)[0].init_checkpoint.empty());
 }
@@ -43,6 +51,9 @@ TEST(RobustCurriculumTest, SmallRunTrainsEgoPoliciesWithTheirRounds) {
   plan.adversary_episodes = 3;
   plan.hero_episodes = 3;
   plan.clone_episodes = 2;
+  plan.hero_paper_files = {std::string(UTM_SOURCE_DIR) + "/scenarios/stock/scenario1.pbtxt"};
+  plan.adversary_paper_files = {std::string(UTM_SOURCE_DIR) + "/scenarios/stock/phase2.pbtxt"};
+  plan.paper_fraction = 0.5;
   const CloneResult clone = cloneRound0(plan, 1, "test", "none");
   EXPECT_GT(clone.decisions, 20);
   EXPECT_TRUE(fs::exists(robustClonePath(plan)));
