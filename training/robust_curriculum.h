@@ -9,8 +9,8 @@
 //             the Hero of round k-1 is fine-tuned against the population of every Adversary so
 //             far plus the scripted pursuers (fictitious play: each episode draws one opponent).
 //
-// A fraction of every phase's episodes (RobustPlan::paper_fraction) flies the paper's own fixed
-// encounters instead of generated ones.
+// Optionally, a fraction of every phase's episodes (RobustPlan::paper_fraction) flies the paper's
+// own fixed encounters instead of generated ones.
 //
 // Checkpoints go to <policy_dir>/robust/{hero,adversary}_r<k>.ckpt; the final Hero is copied to
 // <policy_dir>/hero_robust.ckpt and the last Adversary to <policy_dir>/adversary_robust.ckpt.
@@ -43,10 +43,11 @@ struct RobustPlan {
   /// The paper's own fixed encounters, flown in `paper_fraction` of every phase's episodes
   /// (PhaseSpec::mixed_scenarios): the Hero's phases mix Scenario 1 and Scenario 2, the
   /// Adversary's Phase 2, so that adversaries also hunt for holes in the paper's geometry.
+  /// Off by default: with 0.25 the Hero became more exploitable, not less (docs/robust.md).
   std::vector<std::string> hero_paper_files = {"scenarios/stock/scenario1.pbtxt",
                                                "scenarios/stock/scenario2.pbtxt"};
   std::vector<std::string> adversary_paper_files = {"scenarios/stock/phase2.pbtxt"};
-  double paper_fraction = 0.25;  ///< in [0, 1]; 0 = generated encounters only
+  double paper_fraction = 0.0;  ///< in [0, 1]; 0 = generated encounters only
 };
 
 /// The phases of `plan` in training order (their rounds provenance filled in as they will be

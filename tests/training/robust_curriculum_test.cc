@@ -18,6 +18,7 @@ TEST(RobustCurriculumTest, PhasesChainTheRoundsAndRecordThem) {
   RobustPlan plan;
   plan.policy_dir = "p";
   plan.rounds = 3;
+  plan.paper_fraction = 0.25;
   const auto specs = robustCurriculum(plan);
   ASSERT_EQ(specs.size(), 7u);
   EXPECT_EQ(specs[0].output, "p/robust/hero_r0.ckpt");
