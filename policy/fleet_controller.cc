@@ -23,6 +23,8 @@ const char* avoidanceModeName(AvoidanceMode m) {
       return "mvp-moves";
     case AvoidanceMode::kNone:
       return "none";
+    case AvoidanceMode::kOrca:
+      return "orca";
   }
   return "unknown";
 }
@@ -32,8 +34,13 @@ AvoidanceMode parseAvoidanceMode(const std::string& name) {
   if (name == "mvp") return AvoidanceMode::kMvp;
   if (name == "mvp-moves") return AvoidanceMode::kMvpMoves;
   if (name == "none") return AvoidanceMode::kNone;
+  if (name == "orca") return AvoidanceMode::kOrca;
   throw std::invalid_argument("unknown controller '" + name +
-                              "' (expected hero, mvp, mvp-moves or none)");
+                              "' (expected hero, mvp, mvp-moves, orca or none)");
+}
+
+bool velocityCommanded(AvoidanceMode m) {
+  return m == AvoidanceMode::kMvp || m == AvoidanceMode::kOrca;
 }
 
 const char* interceptorModeName(InterceptorMode m) {
@@ -80,13 +87,15 @@ int selectIntruder(const World& world, const SimState& state, const SpatialGrid&
 
 FleetController::FleetController(const Fleet& fleet, AvoidanceMode mode,
                                  std::unique_ptr<Actor> hero, const MvpOptions& mvp,
-                                 InterceptorMode interceptors, std::unique_ptr<Actor> adversary)
+                                 InterceptorMode interceptors, std::unique_ptr<Actor> adversary,
+                                 const OrcaOptions& orca)
     : fleet_(fleet),
       mode_(mode),
       hero_(std::move(hero)),
       mvp_(fleet.conflict, mvp),
       interceptor_mode_(interceptors),
       adversary_(std::move(adversary)) {
+  if (mode_ == AvoidanceMode::kOrca) orca_.emplace(fleet.world, fleet.conflict, orca);
   if (interceptor_mode_ == InterceptorMode::kPolicy) {
     if (!adversary_) {
       throw std::invalid_argument("FleetController: policy interceptors need an Adversary policy");
@@ -110,8 +119,7 @@ FleetController::FleetController(const Fleet& fleet, AvoidanceMode mode,
   const int n = fleet.size();
   coop_mask_.assign(n, 0);
   intruder_.assign(n, -1);
-  const ActionMode wanted =
-      mode == AvoidanceMode::kMvp ? ActionMode::kVelocity : ActionMode::kDiscrete;
+  const ActionMode wanted = velocityCommanded(mode) ? ActionMode::kVelocity : ActionMode::kDiscrete;
   for (int i = 0; i < n; ++i) {
     coop_mask_[i] = fleet.kind[i] == FlightKind::kCooperative;
     const ActionMode m = fleet.world.agents[i].action_mode;
@@ -125,7 +133,7 @@ FleetController::FleetController(const Fleet& fleet, AvoidanceMode mode,
 
 Fleet configureFleet(const Fleet& fleet, AvoidanceMode mode) {
   Fleet f = fleet;
-  const ActionMode m = mode == AvoidanceMode::kMvp ? ActionMode::kVelocity : ActionMode::kDiscrete;
+  const ActionMode m = velocityCommanded(mode) ? ActionMode::kVelocity : ActionMode::kDiscrete;
   for (int i = 0; i < f.size(); ++i) {
     if (f.kind[i] == FlightKind::kCooperative) f.world.agents[i].action_mode = m;
   }
@@ -161,6 +169,9 @@ void FleetController::decide(const FleetSim& sim, std::span<int> actions,
     case AvoidanceMode::kMvp:
     case AvoidanceMode::kMvpMoves:
       mvp_.decide(w, s, sim.encounters(), coop_mask_, fleet_.partner, actions, velocities);
+      return;
+    case AvoidanceMode::kOrca:
+      orca_->decide(w, s, coop_mask_, fleet_.partner, velocities);
       return;
     case AvoidanceMode::kHero:
       break;
@@ -224,7 +235,7 @@ FleetRunResult runFleet(const Fleet& fleet, AvoidanceMode mode, const Actor* her
           ? std::make_unique<Actor>(*adversary)
           : nullptr);
   std::vector<int> actions(fleet.size(), static_cast<int>(Action::kForwardLevel));
-  std::vector<Vec3> velocities(mode == AvoidanceMode::kMvp ? fleet.size() : 0, Vec3::Zero());
+  std::vector<Vec3> velocities(velocityCommanded(mode) ? fleet.size() : 0, Vec3::Zero());
   FleetRunResult r;
   while (!sim.done()) {
     sim.sense();

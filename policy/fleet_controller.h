@@ -9,6 +9,7 @@
 //   * kMvp: Modified Voltage Potential resolution (policy/mvp_controller.h) at full strength:
 //     cooperative drones fly velocity commands (utm::ActionMode::kVelocity; configureFleet()).
 //   * kMvpMoves: the same resolution mapped onto the six discrete moves.
+//   * kOrca: ORCA-3D (policy/orca_controller.h) on velocity commands, like kMvp.
 //   * kNone: route follower without avoidance.
 // - Non-cooperative drones follow their route.
 // - Interceptors (Role::kAdversary, chasing their own AgentSpec::target) fly the chosen
@@ -28,12 +29,14 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "policy/actor.h"
 #include "policy/mvp_controller.h"
+#include "policy/orca_controller.h"
 #include "utm/fleet_step.h"
 #include "utm/spatial_grid.h"
 #include "utm/template_frame.h"
@@ -41,9 +44,9 @@
 namespace utm::policy {
 
 /// Avoidance used by cooperative drones.
-enum class AvoidanceMode : std::uint8_t { kHero, kMvp, kMvpMoves, kNone };
+enum class AvoidanceMode : std::uint8_t { kHero, kMvp, kMvpMoves, kNone, kOrca };
 
-/// "hero", "mvp", "mvp-moves", "none".
+/// "hero", "mvp", "mvp-moves", "none", "orca".
 const char* avoidanceModeName(AvoidanceMode m);
 /// Parses a name of avoidanceModeName; throws std::invalid_argument naming the value.
 AvoidanceMode parseAvoidanceMode(const std::string& name);
@@ -68,7 +71,10 @@ InterceptorMode parseInterceptorMode(const std::string& name);
 int selectIntruder(const World& world, const SimState& state, const SpatialGrid& grid, int self,
                    int partner, std::vector<std::int32_t>& scratch);
 
-/// The fleet as `mode` flies it: kMvp commands its cooperative drones by velocity
+/// True for the modes whose cooperative drones fly velocity commands (kMvp, kOrca).
+bool velocityCommanded(AvoidanceMode m);
+
+/// The fleet as `mode` flies it: kMvp and kOrca command their cooperative drones by velocity
 /// (utm::ActionMode::kVelocity), every other mode by the six moves; other drones unchanged.
 Fleet configureFleet(const Fleet& fleet, AvoidanceMode mode);
 
@@ -78,15 +84,16 @@ class FleetController {
   /// `hero` is required (non-null) for kHero and must take kHeroObsDim inputs and give
   /// kNumActions outputs; `adversary` likewise for InterceptorMode::kPolicy with
   /// kAdversaryObsDim inputs (ignored for kPursuit); the cooperative drones' action modes must
-  /// be those of configureFleet(fleet, mode); throws std::invalid_argument otherwise.
+  /// be those of configureFleet(fleet, mode); throws std::invalid_argument otherwise (and, for
+  /// kOrca, as orcaParameters does).
   FleetController(const Fleet& fleet, AvoidanceMode mode, std::unique_ptr<Actor> hero = nullptr,
                   const MvpOptions& mvp = {},
                   InterceptorMode interceptors = InterceptorMode::kPursuit,
-                  std::unique_ptr<Actor> adversary = nullptr);
+                  std::unique_ptr<Actor> adversary = nullptr, const OrcaOptions& orca = {});
 
   /// Writes the commands of the flying drones of `sim` after sim.sense(): actions (size
   /// fleet.size()) for discrete drones, velocities [m/s] (size fleet.size(), needed only when
-  /// some drone is velocity-commanded, i.e. kMvp) for the others.
+  /// some drone is velocity-commanded, i.e. kMvp or kOrca) for the others.
   void decide(const FleetSim& sim, std::span<int> actions, std::span<Vec3> velocities = {});
 
   AvoidanceMode mode() const { return mode_; }
@@ -118,6 +125,7 @@ class FleetController {
   AvoidanceMode mode_;
   std::unique_ptr<Actor> hero_;
   MvpController mvp_;
+  std::optional<OrcaController> orca_;  // kOrca only
   SpatialGrid grid_;
   std::vector<std::uint8_t> coop_mask_;
   std::vector<int> coop_;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
 
 #include "policy/scripted_controllers.h"
@@ -10,8 +11,8 @@
 
 namespace utm::policy {
 
-Vec3 mvpResolution(const ConflictParams& params, const MvpOptions& o, const Vec3& d,
-                   const Vec3& v) {
+Vec3 mvpResolution(const ConflictParams& params, const MvpOptions& o, const Vec3& d, const Vec3& v,
+                   int tie_sense) {
   const double rpz = params.protected_radius_m * o.resolution_factor;
   const double hpz = params.protected_half_height_m * o.resolution_factor;
   const double v2 = v.x() * v.x() + v.y() * v.y();
@@ -41,9 +42,14 @@ Vec3 mvpResolution(const ConflictParams& params, const MvpOptions& o, const Vec3
     dv.x() = -push * cx / (t * ch);
     dv.y() = -push * cy / (t * ch);
   }
-  if (o.vertical && std::abs(d.z()) > 1e-9) {
+  if (o.vertical) {
+    // Away from the intruder's altitude; level pairs: away from where it is heading; level
+    // pairs without relative climb: the given tie-break (opposite for the two drones).
+    const double sense = std::abs(d.z()) > 1e-9   ? (d.z() > 0 ? -1.0 : 1.0)
+                         : std::abs(v.z()) > 1e-9 ? (v.z() > 0 ? -1.0 : 1.0)
+                                                  : (tie_sense >= 0 ? 1.0 : -1.0);
     const double iv = hpz - std::abs(d.z());
-    if (iv > 0.0) dv.z() = -(d.z() > 0 ? 1.0 : -1.0) * iv / t;
+    if (iv > 0.0) dv.z() = sense * iv / t;
   }
   return dv;
 }
@@ -83,22 +89,54 @@ void MvpController::decide(const World& world, const SimState& state,
     dv_.resize(n, Vec3::Zero());
     error_.resize(n, Vec3::Zero());
     in_conflict_.resize(n, 0);
+    holding_.resize(n, 0);
   }
   std::fill(dv_.begin(), dv_.begin() + n, Vec3::Zero());
   std::fill(in_conflict_.begin(), in_conflict_.begin() + n, 0);
+  std::fill(holding_.begin(), holding_.begin() + n, 0);
+  current_.clear();
   for (const PairEncounter& e : encounters) {
     if (!e.conflict()) continue;
     if (!partner.empty() && partner[e.i] == e.j) continue;
     const Vec3 d = state.pos[e.j] - state.pos[e.i];
     const Vec3 v = state.vel[e.j] - state.vel[e.i];
+    // Vertical tie-break of a level pair without relative climb: the lower index climbs.
     if (apply[e.i]) {
-      dv_[e.i] += mvpResolution(params_, options_, d, v);
+      dv_[e.i] += mvpResolution(params_, options_, d, v, +1);
       in_conflict_[e.i] = 1;
     }
     if (apply[e.j]) {
-      dv_[e.j] += mvpResolution(params_, options_, -d, -v);
+      dv_[e.j] += mvpResolution(params_, options_, -d, -v, -1);
       in_conflict_[e.j] = 1;
     }
+    if (apply[e.i] || apply[e.j]) current_.push_back({e.i, e.j});
+  }
+  // Pairs under resolution: this step's conflicts, and earlier ones until they are past their
+  // closest point of approach (horizontally diverging) and out of LoS.
+  merged_.clear();
+  std::set_union(resolving_.begin(), resolving_.end(), current_.begin(), current_.end(),
+                 std::back_inserter(merged_), [](const IndexPair& a, const IndexPair& b) {
+                   return a.i != b.i ? a.i < b.i : a.j < b.j;
+                 });
+  resolving_.clear();
+  std::size_t c = 0;
+  for (const IndexPair& q : merged_) {
+    while (c < current_.size() &&
+           (current_[c].i < q.i || (current_[c].i == q.i && current_[c].j < q.j)))
+      ++c;
+    const bool now = c < current_.size() && current_[c] == q;
+    if (q.j >= n || !state.flying(q.i) || !state.flying(q.j)) continue;
+    if (!now) {
+      const Vec3 d = state.pos[q.j] - state.pos[q.i];
+      const Vec3 v = state.vel[q.j] - state.vel[q.i];
+      const bool converging = d.x() * v.x() + d.y() * v.y() < 0.0;
+      const bool los = std::hypot(d.x(), d.y()) < params_.protected_radius_m &&
+                       std::abs(d.z()) < params_.protected_half_height_m;
+      if (!converging && !los) continue;
+    }
+    resolving_.push_back(q);
+    holding_[q.i] = apply[q.i];
+    holding_[q.j] = apply[q.j];
   }
   // A formation pair resolves as one: both partners take the mean of their in-conflict
   // resolutions, so a manoeuvre never pushes one into the other.
@@ -116,8 +154,15 @@ void MvpController::decide(const World& world, const SimState& state,
   for (int i = 0; i < n; ++i) {
     if (!apply[i] || !state.flying(i)) continue;
     if (world.agents[i].action_mode == ActionMode::kVelocity) {
-      velocities[i] =
-          routeFollowVelocity(world, state, i) + (in_conflict_[i] ? dv_[i] : Vec3::Zero());
+      const Vec3 route = routeFollowVelocity(world, state, i);
+      if (in_conflict_[i]) {
+        velocities[i] = Vec3(state.vel[i].x() + dv_[i].x(), state.vel[i].y() + dv_[i].y(),
+                             route.z() + dv_[i].z());
+      } else if (holding_[i]) {
+        velocities[i] = Vec3(state.vel[i].x(), state.vel[i].y(), route.z());
+      } else {
+        velocities[i] = route;
+      }
       continue;
     }
     if (!in_conflict_[i]) {

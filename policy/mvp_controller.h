@@ -13,17 +13,35 @@
 // is tangent to the zone instead of grazing it; and for (near) head-on geometry (|c_xy| < 1e-3
 // R') c_xy is replaced by the right-hand perpendicular of d (so both drones of a head-on pair
 // sidestep to their left and pass each other). Vertical (when enabled): the ownship moves away
-// from the intruder's altitude, dv_z = -sign(d_z) (H' - |d_z|) / t, where H' = H_pz *
-// resolution_factor (no vertical resolution for d_z = 0). Velocity changes of all conflicts add.
+// from the intruder's altitude, dv_z = sense (H' - |d_z|) / t, where H' = H_pz * resolution_factor
+// and sense = -sign(d_z); for a level pair (d_z = 0) sense = -sign(v_z) (away from where the
+// intruder is heading); for a level pair without relative climb (d_z = v_z = 0, e.g. two drones
+// on one cruise layer) the caller's tie-break: the lower drone index climbs, the higher
+// descends, so the two always take opposite senses (BlueSky's 2026 fix; before it, and before
+// this version here, such a pair got the same sense or no vertical resolution at all).
+// Velocity changes of all conflicts add (every conflict pair the detector reports, both drones).
 // Formation partners (Hero + Friend, flying 3 m apart inside each other's protected zone) resolve
 // as one: each takes the mean of the two partners' summed changes over those in conflict, so
 // their manoeuvres are parallel (resolving them independently pushed partners into each other).
 //
-// Velocity-commanded drones (full strength): the command is the route-following velocity plus
-// the summed dv, flown as it is (the engine bounds it by the scenario's speed, climb-rate and
+// Velocity-commanded drones (full strength, as BlueSky's MVP with its resume-navigation rule):
+// * in conflict: horizontal command = the drone's current horizontal velocity + the summed
+//   horizontal dv (BlueSky's v + dv); vertical command = route-following vertical velocity +
+//   the summed dv_z, so the climb or descent ends by itself when the vertical intrusion is
+//   resolved (our counterpart of BlueSky's altitude target);
+// * not in conflict but resolving: a pair stays under resolution from its first conflict until
+//   it is past its closest point of approach (horizontally diverging, d_xy . v_xy >= 0) and out
+//   of LoS (|d_xy| >= R_pz or |d_z| >= H_pz; BlueSky asks for no horizontal LoS, which would
+//   keep a pair flying the same legs on two layers, vertically clear, holding its velocity past
+//   the route's bends); meanwhile its drones hold their horizontal velocity
+//   instead of turning back to the route (which would recreate the conflict), and take the
+//   route's vertical velocity: no vertical command without a conflict (BlueSky's 2026 fix of the
+//   altitude target vs * 1e9 it used to set for drones not in conflict);
+// * otherwise: the route-following velocity.
+// The command is flown as it is (the engine bounds it by the scenario's speed, climb-rate and
 // acceleration limits, utm/velocity_command.h). Route-following velocity: toward the next
-// waypoint at SimParams::velocity.max_speed, slowed to reach the waypoint in one step when it
-// is closer.
+// waypoint at SimParams::velocity.max_speed, slowed to reach the waypoint in one step when it is
+// closer.
 //
 // Mapping onto the discrete actions: the commanded velocity is the route-following velocity
 // (toward the next waypoint at the move speed) plus the summed dv; its displacement per step,
@@ -31,6 +49,8 @@
 // whose displacement is closest to E + D, where E (per drone, capped at move_delta) accumulates
 // what previous steps left undone, so the average motion tracks the MVP command. Without a
 // conflict the drone follows its route (closest action to the next waypoint) and E is reset.
+// The six-move variant is the earlier MVP of this project (route velocity + dv, no hold until
+// past CPA); it shares the resolution formula, and hence the vertical tie-break.
 #pragma once
 
 #include <cstdint>
@@ -52,9 +72,11 @@ struct MvpOptions {
 };
 
 /// MVP velocity change [m/s] of the ownship for one conflict: rel_pos = intruder - own [m],
-/// rel_vel = intruder - own [m/s] (see the file comment). Pure function.
+/// rel_vel = intruder - own [m/s]; tie_sense (+1 climb, -1 descend) is the vertical sense when
+/// rel_pos.z = rel_vel.z = 0 (the two drones of a pair must pass opposite values). See the file
+/// comment. Pure function.
 Vec3 mvpResolution(const ConflictParams& params, const MvpOptions& options, const Vec3& rel_pos,
-                   const Vec3& rel_vel);
+                   const Vec3& rel_vel, int tie_sense);
 
 /// Action of drone `self` that follows its route (closest action to the next waypoint).
 int routeFollowAction(const World& world, const SimState& state, int self);
@@ -81,6 +103,9 @@ class MvpController {
 
   /// Summed velocity change of the last decide() for drone i [m/s] (0 without conflicts).
   const Vec3& lastResolution(int i) const { return dv_[i]; }
+  /// Pairs under resolution after the last decide() (sorted by (i, j)): this step's conflicts
+  /// and earlier ones not yet past their closest point of approach (see the file comment).
+  std::span<const IndexPair> resolvingPairs() const { return resolving_; }
 
  private:
   ConflictParams params_;
@@ -88,6 +113,10 @@ class MvpController {
   std::vector<Vec3> dv_;
   std::vector<Vec3> error_;
   std::vector<std::uint8_t> in_conflict_;
+  std::vector<std::uint8_t> holding_;  // in a pair under resolution this step
+  std::vector<IndexPair> current_;     // this step's conflict pairs
+  std::vector<IndexPair> resolving_;   // pairs under resolution, kept between steps
+  std::vector<IndexPair> merged_;      // scratch
 };
 
 /// "none": every flying drone with apply[i] != 0 follows its route.

@@ -4,8 +4,9 @@ namespace utm::tools {
 
 void addCorridorFlightOptions(CLI::App& cmd, CorridorFlightCli& o) {
   cmd.add_option("--controller", o.controller,
-                 "Corridors: cooperative drones fly hero (learned policy), mvp or none")
-      ->check(CLI::IsMember({"hero", "mvp", "none"}))
+                 "Corridors: cooperative drones fly hero (learned policy), mvp, mvp-moves, orca "
+                 "or none")
+      ->check(CLI::IsMember({"hero", "mvp", "mvp-moves", "orca", "none"}))
       ->capture_default_str();
   cmd.add_option("--policy", o.flight.hero_policy, "Corridors: Hero checkpoint (hero)")
       ->capture_default_str();

@@ -12,7 +12,8 @@ namespace utm::tools {
 
 /// The options as given (names; parsed by toFlightOptions).
 struct CorridorFlightCli {
-  std::string controller = "hero";     ///< policy::AvoidanceMode name: hero, mvp, none
+  std::string controller =
+      "hero";  ///< policy::AvoidanceMode name: hero, mvp, mvp-moves, orca, none
   std::string interceptor = "policy";  ///< policy::InterceptorMode name: policy, pursuit
   CorridorFlightOptions flight;        ///< checkpoint paths (and the seed, set by the caller)
 };

@@ -1,10 +1,10 @@
-// `utm sweep CORRIDOR --densities LIST [--seeds N] [--controller hero|mvp|mvp-moves|none]... --out
-// DIR
-// [--json] [--threads N] [--policy FILE] [--interceptor policy|pursuit] [--adversary-policy
-// FILE]`: runs every density x seed x controller of a corridor (tools/experiments/sweep.h;
-// interceptors fly the Adversary policy by default, policy::InterceptorMode), writes
-// DIR/sweep.csv and DIR/sweep.json (every metric per density and controller, mean over seeds)
-// with the XAI scores per density, and PNG plots through tools/plot_sweep.py.
+// `utm sweep CORRIDOR --densities LIST [--seeds N] [--controller hero|mvp|mvp-moves|orca|none]...
+// --out DIR [--json] [--threads N] [--policy FILE] [--interceptor policy|pursuit]
+// [--adversary-policy FILE]`: runs every density x seed x controller of a corridor
+// (tools/experiments/sweep.h; interceptors fly the Adversary policy by default,
+// policy::InterceptorMode), writes DIR/sweep.csv and DIR/sweep.json (every metric per density
+// and controller, mean over seeds, with the XAI scores per density), DIR/sweep_parameters.csv
+// (each controller's parameters, also in sweep.json) and PNG plots through tools/plot_sweep.py.
 #include <fmt/format.h>
 
 #include <cstdlib>
@@ -67,13 +67,17 @@ int runSweep(SweepOptions& o) {
     std::ofstream f(csv);
     experiments::writeSweepCsv(result, f);
   }
+  {
+    std::ofstream f(fs::path(o.out) / "sweep_parameters.csv");
+    experiments::writeSweepParametersCsv(result, f);
+  }
   const nlohmann::json table = experiments::sweepJson(result);
   std::ofstream(fs::path(o.out) / "sweep.json") << table.dump(2) << "\n";
   if (o.plots) plot(csv, o.out);
   if (o.json)
     std::cout << table.dump(2) << "\n";
   else
-    std::cout << "wrote " << csv.string() << " and sweep.json\n";
+    std::cout << "wrote " << csv.string() << ", sweep_parameters.csv and sweep.json\n";
   return kExitOk;
 }
 
@@ -89,8 +93,8 @@ void addSweepCommand(CLI::App& app, int& exit_code) {
       ->required();
   cmd->add_option("--seeds", c.seeds, "seeds per density")->check(CLI::PositiveNumber);
   cmd->add_option("--controller", o->controllers,
-                  "hero, mvp (velocity commands), mvp-moves (MVP on the six moves), none "
-                  "(repeatable; default hero, mvp, none)");
+                  "hero, mvp (velocity commands), mvp-moves (MVP on the six moves), orca "
+                  "(ORCA-3D, velocity commands), none (repeatable; default hero, mvp, none)");
   cmd->add_option("--out", o->out, "output folder")->required();
   cmd->add_flag("--json", o->json, "print the JSON table");
   cmd->add_option("--threads", c.threads, "parallel runs")->check(CLI::PositiveNumber);

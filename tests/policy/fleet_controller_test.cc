@@ -153,7 +153,8 @@ TEST(FleetControllerTest, HeroModeNeedsAPolicyAndParsesNames) {
   EXPECT_THROW(FleetController(f, AvoidanceMode::kHero), std::invalid_argument);
   EXPECT_EQ(parseAvoidanceMode("mvp"), AvoidanceMode::kMvp);
   EXPECT_EQ(std::string(avoidanceModeName(parseAvoidanceMode("hero"))), "hero");
-  EXPECT_THROW(parseAvoidanceMode("orca"), std::invalid_argument);
+  EXPECT_EQ(parseAvoidanceMode("orca"), AvoidanceMode::kOrca);
+  EXPECT_THROW(parseAvoidanceMode("rvo"), std::invalid_argument);
 }
 
 TEST(FleetControllerTest, BatchedInterceptorDecisionsEqualSingleDecisions) {

@@ -147,6 +147,8 @@ SweepResult runSweep(const SweepConfig& config,
       for (const auto m : o.modes) jobs.push_back({d, s, m, {}, {}});
     }
   }
+  for (const auto m : o.modes)
+    res.parameters.emplace_back(m, policy::controllerParameters(fleets[0], m));
   std::atomic<std::size_t> next{0}, done{0};
   std::mutex report_mutex;
   auto worker = [&] {
@@ -219,6 +221,16 @@ void writeSweepCsv(const SweepResult& result, std::ostream& out) {
   }
 }
 
+void writeSweepParametersCsv(const SweepResult& result, std::ostream& out) {
+  out << "controller,parameter,value\n";
+  for (const auto& [mode, list] : result.parameters) {
+    for (const auto& [k, v] : list) {
+      out << policy::avoidanceModeName(mode) << "," << k << "," << fmt::format("{:.10g}", v)
+          << "\n";
+    }
+  }
+}
+
 nlohmann::json sweepJson(const SweepResult& result) {
   const SweepConfig& o = result.config;
   nlohmann::json out;
@@ -227,6 +239,11 @@ nlohmann::json sweepJson(const SweepResult& result) {
   out["policy"] = result.hero ? o.policy : "";
   out["interceptors"] = policy::interceptorModeName(o.interceptors);
   out["adversary_policy"] = result.adversary ? o.adversary_policy : "";
+  for (const auto& [mode, list] : result.parameters) {
+    nlohmann::json& p = out["parameters"][policy::avoidanceModeName(mode)];
+    p = nlohmann::json::object();
+    for (const auto& [k, v] : list) p[k] = finiteOrNull(v);
+  }
   for (const SweepRow& r : result.rows) {
     nlohmann::json row;
     row["density"] = r.density;

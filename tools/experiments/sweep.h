@@ -20,6 +20,7 @@
 #include <utility>
 #include <vector>
 
+#include "policy/controller_parameters.h"
 #include "policy/fleet_controller.h"
 
 namespace utm::experiments {
@@ -59,6 +60,9 @@ struct SweepResult {
   bool hero = false;           ///< a Hero policy was flown (config.policy)
   bool adversary = false;      ///< interceptors flew config.adversary_policy
   std::vector<SweepRow> rows;  ///< by density (config order), then controller (config order)
+  /// Each controller's parameters (policy::controllerParameters on the first fleet; they come
+  /// from the corridor file, so every density shares them), in config order.
+  std::vector<std::pair<policy::AvoidanceMode, std::vector<policy::NamedParameter>>> parameters;
 };
 
 /// One finished run, for progress output. `done` counts finished runs in [1, total].
@@ -79,8 +83,12 @@ SweepResult runSweep(const SweepConfig& config,
 /// decision_transparency,attribution_consistency", one line per row.
 void writeSweepCsv(const SweepResult& result, std::ostream& out);
 
+/// The controllers' parameters as CSV: header "controller,parameter,value", one line each.
+void writeSweepParametersCsv(const SweepResult& result, std::ostream& out);
+
 /// The table as JSON: {"corridor", "seeds", "policy", "interceptors", "adversary_policy",
-/// "rows": [{"density", "controller", <metrics>, [xai fields]}]}; non-finite values are null.
+/// "parameters": {<controller>: {<name>: value}}, "rows": [{"density", "controller",
+/// <metrics>, [xai fields]}]}; non-finite values are null.
 nlohmann::json sweepJson(const SweepResult& result);
 
 }  // namespace utm::experiments

@@ -91,3 +91,33 @@ TEST(SweepTest, RejectsBadInput) {
 
 }  // namespace
 }  // namespace utm::experiments
+
+namespace utm::experiments {
+namespace {
+
+TEST(SweepTest, OrcaRunsAndEveryControllerPublishesItsParameters) {
+  SweepConfig c = smallSweep(1);
+  c.densities = {6};
+  c.seeds = 1;
+  c.modes = {policy::AvoidanceMode::kOrca, policy::AvoidanceMode::kMvp,
+             policy::AvoidanceMode::kMvpMoves};
+  const SweepResult r = runSweep(c);
+  ASSERT_EQ(r.rows.size(), 3u);
+  EXPECT_EQ(r.rows[0].mode, policy::AvoidanceMode::kOrca);
+  const nlohmann::json j = sweepJson(r);
+  const nlohmann::json& orca = j["parameters"]["orca"];
+  EXPECT_DOUBLE_EQ(orca["time_horizon_s"].get<double>(), j["parameters"]["mvp"]["lookahead_s"]);
+  EXPECT_DOUBLE_EQ(orca["sensing_range_m"].get<double>(),
+                   j["parameters"]["mvp"]["sensing_range_m"].get<double>());
+  EXPECT_GE(orca["max_neighbors"].get<int>(), 10);
+  EXPECT_EQ(j["parameters"]["mvp"]["velocity_commands"], 1.0);
+  EXPECT_EQ(j["parameters"]["mvp-moves"]["velocity_commands"], 0.0);
+  EXPECT_TRUE(j["parameters"]["mvp-moves"].contains("move_delta_m"));
+  std::ostringstream csv;
+  writeSweepParametersCsv(r, csv);
+  EXPECT_EQ(csv.str().rfind("controller,parameter,value\n", 0), 0u);
+  EXPECT_NE(csv.str().find("orca,zone_radius_m,11\n"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace utm::experiments
