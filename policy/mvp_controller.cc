@@ -90,6 +90,7 @@ void MvpController::decide(const World& world, const SimState& state,
     error_.resize(n, Vec3::Zero());
     in_conflict_.resize(n, 0);
     holding_.resize(n, 0);
+    held_.resize(n, Vec3::Zero());
   }
   std::fill(dv_.begin(), dv_.begin() + n, Vec3::Zero());
   std::fill(in_conflict_.begin(), in_conflict_.begin() + n, 0);
@@ -139,10 +140,12 @@ void MvpController::decide(const World& world, const SimState& state,
     holding_[q.j] = apply[q.j];
   }
   // A formation pair resolves as one: both partners take the mean of their in-conflict
-  // resolutions, so a manoeuvre never pushes one into the other.
+  // resolutions and both hold while either does, so a manoeuvre never pushes one into the
+  // other.
   for (int i = 0; i < n && !partner.empty(); ++i) {
     const int p = partner[i];
     if (p <= i || !apply[i] || !apply[p] || !state.flying(i) || !state.flying(p)) continue;
+    holding_[i] = holding_[p] = holding_[i] || holding_[p];
     const int count = in_conflict_[i] + in_conflict_[p];
     if (count == 0) continue;
     const Vec3 shared = (dv_[i] + dv_[p]) / count;
@@ -156,11 +159,12 @@ void MvpController::decide(const World& world, const SimState& state,
     if (world.agents[i].action_mode == ActionMode::kVelocity) {
       const Vec3 route = routeFollowVelocity(world, state, i);
       if (in_conflict_[i]) {
-        velocities[i] = Vec3(state.vel[i].x() + dv_[i].x(), state.vel[i].y() + dv_[i].y(),
-                             route.z() + dv_[i].z());
+        held_[i] = Vec3(dv_[i].x(), dv_[i].y(), 0.0);
+        velocities[i] = route + dv_[i];
       } else if (holding_[i]) {
-        velocities[i] = Vec3(state.vel[i].x(), state.vel[i].y(), route.z());
+        velocities[i] = route + held_[i];
       } else {
+        held_[i] = Vec3::Zero();
         velocities[i] = route;
       }
       continue;

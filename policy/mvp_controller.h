@@ -22,21 +22,23 @@
 // Velocity changes of all conflicts add (every conflict pair the detector reports, both drones).
 // Formation partners (Hero + Friend, flying 3 m apart inside each other's protected zone) resolve
 // as one: each takes the mean of the two partners' summed changes over those in conflict, so
-// their manoeuvres are parallel (resolving them independently pushed partners into each other).
+// their manoeuvres are parallel (resolving them independently pushed partners into each other);
+// on velocity commands both also hold while either does.
 //
-// Velocity-commanded drones (full strength, as BlueSky's MVP with its resume-navigation rule):
-// * in conflict: horizontal command = the drone's current horizontal velocity + the summed
-//   horizontal dv (BlueSky's v + dv); vertical command = route-following vertical velocity +
-//   the summed dv_z, so the climb or descent ends by itself when the vertical intrusion is
-//   resolved (our counterpart of BlueSky's altitude target);
+// Velocity-commanded drones (full strength, with BlueSky's resume-navigation rule):
+// * in conflict: command = route-following velocity + the summed dv (vertical included: the
+//   climb or descent ends by itself when the vertical intrusion is resolved, our counterpart of
+//   BlueSky's altitude target);
 // * not in conflict but resolving: a pair stays under resolution from its first conflict until
 //   it is past its closest point of approach (horizontally diverging, d_xy . v_xy >= 0) and out
 //   of LoS (|d_xy| >= R_pz or |d_z| >= H_pz; BlueSky asks for no horizontal LoS, which would
-//   keep a pair flying the same legs on two layers, vertically clear, holding its velocity past
-//   the route's bends); meanwhile its drones hold their horizontal velocity
-//   instead of turning back to the route (which would recreate the conflict), and take the
-//   route's vertical velocity: no vertical command without a conflict (BlueSky's 2026 fix of the
-//   altitude target vs * 1e9 it used to set for drones not in conflict);
+//   keep a pair flying the same legs on two layers, vertically clear, resolving past the
+//   route's bends); meanwhile its drones keep the horizontal change of their last conflict step
+//   (turning back to the plain route would recreate the conflict) and get no vertical change:
+//   no vertical command without a conflict (BlueSky's 2026 fix of the altitude target
+//   vs * 1e9 it used to set for drones not in conflict). BlueSky holds the whole velocity
+//   instead; holding it here (first version) flew resolving drones straight into the corridor
+//   walls, where the clamp stopped one formation partner and not the other;
 // * otherwise: the route-following velocity.
 // The command is flown as it is (the engine bounds it by the scenario's speed, climb-rate and
 // acceleration limits, utm/velocity_command.h). Route-following velocity: toward the next
@@ -114,6 +116,7 @@ class MvpController {
   std::vector<Vec3> error_;
   std::vector<std::uint8_t> in_conflict_;
   std::vector<std::uint8_t> holding_;  // in a pair under resolution this step
+  std::vector<Vec3> held_;             // horizontal change of the drone's last conflict step
   std::vector<IndexPair> current_;     // this step's conflict pairs
   std::vector<IndexPair> resolving_;   // pairs under resolution, kept between steps
   std::vector<IndexPair> merged_;      // scratch

@@ -301,17 +301,15 @@ TEST(MvpControllerTest, VelocityMvpSumsEveryConflictPairAndSplitsLevelPairsVerti
   const Vec3 only01 = mvpResolution(f.conflict, {}, s.pos[1] - s.pos[0], s.vel[1] - s.vel[0], +1);
   EXPECT_GT(only01.z(), 0.0);
   EXPECT_LT(mvp.lastResolution(1).z(), 0.0);
-  // Command in conflict: current horizontal velocity + dv, route vertical velocity + dv_z.
+  // Command in conflict: route-following velocity + the summed change.
   const Vec3 route = routeFollowVelocity(f.world, s, 0);
-  EXPECT_DOUBLE_EQ(velocities[0].x(), s.vel[0].x() + mvp.lastResolution(0).x());
-  EXPECT_DOUBLE_EQ(velocities[0].y(), s.vel[0].y() + mvp.lastResolution(0).y());
-  EXPECT_DOUBLE_EQ(velocities[0].z(), route.z() + mvp.lastResolution(0).z());
+  EXPECT_LT((velocities[0] - (route + mvp.lastResolution(0))).norm(), 1e-12);
 }
 
 // A cooperative drone and a non-cooperative one pass head-on, 4 m apart laterally: once MVP has
 // moved the predicted CPA out of the zone the conflict ends, but the pair is not yet past its
-// CPA, so the drone holds its horizontal velocity (no return to the route, no vertical command)
-// until it is; afterwards it follows the route again.
+// CPA, so the drone keeps the horizontal change of its last conflict step (no return to the
+// plain route) with no vertical change until it is; afterwards it follows the route again.
 TEST(MvpControllerTest, VelocityMvpHoldsUntilPastTheClosestPointOfApproach) {
   Fleet fleet = emptyFleet();
   addCruiser(fleet, "own", FlightKind::kCooperative, Vec3(-60, 0, 20), Vec3(150, 0, 20));
@@ -322,8 +320,9 @@ TEST(MvpControllerTest, VelocityMvpHoldsUntilPastTheClosestPointOfApproach) {
   const std::vector<std::uint8_t> apply = {1, 0};
   std::vector<int> actions(2, 1);
   std::vector<Vec3> velocities(2, Vec3::Zero());
-  int conflict_steps = 0, held = 0, released_after_hold = 0;
-  bool holding_before = false;
+  int conflict_steps = 0, held = 0, releases = 0;
+  bool resolving_before = false;
+  Vec3 last_change = Vec3::Zero();  // horizontal change of the last conflict step
   while (!sim.done()) {
     sim.sense();
     const SimState& s = sim.state();
@@ -335,16 +334,17 @@ TEST(MvpControllerTest, VelocityMvpHoldsUntilPastTheClosestPointOfApproach) {
     const bool resolving = !mvp.resolvingPairs().empty();
     const Vec3 route = routeFollowVelocity(f.world, s, 0);
     conflict_steps += conflict;
+    if (conflict) last_change = Vec3(mvp.lastResolution(0).x(), mvp.lastResolution(0).y(), 0.0);
     if (resolving && !conflict) {
       ++held;
-      EXPECT_DOUBLE_EQ(velocities[0].x(), s.vel[0].x());
-      EXPECT_DOUBLE_EQ(velocities[0].y(), s.vel[0].y());
-      EXPECT_DOUBLE_EQ(velocities[0].z(), route.z());
+      EXPECT_NE(last_change, Vec3::Zero());
+      EXPECT_LT((velocities[0] - (route + last_change)).norm(), 1e-12);
+      EXPECT_DOUBLE_EQ(velocities[0].z(), route.z());  // no vertical command
     }
     if (!resolving) {
       EXPECT_EQ(velocities[0], route);
-      if (holding_before) {
-        ++released_after_hold;
+      if (resolving_before) {
+        ++releases;
         // Released only past the CPA and out of LoS.
         const Vec3 d = s.pos[1] - s.pos[0], v = s.vel[1] - s.vel[0];
         EXPECT_GE(d.x() * v.x() + d.y() * v.y(), 0.0);
@@ -352,13 +352,13 @@ TEST(MvpControllerTest, VelocityMvpHoldsUntilPastTheClosestPointOfApproach) {
                     std::abs(d.z()) >= f.conflict.protected_half_height_m);
       }
     }
-    holding_before = resolving && !conflict;
+    resolving_before = resolving;
     sim.advance(actions, velocities);
   }
   sim.finish();
   EXPECT_GT(conflict_steps, 0);
   EXPECT_GT(held, 0);
-  EXPECT_GE(released_after_hold, 1);
+  EXPECT_EQ(releases, 1);
   EXPECT_EQ(sim.metrics().Summary().collisions, 0);
   EXPECT_EQ(sim.metrics().Summary().nmac_events, 0);
 }
