@@ -41,6 +41,7 @@ std::vector<NamedParameter> controllerParameters(const Fleet& fleet, AvoidanceMo
       out.emplace_back("time_horizon_s", p.time_horizon_s);
       out.emplace_back("zone_radius_m", p.zone_radius_m);
       out.emplace_back("zone_half_height_m", p.zone_half_height_m);
+      out.emplace_back("partner_radius_m", p.partner_radius_m);
       out.emplace_back("max_neighbors", p.max_neighbors);
       out.emplace_back("control_step_s", p.control_step_s);
       out.emplace_back("radius_factor", orca.radius_factor);

@@ -23,7 +23,7 @@ using NamedParameter = std::pair<std::string, double>;
 /// * mvp, mvp-moves: sensing_range_m (the detector's reach for max_speed: the conflicts MVP sees),
 ///   resolution_factor, min_tcpa_s, vertical (0/1);
 /// * orca: the OrcaParameters (sensing_range_m, time_horizon_s, zone_radius_m,
-///   zone_half_height_m, max_neighbors, control_step_s) and radius_factor;
+///   zone_half_height_m, partner_radius_m, max_neighbors, control_step_s) and radius_factor;
 /// * none: nothing more.
 /// Throws std::invalid_argument as orcaParameters does (kOrca).
 std::vector<NamedParameter> controllerParameters(const Fleet& fleet, AvoidanceMode mode,

@@ -20,8 +20,7 @@ constexpr double kHeadOnTurnRad = 15.0 * 3.14159265358979323846 / 180.0;
 // `share` = 1/2 (reciprocal) or 1 (the neighbour does not take part). `lower` breaks the tie of
 // a degenerate geometry (coincident drones): the lower index moves up, the other down.
 OrcaPlane orcaPlane(const Vec3& d, const Vec3& w0, const Vec3& own, double share, bool lower,
-                    const OrcaParameters& p) {
-  const double r = p.zone_radius_m;
+                    double r, const OrcaParameters& p) {
   const double r2 = r * r;
   const double dist2 = d.squaredNorm();
   Vec3 w, n, u;
@@ -117,6 +116,7 @@ OrcaParameters orcaParameters(const World& world, const ConflictParams& conflict
   p.time_horizon_s = conflict.lookahead_s;
   p.zone_radius_m = options.radius_factor * conflict.protected_radius_m;
   p.zone_half_height_m = options.radius_factor * conflict.protected_half_height_m;
+  p.partner_radius_m = options.radius_factor * conflict.collision_radius_m;
   p.control_step_s = world.sim.dt;
   p.max_neighbors = options.max_neighbors;
   return p;
@@ -142,8 +142,6 @@ void OrcaController::decide(const World& world, const SimState& state,
   neighbours_.assign(static_cast<std::size_t>(n) * k_max, -1);
   neighbour_count_.assign(n, 0);
   feasible_.assign(n, 1);
-  preferred_.assign(n, Vec3::Zero());
-  change_.assign(n, Vec3::Zero());
   const double range = params_.sensing_range_m;
   // Cell a hair larger than the range: a query scans the 27 cells around the drone.
   grid_.Build(state.pos, flying_, range * (1.0 + 1e-6));
@@ -168,29 +166,28 @@ void OrcaController::decide(const World& world, const SimState& state,
       const double share = apply[j] ? 0.5 : 1.0;
       const Vec3 d = (state.pos[j] - state.pos[i]).cwiseProduct(s);
       const Vec3 w0 = (state.vel[i] - state.vel[j]).cwiseProduct(s);
-      const OrcaPlane scaled = orcaPlane(d, w0, own, share, i < j, params_);
+      const OrcaPlane scaled = orcaPlane(d, w0, own, share, i < j, params_.zone_radius_m, params_);
       // Back to metres: n . (S v - q) >= 0  <=>  (S n) . (v - S^-1 q) >= 0.
       planes_.push_back(
           {scaled.point.cwiseQuotient(s), scaled.normal.cwiseProduct(s).normalized()});
     }
+    // The formation partner (3 m away, inside the zone by design): a hard obstacle of the
+    // partner radius, in metres.
+    if (own_partner >= 0 && flying_[own_partner]) {
+      const int j = own_partner;
+      planes_.push_back(orcaPlane(state.pos[j] - state.pos[i], state.vel[i] - state.vel[j],
+                                  state.vel[i], apply[j] ? 0.5 : 1.0, i < j,
+                                  params_.partner_radius_m, params_));
+    }
     neighbour_count_[i] = static_cast<std::int32_t>(keep);
-    preferred_[i] = routeFollowVelocity(world, state, i);
+    Vec3 preferred = routeFollowVelocity(world, state, i);
     if (headOn(state, i, std::span<const std::pair<double, std::int32_t>>(near).first(keep),
                params_.zone_radius_m)) {
-      preferred_[i] = turnedLeft(preferred_[i], kHeadOnTurnRad);
+      preferred = turnedLeft(preferred, kHeadOnTurnRad);
     }
-    const OrcaSolution sol = solveOrcaProgram(planes_, params_.max_speed_mps, preferred_[i]);
+    const OrcaSolution sol = solveOrcaProgram(planes_, params_.max_speed_mps, preferred);
     feasible_[i] = sol.feasible;
-    change_[i] = sol.velocity - preferred_[i];
-  }
-  // A formation pair manoeuvres as one: both take the mean change.
-  for (int i = 0; i < n && !partner.empty(); ++i) {
-    const int p = partner[i];
-    if (p <= i || !apply[i] || !apply[p] || !flying_[i] || !flying_[p]) continue;
-    change_[i] = change_[p] = 0.5 * (change_[i] + change_[p]);
-  }
-  for (int i = 0; i < n; ++i) {
-    if (apply[i] && flying_[i]) velocities[i] = preferred_[i] + change_[i];
+    velocities[i] = sol.velocity;
   }
 }
 

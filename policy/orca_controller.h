@@ -39,9 +39,12 @@
 //      and the same convention as MVP's head-on rule (both sidestep left). The engine then
 //      applies the scenario's envelope (climb-rate clip, acceleration bound:
 //      utm/velocity_command.h), as for MVP.
-//   4. Formation partners (3 m apart, inside each other's zone, excluded from each other's
-//      neighbours) manoeuvre as one, as under MVP: both add the mean of their two changes
-//      (new velocity - preferred velocity) to their own preferred velocity.
+//   4. Formation partners (3 m apart, inside each other's zone by design) are not among each
+//      other's neighbours; each adds one more half-space for its partner, in metres, with the
+//      zone radius_factor * collision_radius_m (a sphere, 1.65 m by default): partners keep
+//      clear of each other as hard obstacles. (A first version made partners take the mean of
+//      their two changes, as MVP does; their velocities still drifted apart and most of its
+//      corridor collisions were partners flying into each other.)
 #pragma once
 
 #include <cstdint>
@@ -71,6 +74,7 @@ struct OrcaParameters {
   double time_horizon_s = 0.0;      ///< tau = ConflictParams::lookahead_s [s], > 0
   double zone_radius_m = 0.0;       ///< R = radius_factor * protected_radius_m [m]
   double zone_half_height_m = 0.0;  ///< radius_factor * protected_half_height_m [m]
+  double partner_radius_m = 0.0;    ///< formation partner sphere = factor * collision radius [m]
   double max_speed_mps = 0.0;       ///< speed sphere radius = VelocityLimits::max_speed [m/s]
   double control_step_s = 0.0;      ///< dt of the "zone entered" case = SimParams::dt [s]
   int max_neighbors = 0;            ///< OrcaOptions::max_neighbors
@@ -112,8 +116,6 @@ class OrcaController {
   std::vector<std::int32_t> neighbour_count_;
   std::vector<std::uint8_t> feasible_;
   std::vector<OrcaPlane> planes_;
-  std::vector<Vec3> preferred_;
-  std::vector<Vec3> change_;  // new - preferred velocity per drone
 };
 
 }  // namespace utm::policy

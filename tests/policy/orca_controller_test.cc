@@ -92,6 +92,22 @@ TEST(OrcaControllerTest, NonCooperativeIntruderIsAvoidedWithFullResponsibility) 
   EXPECT_EQ(orca.metrics.goals_reached, 2);
 }
 
+// A Hero + Friend formation (3 m apart, inside each other's zone) meets a non-cooperative drone
+// head-on: the partners avoid it and keep clear of each other (the partner half-space).
+TEST(OrcaControllerTest, FormationPartnersKeepClearOfEachOther) {
+  Fleet f = emptyFleet();
+  addCruiser(f, "lead", FlightKind::kCooperative, Vec3(-60, 0, 20), Vec3(100, 0, 20));
+  addCruiser(f, "friend", FlightKind::kCooperative, Vec3(-60, 3, 20), Vec3(100, 3, 20));
+  addCruiser(f, "intruder", FlightKind::kNonCooperative, Vec3(60, 0, 20), Vec3(-100, 0, 20));
+  f.partner[0] = 1;
+  f.partner[1] = 0;
+  EXPECT_GE(fly(f, AvoidanceMode::kNone).metrics.collisions, 1);
+  const OrcaOutcome orca = fly(f, AvoidanceMode::kOrca);
+  EXPECT_EQ(orca.metrics.collisions, 0);
+  EXPECT_GT(orca.min_distance, ConflictParams{}.collision_radius_m);
+  EXPECT_EQ(orca.metrics.goals_reached, 3);
+}
+
 // The classic ORCA test: N drones on a circle swap to the antipodes, all through the centre.
 // `perturbed`: a small deterministic asymmetry of the start points (bearings + 0..0.49 rad,
 // altitudes + 0..1.5 m), as RVO2's examples perturb their agents; without it the ring is exactly
