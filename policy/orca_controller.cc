@@ -141,7 +141,6 @@ void OrcaController::decide(const World& world, const SimState& state,
   for (int i = 0; i < n; ++i) flying_[i] = state.flying(i);
   neighbours_.assign(static_cast<std::size_t>(n) * k_max, -1);
   neighbour_count_.assign(n, 0);
-  feasible_.assign(n, 1);
   const double range = params_.sensing_range_m;
   // Cell a hair larger than the range: a query scans the 27 cells around the drone.
   grid_.Build(state.pos, flying_, range * (1.0 + 1e-6));
@@ -185,9 +184,7 @@ void OrcaController::decide(const World& world, const SimState& state,
                params_.zone_radius_m)) {
       preferred = turnedLeft(preferred, kHeadOnTurnRad);
     }
-    const OrcaSolution sol = solveOrcaProgram(planes_, params_.max_speed_mps, preferred);
-    feasible_[i] = sol.feasible;
-    velocities[i] = sol.velocity;
+    velocities[i] = solveOrcaProgram(planes_, params_.max_speed_mps, preferred).velocity;
   }
 }
 

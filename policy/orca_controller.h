@@ -103,8 +103,6 @@ class OrcaController {
   /// Neighbours used for drone i at the last decide() (ascending distance; empty when i was
   /// not decided).
   std::span<const std::int32_t> lastNeighbours(int i) const;
-  /// Whether the last decide() found a velocity satisfying all of drone i's half-spaces.
-  bool lastFeasible(int i) const { return feasible_[i] != 0; }
 
  private:
   OrcaParameters params_;
@@ -114,7 +112,6 @@ class OrcaController {
   std::vector<std::int32_t> found_;
   std::vector<std::int32_t> neighbours_;  // max_neighbors per drone
   std::vector<std::int32_t> neighbour_count_;
-  std::vector<std::uint8_t> feasible_;
   std::vector<OrcaPlane> planes_;
 };
 

@@ -22,6 +22,7 @@ TEST(SweepCommandTest, WritesCsvAndJson) {
             0);
   EXPECT_TRUE(fs::exists(dir / "sweep.csv"));
   EXPECT_TRUE(fs::exists(dir / "sweep.json"));
+  EXPECT_TRUE(fs::exists(dir / "sweep_parameters.csv"));
   fs::remove_all(dir);
 }
 
@@ -30,8 +31,8 @@ TEST(SweepCommandTest, RejectsBadInput) {
   const std::string corridor =
       std::string(UTM_SOURCE_DIR) + "/scenarios/regression/corridor_01_f4.corridor.pbtxt";
   EXPECT_EQ(runUtm("sweep " + corridor + " --densities 0 --out /tmp/x --no-plots"), 2);
-  EXPECT_EQ(
-      runUtm("sweep " + corridor + " --densities 4 --controller orca --out /tmp/x --no-plots"), 2);
+  EXPECT_EQ(runUtm("sweep " + corridor + " --densities 4 --controller rvo --out /tmp/x --no-plots"),
+            2);
   const std::string none = "sweep " + corridor + " --densities 4 --controller none --no-plots ";
   EXPECT_EQ(runUtm(none + "--out /tmp/x --interceptor scripted"), 2);
   EXPECT_EQ(runUtm(none + "--out /tmp/x --adversary-policy /nonexistent.ckpt"), 2);
