@@ -94,6 +94,7 @@ void printJson(const experiments::Table1Config& c,
     const experiments::Table1Setting& s = *row.setting;
     const policy::EpisodeStats& r = row.stats;
     nlohmann::ordered_json j;
+    j["hero"] = s.hero;
     j["episodes"] = r.episodes;
     j["goal_rate"] = r.goalRate();
     j["collision_rate"] = r.collisionRate();
@@ -107,7 +108,11 @@ void printJson(const experiments::Table1Config& c,
         {"collision_rate", s.paper_collision < 0 ? nlohmann::ordered_json(nullptr)
                                                  : nlohmann::ordered_json(s.paper_collision)},
         {"timeout_rate", s.paper_timeout}};
-    out[s.key] = j;
+    if (row.final_hero) {
+      out["final_hero"][s.key] = j;
+    } else {
+      out[s.key] = j;
+    }
   }
   std::cout << out.dump(2) << "\n";
 }
@@ -125,6 +130,10 @@ void printTable(const experiments::Table1Config& c,
   for (const experiments::Table1Row& row : rows) {
     const experiments::Table1Setting& s = *row.setting;
     const policy::EpisodeStats& r = row.stats;
+    if (row.final_hero && &row == &rows[experiments::table1Settings().size()]) {
+      std::cout << "The shipped final Hero (policy/hero_robust.ckpt, docs/robust.md) in the same "
+                   "settings:\n";
+    }
     std::cout << fmt::format("{:<32} {:>7} {:>7} {:>7} {:>7} {:>7} {:>7}\n", s.label,
                              pct(r.goalRate()), pct(s.paper_goal), pct(r.collisionRate()),
                              pct(s.paper_collision), pct(r.timeoutRate()), pct(s.paper_timeout));
@@ -140,7 +149,9 @@ int runEvaluate(EvaluateOptions o) {
   o.config.greedy = !o.sampled;
   std::vector<experiments::Table1Row> rows;
   try {
-    ProgressBar bar(static_cast<long>(experiments::table1Settings().size()), "evaluate");
+    ProgressBar bar(static_cast<long>(experiments::table1Settings().size() +
+                                      experiments::finalHeroSettings().size()),
+                    "evaluate");
     rows = experiments::runTable1(o.config,
                                   [&](std::size_t done) { bar.update(static_cast<long>(done)); });
   } catch (const scenario::ScenarioError& e) {
@@ -183,7 +194,8 @@ void addEvaluateCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--seed", c.seed, "Base seed (paper)")->capture_default_str();
   cmd->add_option("--robust-seed", o->robust.seed, "Base of the held-out seeds (robust)")
       ->capture_default_str();
-  cmd->add_flag("--json", o->json, "Print JSON (keys phase1, phase2, scenario1, scenario2)");
+  cmd->add_flag("--json", o->json,
+                "Print JSON (keys phase1, phase2, scenario1, scenario2; final_hero.scenario1/2)");
   cmd->add_flag("--sampled", o->sampled, "Sample actions from pi instead of the greedy argmax");
   cmd->add_option("--scenario-dir", c.scenario_dir, "Folder of the stock scenarios")
       ->capture_default_str();

@@ -100,7 +100,7 @@ void addSweepCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--threads", c.threads, "parallel runs")->check(CLI::PositiveNumber);
   cmd->add_option("--policy", c.policy,
                   "Hero checkpoint (default: the corridor-trained Hero; "
-                  "policy/hero_scenario2.ckpt for the template Hero)")
+                  "policy/paper/hero_scenario2.ckpt for the template Hero)")
       ->capture_default_str();
   cmd->add_option("--interceptor", o->interceptor,
                   "interceptors fly the Adversary policy or scripted pursuit")

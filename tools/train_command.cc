@@ -25,6 +25,11 @@ struct TrainCliOptions {
   double entropy = 0.01;
   double paper_fraction = training::RobustPlan{}.paper_fraction;
   int clone_episodes = 2000;
+  int exploiter_rounds = training::RobustPlan{}.exploiter_rounds;
+  int exploiters = training::RobustPlan{}.exploiters_per_round;
+  double exploiter_fraction = training::RobustPlan{}.exploiter_fraction;
+  std::uint64_t exploiter_hero_episodes = training::RobustPlan{}.exploiter_hero_episodes;
+  std::string paper_adversary = "<policy-dir>/adversary_phase2.ckpt";
   std::string robust_scenario = "scenarios/stock/robust.pbtxt";
   std::uint64_t episodes = 0;
   double episode_scale = 1.0;
@@ -61,12 +66,31 @@ int runTrain(const TrainCliOptions& o, const std::string& command_line) {
                              o.scenario_dir + "/scenario2.pbtxt"};
     plan.adversary_paper_files = {o.scenario_dir + "/phase2.pbtxt"};
     plan.paper_fraction = o.paper_fraction;
+    plan.exploiter_rounds = o.exploiter_rounds;
+    plan.exploiters_per_round = o.exploiters;
+    plan.exploiter_fraction = o.exploiter_fraction;
+    plan.exploiter_hero_episodes = o.exploiter_hero_episodes;
+    plan.exploiter_file = o.scenario_dir + "/phase2.pbtxt";
+    plan.paper_adversary = o.paper_adversary;
+    if (o.paper_adversary == TrainCliOptions{}.paper_adversary) {
+      plan.paper_adversary = o.policy_dir + "/adversary_phase2.ckpt";
+      if (!std::filesystem::exists(plan.paper_adversary)) {
+        if (plan.exploiter_rounds > 0) {
+          std::cout << fmt::format(
+              "{} not found: exploiter rounds fly without the paper's adversary\n",
+              plan.paper_adversary);
+        }
+        plan.paper_adversary.clear();
+      }
+    }
     const auto scaled = [&](std::uint64_t n) {
       return std::max<std::uint64_t>(1, std::llround(static_cast<double>(n) * o.episode_scale));
     };
     plan.hero_episodes0 = scaled(plan.hero_episodes0);
     plan.hero_episodes = scaled(plan.hero_episodes);
     plan.adversary_episodes = scaled(plan.adversary_episodes);
+    plan.exploiter_episodes = scaled(plan.exploiter_episodes);
+    plan.exploiter_hero_episodes = scaled(plan.exploiter_hero_episodes);
     specs = training::robustCurriculum(plan);
   } else if (o.phase == "corridor") {
     specs = {training::corridorPhase(o.corridor, o.policy_dir, o.episode_scale)};
@@ -135,8 +159,8 @@ int runTrain(const TrainCliOptions& o, const std::string& command_line) {
       std::filesystem::copy_file(from, to, std::filesystem::copy_options::overwrite_existing);
       std::cout << fmt::format("{} -> {}\n", from, to);
     };
-    copy(specs.back().output, training::robustHeroPath(plan));
-    copy(specs[specs.size() - 2].output, training::robustAdversaryPath(plan));
+    copy(training::lastRoundHero(plan), training::robustHeroPath(plan));
+    copy(training::lastRoundAdversary(plan), training::robustAdversaryPath(plan));
   }
   return kExitOk;
 }
@@ -167,6 +191,27 @@ void addTrainCommand(CLI::App& app, int& exit_code) {
                   "encounters (scenario1/2 for the Hero, phase2 for the Adversary), in [0, 1]")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--exploiter-rounds", o->exploiter_rounds,
+                  "--robust: exploiter rounds after the adversarial rounds (fresh Adversaries on "
+                  "the paper's encounter, then the Hero against them; 0: none)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--exploiters", o->exploiters, "--robust: fresh Adversaries per exploiter round")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--exploiter-hero-episodes", o->exploiter_hero_episodes,
+                  "--robust: Hero episodes per exploiter round")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--exploiter-fraction", o->exploiter_fraction,
+                  "--robust: share of the Hero's exploiter-round episodes flown on the paper's "
+                  "Scenario 1/2 encounters against the exploiters, in (0, 1]")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--paper-adversary", o->paper_adversary,
+                  "--robust: the paper's Phase 2 Adversary, also flown in those episodes (\"\": "
+                  "none; skipped when the default file is missing)")
+      ->capture_default_str();
   cmd->add_option("--robust-scenario", o->robust_scenario,
                   "--robust: scenario file with generated encounters")
       ->capture_default_str();

@@ -194,22 +194,22 @@ std::vector<PhaseSpec> stockCurriculum(const std::string& scenario_dir,
             scenario_dir + "/scenario1.pbtxt",
             scaled(7000),
             1e-4,
-            policy_dir + "/hero_scenario1.ckpt",
+            policy_dir + "/paper/hero_scenario1.ckpt",
             p1,
             "",
             p2,
-            policy_dir + "/train_scenario1.csv",
+            policy_dir + "/paper/train_scenario1.csv",
             {},
             0};
   out[3] = {Phase::kScenario2,
             scenario_dir + "/scenario2.pbtxt",
             scaled(7000),
             1e-4,
-            policy_dir + "/hero_scenario2.ckpt",
+            policy_dir + "/paper/hero_scenario2.ckpt",
             p1,
             "",
             p2,
-            policy_dir + "/train_scenario2.csv",
+            policy_dir + "/paper/train_scenario2.csv",
             {},
             0};
   return out;
@@ -224,7 +224,7 @@ PhaseSpec corridorPhase(const std::string& corridor_file, const std::string& pol
       std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(6000 * episode_scale)));
   p.learning_rate = 1e-4;
   p.output = policy_dir + "/hero_corridor.ckpt";
-  p.init_checkpoint = policy_dir + "/hero_scenario2.ckpt";
+  p.init_checkpoint = policy_dir + "/paper/hero_scenario2.ckpt";
   p.log_csv = policy_dir + "/train_corridor.csv";
   p.pool_flights = {25, 50, 100};
   p.pool_seeds = 4;
@@ -268,14 +268,23 @@ PhaseResult trainPhase(const PhaseSpec& spec, const TrainOptions& options,
       base = *generator->generate(0);
     }
     world = std::make_shared<const World>(std::move(base));
+    std::vector<std::shared_ptr<const World>> fixed;
     if (!spec.mixed_scenarios.empty() && spec.mixed_fraction > 0.0) {
+      fixed = loadFixedEncounters(spec.mixed_scenarios);
       sampler = mixedSampler(
-          spec.mixed_scenarios, spec.mixed_fraction,
-          sampler ? sampler : [world](std::uint64_t) { return world; });
+          fixed, spec.mixed_fraction, sampler ? sampler : [world](std::uint64_t) { return world; });
+    }
+    std::vector<Opponent> fixed_population;
+    for (const double lead : spec.mixed_pursuit_leads)
+      fixed_population.push_back({std::nullopt, lead});
+    for (const std::string& path : spec.mixed_population) {
+      fixed_population.push_back({frozenOf(path), 0.0});
     }
     for (int i = 0; i < std::max(1, options.envs); ++i) {
       envs.push_back(std::make_unique<UtmEnv>(world, spec.phase, spec.rewards, layout));
       if (sampler) envs.back()->setWorldSampler(sampler);
+      if (!fixed_population.empty())
+        envs.back()->setFixedEncounterPopulation(fixed, fixed_population);
       raw.push_back(envs.back().get());
     }
   }
@@ -300,6 +309,7 @@ PhaseResult trainPhase(const PhaseSpec& spec, const TrainOptions& options,
   cfg.learning_rate = spec.learning_rate;
   if (spec.entropy_coef) cfg.entropy_coef = *spec.entropy_coef;
   cfg.seed = deriveSeed(options.seed, static_cast<std::uint64_t>(spec.phase));
+  if (spec.seed_salt != 0) cfg.seed = deriveSeed(cfg.seed, spec.seed_salt);
   cfg.num_threads = std::clamp(options.threads, 1, static_cast<int>(raw.size()));
   PpoTrainer trainer(raw, cfg);
 

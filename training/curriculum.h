@@ -45,6 +45,14 @@ struct PhaseSpec {
   /// (uniformly) with probability mixed_fraction in [0, 1], else `scenario_file`'s encounter.
   std::vector<std::string> mixed_scenarios;
   double mixed_fraction = 0.0;
+  /// s1, s2: the Adversaries of the mixed-in fixed encounters (UtmEnv::
+  /// setFixedEncounterPopulation): trained Adversaries (paths) and scripted pursuers (lead times
+  /// [s]); both empty = the main population flies them too.
+  std::vector<std::string> mixed_population;
+  std::vector<double> mixed_pursuit_leads;
+  /// Non-zero: the phase's PPO seed is derived once more with this salt, so that phases of one
+  /// run with the same phase kind (several fresh Adversaries of one round) differ.
+  std::uint64_t seed_salt = 0;
   /// Rewards of the learner (time_observed is set by the environment from the layout).
   RewardConfig rewards;
   /// PPO entropy coefficient of this phase (unset: TrainOptions::ppo's, the paper's 0.05).
@@ -98,7 +106,7 @@ struct PhaseResult {
 std::vector<PhaseSpec> stockCurriculum(const std::string& scenario_dir,
                                        const std::string& policy_dir, double episode_scale = 1.0);
 
-/// The corridor phase: fine-tunes `policy_dir`/hero_scenario2.ckpt in `corridor_file` traffic
+/// The corridor phase: fine-tunes `policy_dir`/paper/hero_scenario2.ckpt in `corridor_file` traffic
 /// (pool of 25, 50 and 100 flights x 4 seeds) for 6,000 x episode_scale episodes at 1e-4, to
 /// `policy_dir`/hero_corridor.ckpt with the log train_corridor.csv.
 PhaseSpec corridorPhase(const std::string& corridor_file, const std::string& policy_dir,

@@ -27,18 +27,95 @@ std::string leads(const RobustPlan& p) {
 }
 
 // ", 25 % of the episodes on scenario1, scenario2" (empty without paper encounters).
+// "scenario1, scenario2".
+std::string stems(const std::vector<std::string>& files) {
+  std::string out;
+  for (const std::string& f : files) {
+    out += (out.empty() ? "" : ", ") + std::filesystem::path(f).stem().string();
+  }
+  return out;
+}
+
 std::string paperNote(const RobustPlan& p, const std::vector<std::string>& files) {
   if (p.paper_fraction <= 0.0 || files.empty()) return "";
-  std::string stems;
-  for (const std::string& f : files) {
-    stems += (stems.empty() ? "" : ", ") + std::filesystem::path(f).stem().string();
-  }
-  return fmt::format(", {:g} % of the episodes on {}", 100 * p.paper_fraction, stems);
+  return fmt::format(", {:g} % of the episodes on {}", 100 * p.paper_fraction, stems(files));
 }
 
 std::string cloneRoundLine(const RobustPlan& p) {
   return fmt::format("round 0a: hero cloned from the reference evader, {} teacher episodes vs {}",
                      p.clone_episodes, leads(p));
+}
+
+std::string exploiterPath(const RobustPlan& p, int round, int k) {
+  return fmt::format("{}/robust/exploiter_h{}_{}.ckpt", p.policy_dir, round, k);
+}
+
+std::string exploiterHeroPath(const RobustPlan& p, int round) {
+  return fmt::format("{}/robust/hero_h{}.ckpt", p.policy_dir, round);
+}
+
+std::string heroRoundName(const RobustPlan& p, int exploiter_round) {
+  return exploiter_round == 0 ? fmt::format("hero_r{}", p.rounds)
+                              : fmt::format("hero_h{}", exploiter_round);
+}
+
+// The exploiter rounds H1..Hn (see the header) after the adversarial rounds.
+void appendExploiterRounds(const RobustPlan& plan, const std::vector<std::string>& population,
+                           std::vector<std::string>& history, std::vector<PhaseSpec>& out) {
+  if (plan.exploiter_rounds < 0 || plan.exploiters_per_round < 1 ||
+      !(plan.exploiter_fraction > 0.0 && plan.exploiter_fraction <= 1.0)) {
+    throw std::invalid_argument(
+        "exploiter rounds need exploiter_rounds >= 0, exploiters_per_round >= 1 and "
+        "exploiter_fraction in (0, 1]");
+  }
+  std::vector<std::string> exploiters;
+  for (int j = 1; j <= plan.exploiter_rounds; ++j) {
+    const std::string hero_before = out.back().output;
+    for (int k = 1; k <= plan.exploiters_per_round; ++k) {
+      PhaseSpec ex;
+      ex.phase = Phase::kPhase2;
+      ex.scenario_file = plan.exploiter_file;
+      ex.episodes = plan.exploiter_episodes;
+      ex.learning_rate = 3e-4;
+      ex.output = exploiterPath(plan, j, k);
+      ex.log_csv = fmt::format("{}/robust/train_exploiter_h{}_{}.csv", plan.policy_dir, j, k);
+      ex.layout = ObservationLayout::kEgo;
+      ex.hero_checkpoint = hero_before;
+      ex.seed_salt = 1000 * static_cast<std::uint64_t>(j) + static_cast<std::uint64_t>(k);
+      history.push_back(fmt::format("round H{}: exploiter {} fresh vs frozen {} on {}, {} episodes",
+                                    j, k, heroRoundName(plan, j - 1),
+                                    std::filesystem::path(plan.exploiter_file).stem().string(),
+                                    plan.exploiter_episodes));
+      ex.rounds = history;
+      out.push_back(ex);
+      exploiters.push_back(ex.output);
+    }
+    PhaseSpec hero;
+    hero.phase = Phase::kScenario2;
+    hero.scenario_file = plan.scenario_file;
+    hero.episodes = plan.exploiter_hero_episodes;
+    hero.learning_rate = 1e-4;
+    hero.output = exploiterHeroPath(plan, j);
+    hero.log_csv = fmt::format("{}/robust/train_hero_h{}.csv", plan.policy_dir, j);
+    hero.init_checkpoint = hero_before;
+    hero.pursuit_leads = plan.pursuit_leads;
+    hero.adversary_population = population;
+    hero.entropy_coef = plan.entropy_coef;
+    hero.rewards = robustRewards();
+    hero.mixed_scenarios = plan.hero_paper_files;
+    hero.mixed_fraction = plan.exploiter_fraction;
+    hero.mixed_population = exploiters;
+    if (!plan.paper_adversary.empty()) hero.mixed_population.push_back(plan.paper_adversary);
+    hero.mixed_pursuit_leads = {0.0};
+    history.push_back(fmt::format(
+        "round H{}: hero from {}, {} episodes, {:g} % on {} vs exploiters h1..h{}{} and "
+        "pursuit(0 s), the rest generated vs the population",
+        j, heroRoundName(plan, j - 1), plan.exploiter_hero_episodes, 100 * plan.exploiter_fraction,
+        stems(plan.hero_paper_files), j,
+        plan.paper_adversary.empty() ? "" : ", the paper's adversary"));
+    hero.rounds = history;
+    out.push_back(hero);
+  }
 }
 
 }  // namespace
@@ -116,6 +193,7 @@ std::vector<PhaseSpec> robustCurriculum(const RobustPlan& plan) {
     hero.rounds = history;
     out.push_back(hero);
   }
+  appendExploiterRounds(plan, population, history, out);
   return out;
 }
 
@@ -144,6 +222,15 @@ std::string robustHeroPath(const RobustPlan& plan) { return plan.policy_dir + "/
 
 std::string robustAdversaryPath(const RobustPlan& plan) {
   return plan.policy_dir + "/adversary_robust.ckpt";
+}
+
+std::string lastRoundHero(const RobustPlan& plan) {
+  return plan.exploiter_rounds > 0 ? exploiterHeroPath(plan, plan.exploiter_rounds)
+                                   : roundPath(plan, "hero", plan.rounds);
+}
+
+std::string lastRoundAdversary(const RobustPlan& plan) {
+  return roundPath(plan, "adversary", plan.rounds);
 }
 
 }  // namespace utm::training

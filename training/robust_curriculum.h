@@ -9,6 +9,14 @@
 //             the Hero of round k-1 is fine-tuned against the population of every Adversary so
 //             far plus the scripted pursuers (fictitious play: each episode draws one opponent).
 //
+//   round Hj  (j = 1..exploiter_rounds, after the adversarial rounds) exploiter rounds, the
+//             league's "exploiters": `exploiters_per_round` fresh Adversaries train from scratch
+//             against the frozen current Hero on the paper's own encounter (Phase 2), the way
+//             `utm exploit` measures a Hero; then the Hero is fine-tuned on generated encounters
+//             against the population and, in `exploiter_fraction` of its episodes, on the
+//             paper's Scenario 1 and 2 encounters against every exploiter so far, the paper's
+//             Phase 2 Adversary and scripted pursuit.
+//
 // Optionally, a fraction of every phase's episodes (RobustPlan::paper_fraction) flies the paper's
 // own fixed encounters instead of generated ones.
 //
@@ -48,6 +56,19 @@ struct RobustPlan {
                                                "scenarios/stock/scenario2.pbtxt"};
   std::vector<std::string> adversary_paper_files = {"scenarios/stock/phase2.pbtxt"};
   double paper_fraction = 0.0;  ///< in [0, 1]; 0 = generated encounters only
+  /// Exploiter rounds after the adversarial rounds (0 = none). Off by default: three rounds made
+  /// the final Hero more exploitable by fresh adversaries, not less (docs/robust.md).
+  int exploiter_rounds = 0;
+  int exploiters_per_round = 2;                  ///< fresh Adversaries per exploiter round, >= 1
+  std::uint64_t exploiter_episodes = 4000;       ///< per exploiter (utm exploit's default)
+  std::uint64_t exploiter_hero_episodes = 8000;  ///< Hero episodes per exploiter round
+  /// Where exploiters learn: the paper's Phase 2 encounter, like `utm exploit`.
+  std::string exploiter_file = "scenarios/stock/phase2.pbtxt";
+  /// Share of the Hero's exploiter-round episodes flown on hero_paper_files against the
+  /// exploiters (the rest: generated encounters against the population), in (0, 1].
+  double exploiter_fraction = 0.5;
+  /// The paper's Phase 2 Adversary, also flown in those episodes ("" = none).
+  std::string paper_adversary;
 };
 
 /// The phases of `plan` in training order (their rounds provenance filled in as they will be
@@ -63,8 +84,13 @@ std::string robustClonePath(const RobustPlan& plan);
 CloneResult cloneRound0(const RobustPlan& plan, std::uint64_t seed, const std::string& command_line,
                         const std::string& git_commit);
 
-/// Path of the final Hero / Adversary of `plan`.
+/// Path of the final Hero / Adversary of `plan` (where `utm train --robust` copies them).
 std::string robustHeroPath(const RobustPlan& plan);
 std::string robustAdversaryPath(const RobustPlan& plan);
+
+/// Checkpoints of the last Hero and of the last adversarial round's Adversary of `plan` (what
+/// robustHeroPath / robustAdversaryPath receive).
+std::string lastRoundHero(const RobustPlan& plan);
+std::string lastRoundAdversary(const RobustPlan& plan);
 
 }  // namespace utm::training

@@ -1,5 +1,6 @@
 #include "training/utm_env.h"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "utm/actions.h"
@@ -49,6 +50,12 @@ void UtmEnv::setAdversaryPopulation(std::vector<Opponent> population) {
   if (population.empty()) throw std::invalid_argument("UtmEnv: empty adversary population");
   population_ = std::move(population);
 }
+void UtmEnv::setFixedEncounterPopulation(std::vector<std::shared_ptr<const World>> worlds,
+                                         std::vector<Opponent> population) {
+  if (population.empty()) throw std::invalid_argument("UtmEnv: empty fixed-encounter population");
+  fixed_worlds_ = std::move(worlds);
+  fixed_population_ = std::move(population);
+}
 
 void UtmEnv::observeLearner(std::span<float> obs) const {
   const World& w = *world_;
@@ -63,7 +70,8 @@ int UtmEnv::otherAction(int i) {
   const World& w = *world_;
   const Role role = w.agents[i].role;
   if (role == Role::kAdversary) {
-    Opponent& o = population_[static_cast<std::size_t>(opponent_)];
+    Opponent& o =
+        (fixed_episode_ ? fixed_population_ : population_)[static_cast<std::size_t>(opponent_)];
     if (!o.policy)
       return policy::PursuitInterceptor(o.pursuit_lead_s).act(w, state_, i, scripted_rng_);
     scratch_.resize(adversaryObsDim(o.policy->layout));
@@ -87,9 +95,11 @@ int UtmEnv::otherAction(int i) {
 void UtmEnv::reset(std::uint64_t seed, std::span<float> obs) {
   if (sampler_) world_ = sampler_(seed);
   actions_.assign(world_->size(), 0);
+  fixed_episode_ =
+      std::find(fixed_worlds_.begin(), fixed_worlds_.end(), world_) != fixed_worlds_.end();
+  const auto size = static_cast<int>((fixed_episode_ ? fixed_population_ : population_).size());
   const double u = counterUniform(seed ^ kOpponentSalt, 0);
-  opponent_ = std::min(static_cast<int>(population_.size()) - 1,
-                       static_cast<int>(u * static_cast<double>(population_.size())));
+  opponent_ = std::min(size - 1, static_cast<int>(u * static_cast<double>(size)));
   state_ = resetState(*world_, seed);
   observeLearner(obs);
 }
@@ -124,6 +134,7 @@ EpisodeInfo UtmEnv::episodeInfo() const {
   for (int p : state_.passes) passes += p;
   info.values["passes"] = passes;
   info.values["geofence"] = state_.geofence_hits[world_->hero];
+  info.values["fixed_encounter"] = fixed_episode_ ? 1.0 : 0.0;
   info.values["opponent"] = opponent_;
   return info;
 }

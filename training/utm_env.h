@@ -61,7 +61,8 @@ class UtmEnv final : public Env {
   void reset(std::uint64_t seed, std::span<float> obs) override;
   StepResult step(int action, std::span<float> obs) override;
   /// outcome = EpisodeStatus; values: steps, min_sep_adversary, min_sep_friend, engaged,
-  /// passes, geofence (Hero clamped moves), opponent (population index).
+  /// passes, geofence (Hero clamped moves), fixed_encounter (1 when the World is one of the
+  /// fixed-encounter population's), opponent (index in the episode's population).
   EpisodeInfo episodeInfo() const override;
 
   /// Per-episode Worlds (generated encounters); each must have the roles of the first one.
@@ -76,6 +77,11 @@ class UtmEnv final : public Env {
   /// Adversary population (s1, s2): episode k flies opponent floor(u_k * size) with u_k drawn
   /// from the episode seed. Not empty.
   void setAdversaryPopulation(std::vector<Opponent> population);
+  /// A second population for the fixed encounters mixed into the episodes (training/
+  /// world_mix.h): an episode whose World is one of `worlds` (by identity) draws its opponent
+  /// from `population` instead, the same way. Not empty.
+  void setFixedEncounterPopulation(std::vector<std::shared_ptr<const World>> worlds,
+                                   std::vector<Opponent> population);
 
   const World& world() const { return *world_; }
   const SimState& state() const { return state_; }
@@ -96,6 +102,9 @@ class UtmEnv final : public Env {
   std::optional<FrozenPolicy> hero_policy_;
   std::optional<policy::Actor> friend_policy_;
   std::vector<Opponent> population_;
+  std::vector<std::shared_ptr<const World>> fixed_worlds_;
+  std::vector<Opponent> fixed_population_;
+  bool fixed_episode_ = false;  ///< this episode draws from fixed_population_
   int opponent_ = -1;
   policy::RouteFollower route_follower_;
   Rng scripted_rng_{1};

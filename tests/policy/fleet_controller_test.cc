@@ -98,7 +98,8 @@ TEST(FleetControllerTest, BatchedHeroDecisionsEqualSingleDecisions) {
 // The shipped Hero policy, trained in the 40 m template, flies corridor-length routes in any
 // direction through the template frame: take-off, 300 m of cruise at 30 m, landing.
 TEST(FleetControllerTest, ShippedHeroFliesLongCorridorRoutesToTheirGoals) {
-  const Checkpoint ck = loadCheckpoint(std::string(UTM_SOURCE_DIR) + "/policy/hero_scenario2.ckpt");
+  const Checkpoint ck =
+      loadCheckpoint(std::string(UTM_SOURCE_DIR) + "/policy/paper/hero_scenario2.ckpt");
   const Actor hero(ck.policy, ck.normalizer);
   Fleet f = emptyFleet(Aabb{Vec3(-400, -400, 0), Vec3(400, 400, 60)}, 1200);
   const Vec3 starts[] = {Vec3(-150, 0, 0), Vec3(150, 40, 0), Vec3(0, -200, 0)};

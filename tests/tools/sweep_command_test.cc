@@ -38,7 +38,7 @@ TEST(SweepCommandTest, RejectsBadInput) {
   EXPECT_EQ(runUtm(none + "--out /tmp/x --adversary-policy /nonexistent.ckpt"), 2);
   // A Hero checkpoint is not an Adversary policy.
   EXPECT_EQ(runUtm(none + "--out /tmp/x --adversary-policy " + std::string(UTM_SOURCE_DIR) +
-                   "/policy/hero_scenario2.ckpt"),
+                   "/policy/paper/hero_scenario2.ckpt"),
             2);
 }
 

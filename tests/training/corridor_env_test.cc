@@ -24,7 +24,7 @@ using utm::testing::emptyFleet;
 
 policy::Actor shippedHero() {
   const policy::Checkpoint ck =
-      policy::loadCheckpoint(std::string(UTM_SOURCE_DIR) + "/policy/hero_scenario2.ckpt");
+      policy::loadCheckpoint(std::string(UTM_SOURCE_DIR) + "/policy/paper/hero_scenario2.ckpt");
   return policy::Actor(ck.policy, ck.normalizer);
 }
 

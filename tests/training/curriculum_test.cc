@@ -88,7 +88,8 @@ TEST(CurriculumTest, CorridorPhaseFineTunesTheScenarioTwoHero) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   const std::string src(UTM_SOURCE_DIR);
-  fs::copy_file(src + "/policy/hero_scenario2.ckpt", dir / "hero_scenario2.ckpt");
+  fs::create_directories(dir / "paper");
+  fs::copy_file(src + "/policy/paper/hero_scenario2.ckpt", dir / "paper" / "hero_scenario2.ckpt");
   PhaseSpec spec = corridorPhase(src + "/scenarios/regression/corridor_04_f8.corridor.pbtxt",
                                  dir.string(), 0.002);
   ASSERT_EQ(spec.episodes, 12u);

@@ -1,5 +1,5 @@
-// A small version of `utm train --robust`: round 0 and one adversarial round at a few episodes
-// each, on the stock generated-encounter file.
+// A small version of `utm train --robust`: round 0, one adversarial round and one exploiter round
+// at a few episodes each, on the stock generated-encounter file.
 #include "training/robust_curriculum.h"
 
 #include <gtest/gtest.h>
@@ -19,6 +19,7 @@ TEST(RobustCurriculumTest, PhasesChainTheRoundsAndRecordThem) {
   plan.policy_dir = "p";
   plan.rounds = 3;
   plan.paper_fraction = 0.25;
+  plan.exploiter_rounds = 0;
   const auto specs = robustCurriculum(plan);
   ASSERT_EQ(specs.size(), 7u);
   EXPECT_EQ(specs[0].output, "p/robust/hero_r0.ckpt");
@@ -41,6 +42,46 @@ TEST(RobustCurriculumTest, PhasesChainTheRoundsAndRecordThem) {
   EXPECT_TRUE(robustCurriculum(plan)[0].init_checkpoint.empty());
 }
 
+TEST(RobustCurriculumTest, ExploiterRoundsHuntOnThePaperEncounterAndTheHeroAnswersAll) {
+  RobustPlan plan;
+  plan.policy_dir = "p";
+  plan.rounds = 1;
+  plan.exploiter_rounds = 2;
+  plan.exploiters_per_round = 2;
+  plan.paper_adversary = "p/adversary_phase2.ckpt";
+  const auto specs = robustCurriculum(plan);
+  // r0, adversary r1, hero r1, then (2 exploiters + hero) per exploiter round.
+  ASSERT_EQ(specs.size(), 3u + 2u * 3u);
+  const PhaseSpec& ex = specs[3];
+  EXPECT_EQ(ex.phase, Phase::kPhase2);
+  EXPECT_EQ(ex.scenario_file, plan.exploiter_file);
+  EXPECT_TRUE(ex.init_checkpoint.empty());  // fresh, like utm exploit's
+  EXPECT_EQ(ex.hero_checkpoint, "p/robust/hero_r1.ckpt");
+  EXPECT_NE(ex.seed_salt, specs[4].seed_salt);
+  EXPECT_NE(ex.seed_salt, 0u);
+  const PhaseSpec& h1 = specs[5];
+  EXPECT_EQ(h1.output, "p/robust/hero_h1.ckpt");
+  EXPECT_EQ(h1.init_checkpoint, "p/robust/hero_r1.ckpt");
+  EXPECT_EQ(h1.mixed_scenarios, plan.hero_paper_files);
+  EXPECT_DOUBLE_EQ(h1.mixed_fraction, plan.exploiter_fraction);
+  EXPECT_EQ(h1.mixed_population,
+            (std::vector<std::string>{"p/robust/exploiter_h1_1.ckpt",
+                                      "p/robust/exploiter_h1_2.ckpt", plan.paper_adversary}));
+  EXPECT_EQ(h1.adversary_population, (std::vector<std::string>{"p/robust/adversary_r1.ckpt"}));
+  // The second round's exploiters hunt the first round's Hero; its Hero answers all four.
+  EXPECT_EQ(specs[6].hero_checkpoint, "p/robust/hero_h1.ckpt");
+  EXPECT_EQ(specs[8].mixed_population.size(), 5u);
+  EXPECT_EQ(specs[8].rounds.size(), 10u);  // 0a, 0, the r1 pair, then every exploiter-round phase
+  EXPECT_EQ(lastRoundHero(plan), "p/robust/hero_h2.ckpt");
+  EXPECT_EQ(lastRoundAdversary(plan), "p/robust/adversary_r1.ckpt");
+  plan.exploiter_rounds = 0;
+  EXPECT_EQ(robustCurriculum(plan).size(), 3u);
+  EXPECT_EQ(lastRoundHero(plan), "p/robust/hero_r1.ckpt");
+  plan.exploiter_rounds = 1;
+  plan.exploiter_fraction = 0.0;
+  EXPECT_THROW(robustCurriculum(plan), std::invalid_argument);
+}
+
 TEST(RobustCurriculumTest, SmallRunTrainsEgoPoliciesWithTheirRounds) {
   const fs::path dir = fs::temp_directory_path() / "utm_robust_smoke";
   fs::remove_all(dir);
@@ -55,6 +96,12 @@ TEST(RobustCurriculumTest, SmallRunTrainsEgoPoliciesWithTheirRounds) {
   plan.hero_paper_files = {std::string(UTM_SOURCE_DIR) + "/scenarios/stock/scenario1.pbtxt"};
   plan.adversary_paper_files = {std::string(UTM_SOURCE_DIR) + "/scenarios/stock/phase2.pbtxt"};
   plan.paper_fraction = 0.5;
+  plan.exploiter_rounds = 1;
+  plan.exploiters_per_round = 1;
+  plan.exploiter_episodes = 3;
+  plan.exploiter_hero_episodes = 4;
+  plan.exploiter_file = std::string(UTM_SOURCE_DIR) + "/scenarios/stock/phase2.pbtxt";
+  plan.paper_adversary = std::string(UTM_SOURCE_DIR) + "/policy/adversary_phase2.ckpt";
   const CloneResult clone = cloneRound0(plan, 1, "test", "none");
   EXPECT_GT(clone.decisions, 20);
   EXPECT_TRUE(fs::exists(robustClonePath(plan)));
@@ -71,6 +118,12 @@ TEST(RobustCurriculumTest, SmallRunTrainsEgoPoliciesWithTheirRounds) {
   ASSERT_EQ(hero.provenance.rounds.size(), 4u);
   EXPECT_NE(hero.provenance.rounds[0].find("cloned from the reference evader"), std::string::npos);
   EXPECT_NE(hero.provenance.rounds[3].find("adversary_r1"), std::string::npos);
+  const policy::Checkpoint final_hero = policy::loadCheckpoint(lastRoundHero(plan));
+  EXPECT_EQ(final_hero.obsDim(), kEgoHeroObsDim);
+  ASSERT_EQ(final_hero.provenance.rounds.size(), 6u);
+  EXPECT_NE(final_hero.provenance.rounds[4].find("exploiter 1 fresh vs frozen hero_r1 on phase2"),
+            std::string::npos);
+  EXPECT_NE(final_hero.provenance.rounds[5].find("the paper's adversary"), std::string::npos);
   const policy::Checkpoint adv = policy::loadCheckpoint(dir / "robust/adversary_r1.ckpt");
   EXPECT_EQ(adv.role, policy::PolicyRole::kAdversary);
   EXPECT_EQ(adv.obsDim(), kEgoAdversaryObsDim);

@@ -8,6 +8,7 @@
 
 #include "scenarios/loader.h"
 #include "scenarios/world_builder.h"
+#include "training/world_mix.h"
 #include "utm/ego_observation.h"
 
 namespace utm::training {
@@ -64,6 +65,47 @@ TEST(UtmEnvTest, PopulationOpponentIsDrawnPerEpisodeFromTheSeed) {
   }
   EXPECT_GT(first, 70);
   EXPECT_LT(first, 130);
+}
+
+// Fixed encounters mixed into the episodes draw their opponent from their own population, and
+// fly it exactly as an environment of that encounter and that population alone would.
+TEST(UtmEnvTest, FixedEncountersDrawFromTheirOwnPopulation) {
+  const auto main_world = stockWorld("scenario1", 40);
+  const auto fixed_world = stockWorld("scenario2", 40);
+  UtmEnv env(main_world, Phase::kScenario2, {}, ObservationLayout::kEgo);
+  env.setWorldSampler(
+      mixedSampler({fixed_world}, 0.5, [main_world](std::uint64_t) { return main_world; }));
+  env.setAdversaryPopulation({Opponent{std::nullopt, 0.0}, Opponent{std::nullopt, 0.5}});
+  env.setFixedEncounterPopulation({fixed_world}, {Opponent{std::nullopt, 2.0}});
+  UtmEnv alone(fixed_world, Phase::kScenario2, {}, ObservationLayout::kEgo);
+  alone.setAdversaryPopulation({Opponent{std::nullopt, 2.0}});
+  std::vector<float> obs(env.obsDim());
+  std::vector<float> obs_alone(alone.obsDim());
+  int fixed = 0;
+  int main_opponent_one = 0;
+  for (std::uint64_t seed = 0; seed < 100; ++seed) {
+    env.reset(seed, obs);
+    const auto info = env.episodeInfo();
+    if (info.values.at("fixed_encounter") == 0.0) {
+      EXPECT_EQ(&env.world(), main_world.get());
+      main_opponent_one += static_cast<int>(info.values.at("opponent"));
+      continue;
+    }
+    ++fixed;
+    ASSERT_EQ(&env.world(), fixed_world.get());
+    EXPECT_EQ(info.values.at("opponent"), 0.0);
+    alone.reset(seed, obs_alone);
+    for (int k = 0; k < 30; ++k) {
+      env.step(k % 3, obs);
+      alone.step(k % 3, obs_alone);
+    }
+    const int adv = fixed_world->adversary;
+    EXPECT_TRUE(env.state().pos[adv] == alone.state().pos[adv]) << "seed " << seed;
+  }
+  EXPECT_GT(fixed, 30);
+  EXPECT_LT(fixed, 70);
+  EXPECT_GT(main_opponent_one, 10);  // the main population still has both pursuers
+  EXPECT_THROW(env.setFixedEncounterPopulation({fixed_world}, {}), std::invalid_argument);
 }
 
 }  // namespace

@@ -56,7 +56,7 @@ TEST(WorldMixTest, ZeroAndOneAndBadArguments) {
     EXPECT_EQ(always(seed)->name, "scenario1");
   }
   EXPECT_THROW(mixedSampler(files, 1.5, main), std::invalid_argument);
-  EXPECT_THROW(mixedSampler({}, 0.5, main), std::invalid_argument);
+  EXPECT_THROW(mixedSampler(std::vector<std::string>{}, 0.5, main), std::invalid_argument);
   EXPECT_THROW(mixedSampler(files, 0.5, WorldSampler{}), std::invalid_argument);
   EXPECT_THROW(mixedSampler({kStock + "robust.pbtxt"}, 0.5, main), std::invalid_argument);
 }

@@ -79,8 +79,9 @@ DecisionBenchResult runDecisionBench(const DecisionBenchConfig& config) {
     const char* policy;
     double paper_mean_us, paper_std_us, paper_rate_hz;
   };
-  constexpr Setting kSettings[] = {{"scenario1", "scenario1", "hero_scenario1", 64, 46, 15732},
-                                   {"scenario2", "scenario2", "hero_scenario2", 56, 14, 17951}};
+  constexpr Setting kSettings[] = {
+      {"scenario1", "scenario1", "paper/hero_scenario1", 64, 46, 15732},
+      {"scenario2", "scenario2", "paper/hero_scenario2", 56, 14, 17951}};
   checkConfig(config);
   DecisionBenchResult res;
   res.dense_kernel = policy::denseKernelName(policy::bestDenseKernel());

@@ -23,7 +23,7 @@ struct DecisionBenchConfig {
   int warmup = 100;                              ///< untimed warm-up decisions per policy, >= 0
   int batch = 1024;                              ///< observations per batched forward pass, >= 1
   std::string scenario_dir = "scenarios/stock";  ///< folder of scenario1/2.pbtxt
-  std::string policy_dir = "policy";             ///< folder of hero_scenario1/2.ckpt
+  std::string policy_dir = "policy";             ///< folder of paper/hero_scenario1/2.ckpt
   bool torch = true;  ///< also time the PyTorch eager anchor (skipped when torch is missing)
   std::string torch_script = "tools/torch_anchor.py";  ///< the anchor's script
 };

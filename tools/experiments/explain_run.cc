@@ -34,7 +34,7 @@ xai::ExplainReport runExplain(const ExplainRunConfig& config,
   const scenario::Scenario s = scenario::loadScenario(file);
   const World world = scenario::buildWorld(s, file);
   const policy::Checkpoint hero_ck =
-      policy::loadCheckpoint(fmt::format("{}/hero_{}.ckpt", config.policy_dir, name));
+      policy::loadCheckpoint(fmt::format("{}/paper/hero_{}.ckpt", config.policy_dir, name));
   const policy::Checkpoint baseline_ck =
       policy::loadCheckpoint(config.policy_dir + "/hero_phase1.ckpt");
   const policy::Checkpoint adversary_ck =

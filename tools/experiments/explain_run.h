@@ -2,10 +2,10 @@
 // stock scenario, records every Hero decision, and runs the xai/ pipeline (the paper's ten
 // methods, Table III and the sanity checks) on them.
 //
-// Episodes: Hero and Friend fly the Hero checkpoint <policy_dir>/hero_scenario<N>.ckpt, the
-// Adversary <policy_dir>/adversary_phase2.ckpt, all greedy; episode k uses
-// deriveSeed(seed, k). The first four episodes are kept as 3-D trajectories. The KL baseline is
-// <policy_dir>/hero_phase1.ckpt; the randomisation check uses the cascade plus four fully
+// Episodes: Hero and Friend fly the Hero checkpoint <policy_dir>/paper/hero_scenario<N>.ckpt (the
+// paper's Phase 3 Hero), the Adversary <policy_dir>/adversary_phase2.ckpt, all greedy; episode k
+// uses deriveSeed(seed, k). The first four episodes are kept as 3-D trajectories. The KL baseline
+// is <policy_dir>/hero_phase1.ckpt; the randomisation check uses the cascade plus four fully
 // randomised copies of the Hero net; Fig. 1 reads <policy_dir>/train_scenario<N>.csv when it
 // exists.
 #pragma once

@@ -21,7 +21,8 @@ struct FleetBenchConfig {
   double density_per_km2 = 1000.0;              ///< drones per km^2, > 0, same for every size
   int steps = 10;                               ///< timed steps per size, >= 1
   int bruteforce_steps = 3;  ///< timed brute-force steps at >= 10,000 drones, >= 1
-  std::string policy = "policy/hero_scenario2.ckpt";  ///< Hero checkpoint (fresh net if missing)
+  std::string policy =
+      "policy/paper/hero_scenario2.ckpt";  ///< Hero checkpoint (fresh net if missing)
   /// Adversary checkpoint for the interceptors (fresh net if missing).
   std::string adversary_policy = "policy/adversary_phase2.ckpt";
   double interceptor_share = 0.05;  ///< share of the drones that are interceptors, [0, 1)

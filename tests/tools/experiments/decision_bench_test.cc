@@ -36,7 +36,7 @@ TEST(DecisionBenchTest, TimedDecisionsMatchTheReferenceForwardOnTheRecordedObser
   for (const char* setting : {"scenario1", "scenario2"}) {
     const auto obs = recordHeroObservations(std::string("scenarios/stock/") + setting + ".pbtxt");
     const policy::Checkpoint ck =
-        policy::loadCheckpoint(std::string("policy/hero_") + setting + ".ckpt");
+        policy::loadCheckpoint(std::string("policy/paper/hero_") + setting + ".ckpt");
     policy::Actor actor(ck.policy, ck.normalizer);
     policy::Mlp<float>::Workspace ws;
     std::vector<float> norm(kHeroObsDim), want(static_cast<std::size_t>(actor.numActions()));
@@ -78,7 +78,7 @@ TEST(DecisionBenchTest, TinyRunGivesPositiveFiniteTimingsAndTheRightCounts) {
 
 TEST(DecisionBenchTest, RejectsConfigsOutsideTheRanges) {
   const auto obs = recordHeroObservations("scenarios/stock/scenario1.pbtxt");
-  const policy::Checkpoint ck = policy::loadCheckpoint("policy/hero_scenario1.ckpt");
+  const policy::Checkpoint ck = policy::loadCheckpoint("policy/paper/hero_scenario1.ckpt");
   policy::Actor actor(ck.policy, ck.normalizer);
   DecisionBenchConfig few_trials = tinyConfig(), negative_warmup = tinyConfig(),
                       empty_batch = tinyConfig();
@@ -94,7 +94,7 @@ TEST(DecisionBenchTest, RejectsConfigsOutsideTheRanges) {
 
 TEST(DecisionBenchTest, TorchAnchorAgreesWithTheActorOrIsSkippedCleanly) {
   const auto obs = recordHeroObservations("scenarios/stock/scenario1.pbtxt");
-  const policy::Checkpoint ck = policy::loadCheckpoint("policy/hero_scenario1.ckpt");
+  const policy::Checkpoint ck = policy::loadCheckpoint("policy/paper/hero_scenario1.ckpt");
   policy::Actor actor(ck.policy, ck.normalizer);
   const TorchAnchorResult missing = runTorchAnchor(actor, obs, 1, 5, "/nonexistent/anchor.py");
   EXPECT_FALSE(missing.available);

@@ -15,7 +15,7 @@ RobustConfig smallConfig() {
   const std::string root = UTM_SOURCE_DIR;
   RobustConfig c;
   c.scenario = root + "/scenarios/stock/robust.pbtxt";
-  c.hero = root + "/policy/hero_scenario2.ckpt";
+  c.hero = root + "/policy/paper/hero_scenario2.ckpt";
   c.adversaries = {root + "/policy/adversary_phase2.ckpt"};
   c.pursuit_leads = {0.0, 1.0};
   c.episodes = 12;

@@ -81,7 +81,7 @@ TEST(SweepTest, RejectsBadInput) {
   EXPECT_THROW(runSweep(no_adversary), std::invalid_argument);
   // A Hero checkpoint is not an Adversary policy.
   SweepConfig wrong_role = no_adversary;
-  wrong_role.adversary_policy = kSrc + "/policy/hero_scenario2.ckpt";
+  wrong_role.adversary_policy = kSrc + "/policy/paper/hero_scenario2.ckpt";
   EXPECT_THROW(runSweep(wrong_role), std::invalid_argument);
   SweepConfig no_hero = c;
   no_hero.modes = {policy::AvoidanceMode::kHero};

@@ -20,6 +20,13 @@ TEST(Table1Test, SettingsAreThePapersFourRowsInOrder) {
   EXPECT_LT(s[0].paper_collision, 0);  // not reported
   EXPECT_STREQ(s[0].adversary, "");
   EXPECT_DOUBLE_EQ(s[2].paper_goal, 0.906);
+  EXPECT_STREQ(s[3].hero, "paper/hero_scenario2");
+  const auto f = finalHeroSettings();
+  ASSERT_EQ(f.size(), 2u);
+  EXPECT_STREQ(f[0].scenario, "scenario1");
+  EXPECT_STREQ(f[1].scenario, "scenario2");
+  EXPECT_STREQ(f[1].hero, "hero_robust");
+  EXPECT_STREQ(f[1].adversary, s[3].adversary);
 }
 
 TEST(Table1Test, RowsEqualTrainingEvaluateOnEachSetting) {
@@ -31,11 +38,12 @@ TEST(Table1Test, RowsEqualTrainingEvaluateOnEachSetting) {
     ++calls;
     EXPECT_EQ(done, calls);
   });
-  EXPECT_EQ(calls, 4u);
-  ASSERT_EQ(rows.size(), 4u);
+  EXPECT_EQ(calls, 6u);
+  ASSERT_EQ(rows.size(), 6u);
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const Table1Setting& s = *rows[i].setting;
-    EXPECT_EQ(&s, &table1Settings()[i]);
+    EXPECT_EQ(rows[i].final_hero, i >= 4);
+    EXPECT_EQ(&s, i < 4 ? &table1Settings()[i] : &finalHeroSettings()[i - 4]);
     training::EvalSpec spec;
     spec.scenario_file = "scenarios/stock/" + std::string(s.scenario) + ".pbtxt";
     spec.hero_checkpoint = "policy/" + std::string(s.hero) + ".ckpt";
