@@ -3,7 +3,7 @@
 // checkpoints the case flies and why/where the golden was written:
 //   {"scenario": "NAME.pbtxt", "tolerance": {"abs": 1e-9, "rel": 1e-6},
 //    "metrics": {"steps": 65.0, ...},
-//    "checkpoints": {"../../policy/hero_scenario1.ckpt": "fnv1a64:...", ...},   (optional)
+//    "checkpoints": {"../../policy/hero_robust.ckpt": "fnv1a64:...", ...},   (optional)
 //    "provenance": {"reason": "...", "commit": "abc1234", "command": "utm regress ..."}}
 //                                                                               (optional)
 // Goldens written before checkpoints/provenance were recorded have neither; both read fine.
