@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <stdexcept>
+#include <utility>
 
 #include "policy/checkpoint.h"
 
@@ -59,6 +60,25 @@ std::string heroRoundName(const RobustPlan& p, int exploiter_round) {
                               : fmt::format("hero_h{}", exploiter_round);
 }
 
+// A Hero round fine-tuned from `init` on generated encounters against the scripted pursuers and
+// the trained `population`.
+PhaseSpec heroRound(const RobustPlan& p, std::uint64_t episodes, std::string output,
+                    std::string log, std::string init, std::vector<std::string> population) {
+  PhaseSpec hero;
+  hero.phase = Phase::kScenario2;
+  hero.scenario_file = p.scenario_file;
+  hero.episodes = episodes;
+  hero.learning_rate = 1e-4;
+  hero.output = std::move(output);
+  hero.log_csv = std::move(log);
+  hero.init_checkpoint = std::move(init);
+  hero.pursuit_leads = p.pursuit_leads;
+  hero.adversary_population = std::move(population);
+  hero.entropy_coef = p.entropy_coef;
+  hero.rewards = robustRewards();
+  return hero;
+}
+
 // The exploiter rounds H1..Hn (see the header) after the adversarial rounds.
 void appendExploiterRounds(const RobustPlan& plan, const std::vector<std::string>& population,
                            std::vector<std::string>& history, std::vector<PhaseSpec>& out) {
@@ -90,18 +110,9 @@ void appendExploiterRounds(const RobustPlan& plan, const std::vector<std::string
       out.push_back(ex);
       exploiters.push_back(ex.output);
     }
-    PhaseSpec hero;
-    hero.phase = Phase::kScenario2;
-    hero.scenario_file = plan.scenario_file;
-    hero.episodes = plan.exploiter_hero_episodes;
-    hero.learning_rate = 1e-4;
-    hero.output = exploiterHeroPath(plan, j);
-    hero.log_csv = fmt::format("{}/robust/train_hero_h{}.csv", plan.policy_dir, j);
-    hero.init_checkpoint = hero_before;
-    hero.pursuit_leads = plan.pursuit_leads;
-    hero.adversary_population = population;
-    hero.entropy_coef = plan.entropy_coef;
-    hero.rewards = robustRewards();
+    PhaseSpec hero = heroRound(plan, plan.exploiter_hero_episodes, exploiterHeroPath(plan, j),
+                               fmt::format("{}/robust/train_hero_h{}.csv", plan.policy_dir, j),
+                               hero_before, population);
     hero.mixed_scenarios = plan.hero_paper_files;
     hero.mixed_fraction = plan.exploiter_fraction;
     hero.mixed_population = exploiters;
@@ -171,18 +182,9 @@ std::vector<PhaseSpec> robustCurriculum(const RobustPlan& plan) {
     out.push_back(adv);
     population.push_back(adv.output);
 
-    PhaseSpec hero;
-    hero.phase = Phase::kScenario2;
-    hero.scenario_file = plan.scenario_file;
-    hero.episodes = plan.hero_episodes;
-    hero.learning_rate = 1e-4;
-    hero.output = roundPath(plan, "hero", k);
-    hero.log_csv = logPath(plan, "hero", k);
-    hero.init_checkpoint = roundPath(plan, "hero", k - 1);
-    hero.pursuit_leads = plan.pursuit_leads;
-    hero.adversary_population = population;
-    hero.entropy_coef = plan.entropy_coef;
-    hero.rewards = robustRewards();
+    PhaseSpec hero =
+        heroRound(plan, plan.hero_episodes, roundPath(plan, "hero", k), logPath(plan, "hero", k),
+                  roundPath(plan, "hero", k - 1), population);
     std::string names;
     for (int j = 1; j <= k; ++j) names += fmt::format(", adversary_r{}", j);
     history.push_back(fmt::format("round {}: hero from hero_r{}, {} episodes vs {}{}{}", k, k - 1,
