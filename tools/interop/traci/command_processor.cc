@@ -84,8 +84,9 @@ bool CommandProcessor::Reached(double target) const {
 CommandProcessor::Outcome CommandProcessor::ProcessMessage(ClientSession& session,
                                                            std::span<const std::uint8_t> body,
                                                            Writer* out) {
-  session.remaining.clear();
-  return RunCommands(session, body, out);
+  session.message.assign(body.begin(), body.end());
+  session.resume_at = 0;
+  return RunCommands(session, 0, out);
 }
 
 CommandProcessor::Outcome CommandProcessor::ResumeAfterStep(ClientSession& session, Writer* out) {
@@ -113,9 +114,7 @@ CommandProcessor::Outcome CommandProcessor::ResumeAfterStep(ClientSession& sessi
     ++it;
   }
   out->PatchInt(count_at, count);
-  std::vector<std::uint8_t> rest = std::move(session.remaining);
-  session.remaining.clear();
-  return RunCommands(session, rest, out);
+  return RunCommands(session, session.resume_at, out);
 }
 
 void CommandProcessor::AfterStep() {
@@ -124,10 +123,9 @@ void CommandProcessor::AfterStep() {
   }
 }
 
-CommandProcessor::Outcome CommandProcessor::RunCommands(ClientSession& session,
-                                                        std::span<const std::uint8_t> body,
+CommandProcessor::Outcome CommandProcessor::RunCommands(ClientSession& session, std::size_t from,
                                                         Writer* out) {
-  CommandCursor cursor(body);
+  CommandCursor cursor(std::span<const std::uint8_t>(session.message).subspan(from));
   CommandView cmd;
   while (true) {
     const CommandCursor::Result r = cursor.Next(&cmd);
@@ -149,8 +147,7 @@ CommandProcessor::Outcome CommandProcessor::RunCommands(ClientSession& session,
                        "simulationStep needs exactly one finite double (target time).");
           break;
         }
-        const std::size_t rest = cursor.position();
-        session.remaining.assign(body.begin() + static_cast<std::ptrdiff_t>(rest), body.end());
+        session.resume_at = from + cursor.position();
         return {Action::kStep, StepTarget(requested)};
       }
       case libsumo::CMD_SETORDER:

@@ -42,8 +42,10 @@ struct Subscription {
 /// Protocol state of one connected client.
 struct ClientSession {
   std::vector<Subscription> subscriptions;
-  /// Commands that followed a simulationStep in the same message, run after the step.
-  std::vector<std::uint8_t> remaining;
+  /// The message body being executed, and the offset of the command after the simulationStep
+  /// it waits for (run after the step; no copy of the message's tail is made).
+  std::vector<std::uint8_t> message;
+  std::size_t resume_at = 0;
   /// Called for setOrder(order); returns false and sets *error to refuse (e.g. order taken).
   /// When empty every order is accepted.
   std::function<bool(int order, std::string* error)> set_order;
@@ -85,7 +87,8 @@ class CommandProcessor {
   const VehicleParameters& parameters() const { return parameters_; }
 
  private:
-  Outcome RunCommands(ClientSession& session, std::span<const std::uint8_t> body, Writer* out);
+  /// Runs session.message's commands from byte offset `from`.
+  Outcome RunCommands(ClientSession& session, std::size_t from, Writer* out);
   void Version(Writer* out);
   void SetOrder(ClientSession& session, std::span<const std::uint8_t> content, Writer* out);
   void GetVariable(int command, std::span<const std::uint8_t> content, Writer* out);

@@ -185,7 +185,15 @@ struct Server::Impl {
     return true;
   }
 
-  void Apply(Client& c, const CommandProcessor::Outcome& outcome, Writer& out) {
+  void Apply(Client& c, CommandProcessor::Outcome outcome, Writer& out) {
+    // A target time already reached is answered at once without stepping, as SUMO does. A
+    // message of many such steps is answered in this loop: no recursion per command.
+    while (outcome.action == CommandProcessor::Action::kStep &&
+           processor.Reached(outcome.target_time)) {
+      c.participant = true;
+      c.ordered = true;
+      outcome = processor.ResumeAfterStep(c.session, &out);
+    }
     switch (outcome.action) {
       case CommandProcessor::Action::kReply:
         Send(c, out);
@@ -195,15 +203,6 @@ struct Server::Impl {
         Send(c, out);
         break;
       case CommandProcessor::Action::kStep:
-        c.participant = true;
-        c.ordered = true;
-        if (processor.Reached(outcome.target_time)) {
-          // A target time already reached: answer at once without stepping, as SUMO does.
-          Writer reply = std::move(out);
-          const CommandProcessor::Outcome next = processor.ResumeAfterStep(c.session, &reply);
-          Apply(c, next, reply);
-          break;
-        }
         c.waiting = true;
         c.target = outcome.target_time;
         c.pending = std::move(out);

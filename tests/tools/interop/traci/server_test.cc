@@ -434,6 +434,35 @@ class Garbage {
   std::mt19937 rng_;
 };
 
+// One message of 1.5 million simulationStep(-1) commands (15 MB; a time already reached, so each
+// is answered without stepping): every one is answered, in order, and the server keeps serving.
+// Answering used to recurse once per command and copy the message's tail each time.
+TEST(ServerRobustnessTest, AnswersOneMessageOfOneAndAHalfMillionPastSteps) {
+  Harness h;
+  RawClient c(h.port());
+  constexpr int kCommands = 1'500'000;
+  const Writer content = SimStepContent(-1.0);
+  Writer body;
+  for (int i = 0; i < kCommands; ++i) AppendCommand(body, libsumo::CMD_SIMSTEP, content.bytes());
+  ASSERT_LT(body.size(), ServerOptions{}.max_message_bytes);
+  ASSERT_TRUE(c.Send(body));
+  const auto reply = c.Receive(60000ms);
+  ASSERT_TRUE(reply);
+  Reader r(*reply);
+  int answered = 0;
+  while (!r.at_end()) {
+    const auto s = ReadStatus(r);
+    ASSERT_TRUE(s && s->id == libsumo::CMD_SIMSTEP && s->result == libsumo::RTYPE_OK)
+        << "answer " << answered;
+    ASSERT_EQ(r.Int(), 0);  // no subscriptions
+    ++answered;
+  }
+  EXPECT_EQ(answered, kCommands);
+  EXPECT_EQ(h.server().stats().steps, 0u);
+  ASSERT_TRUE(Step(c));
+  EXPECT_NEAR(TimeOf(c), 0.1, 1e-12);
+}
+
 TEST(ServerRobustnessTest, SurvivesThousandMalformedMessagesWhileServingAGoodClient) {
   ServerOptions o;
   o.message_timeout_s = 0.3;
