@@ -25,6 +25,7 @@ struct TrainCliOptions {
   double entropy = 0.01;
   double paper_fraction = training::RobustPlan{}.paper_fraction;
   int clone_episodes = 2000;
+  bool paper_layout_adversaries = training::RobustPlan{}.paper_layout_adversaries;
   int exploiter_rounds = training::RobustPlan{}.exploiter_rounds;
   int exploiters = training::RobustPlan{}.exploiters_per_round;
   double exploiter_fraction = training::RobustPlan{}.exploiter_fraction;
@@ -66,6 +67,7 @@ int runTrain(const TrainCliOptions& o, const std::string& command_line) {
                              o.scenario_dir + "/scenario2.pbtxt"};
     plan.adversary_paper_files = {o.scenario_dir + "/phase2.pbtxt"};
     plan.paper_fraction = o.paper_fraction;
+    plan.paper_layout_adversaries = o.paper_layout_adversaries;
     plan.exploiter_rounds = o.exploiter_rounds;
     plan.exploiters_per_round = o.exploiters;
     plan.exploiter_fraction = o.exploiter_fraction;
@@ -191,6 +193,10 @@ void addTrainCommand(CLI::App& app, int& exit_code) {
                   "encounters (scenario1/2 for the Hero, phase2 for the Adversary), in [0, 1]")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1.0));
+  cmd->add_flag("--paper-layout-adversaries,!--no-paper-layout-adversaries",
+                o->paper_layout_adversaries,
+                "--robust: each round also trains an Adversary on the paper's 18-D observation "
+                "(absolute positions), added to the Hero's population (default: on)");
   cmd->add_option("--exploiter-rounds", o->exploiter_rounds,
                   "--robust: exploiter rounds after the adversarial rounds (fresh Adversaries on "
                   "the paper's encounter, then the Hero against them; 0: none)")

@@ -160,33 +160,39 @@ std::vector<PhaseSpec> robustCurriculum(const RobustPlan& plan) {
   hero0.rounds = history;
   out.push_back(hero0);
   std::vector<std::string> population;
+  std::vector<const char*> kinds = {"adversary"};
+  if (plan.paper_layout_adversaries) kinds.push_back("adversary_paper");
+  std::string names;
   for (int k = 1; k <= plan.rounds; ++k) {
-    PhaseSpec adv;
-    adv.phase = Phase::kPhase2;
-    adv.scenario_file = plan.scenario_file;
-    adv.episodes = plan.adversary_episodes;
-    adv.learning_rate = 3e-4;
-    adv.output = roundPath(plan, "adversary", k);
-    adv.log_csv = logPath(plan, "adversary", k);
-    adv.layout = ObservationLayout::kEgo;
-    adv.hero_checkpoint = roundPath(plan, "hero", k - 1);
-    adv.entropy_coef = plan.entropy_coef;
-    if (k > 1) adv.init_checkpoint = roundPath(plan, "adversary", k - 1);
-    history.push_back(fmt::format("round {}: adversary {} vs frozen hero_r{}, {} episodes{}", k,
-                                  k > 1 ? fmt::format("from adversary_r{}", k - 1) : "fresh", k - 1,
-                                  plan.adversary_episodes,
-                                  paperNote(plan, plan.adversary_paper_files)));
-    adv.mixed_scenarios = plan.adversary_paper_files;
-    adv.mixed_fraction = plan.paper_fraction;
-    adv.rounds = history;
-    out.push_back(adv);
-    population.push_back(adv.output);
+    for (const char* kind : kinds) {
+      const bool paper = kinds.size() > 1 && kind == kinds[1];
+      PhaseSpec adv;
+      adv.phase = Phase::kPhase2;
+      adv.scenario_file = plan.scenario_file;
+      adv.episodes = plan.adversary_episodes;
+      adv.learning_rate = 3e-4;
+      adv.output = roundPath(plan, kind, k);
+      adv.log_csv = logPath(plan, kind, k);
+      adv.layout = paper ? ObservationLayout::kPaper : ObservationLayout::kEgo;
+      adv.seed_salt = paper ? 1 : 0;
+      adv.hero_checkpoint = roundPath(plan, "hero", k - 1);
+      adv.entropy_coef = plan.entropy_coef;
+      if (k > 1) adv.init_checkpoint = roundPath(plan, kind, k - 1);
+      history.push_back(fmt::format("round {}: {} {} vs frozen hero_r{}, {} episodes{}", k, kind,
+                                    k > 1 ? fmt::format("from {}_r{}", kind, k - 1) : "fresh",
+                                    k - 1, plan.adversary_episodes,
+                                    paperNote(plan, plan.adversary_paper_files)));
+      adv.mixed_scenarios = plan.adversary_paper_files;
+      adv.mixed_fraction = plan.paper_fraction;
+      adv.rounds = history;
+      out.push_back(adv);
+      population.push_back(adv.output);
+      names += fmt::format(", {}_r{}", kind, k);
+    }
 
     PhaseSpec hero =
         heroRound(plan, plan.hero_episodes, roundPath(plan, "hero", k), logPath(plan, "hero", k),
                   roundPath(plan, "hero", k - 1), population);
-    std::string names;
-    for (int j = 1; j <= k; ++j) names += fmt::format(", adversary_r{}", j);
     history.push_back(fmt::format("round {}: hero from hero_r{}, {} episodes vs {}{}{}", k, k - 1,
                                   plan.hero_episodes, leads(plan), names,
                                   paperNote(plan, plan.hero_paper_files)));

@@ -56,6 +56,11 @@ struct RobustPlan {
                                                "scenarios/stock/scenario2.pbtxt"};
   std::vector<std::string> adversary_paper_files = {"scenarios/stock/phase2.pbtxt"};
   double paper_fraction = 0.0;  ///< in [0, 1]; 0 = generated encounters only
+  /// Each adversarial round also trains an Adversary that observes the paper's 18-D layout
+  /// (absolute positions; robust/adversary_paper_r<k>.ckpt), which the Hero's population then
+  /// includes: `utm exploit --adversary-layout paper` trains that kind. On by default: it made
+  /// the Hero less exploitable by both kinds (docs/robust.md).
+  bool paper_layout_adversaries = true;
   /// Exploiter rounds after the adversarial rounds (0 = none). Off by default: three rounds made
   /// the final Hero more exploitable by fresh adversaries, not less (docs/robust.md).
   int exploiter_rounds = 0;

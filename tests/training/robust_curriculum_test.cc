@@ -19,6 +19,7 @@ TEST(RobustCurriculumTest, PhasesChainTheRoundsAndRecordThem) {
   plan.policy_dir = "p";
   plan.rounds = 3;
   plan.paper_fraction = 0.25;
+  plan.paper_layout_adversaries = false;
   plan.exploiter_rounds = 0;
   const auto specs = robustCurriculum(plan);
   ASSERT_EQ(specs.size(), 7u);
@@ -42,10 +43,30 @@ TEST(RobustCurriculumTest, PhasesChainTheRoundsAndRecordThem) {
   EXPECT_TRUE(robustCurriculum(plan)[0].init_checkpoint.empty());
 }
 
+TEST(RobustCurriculumTest, PaperLayoutAdversariesJoinEveryRound) {
+  RobustPlan plan;
+  plan.policy_dir = "p";
+  plan.rounds = 2;
+  plan.paper_layout_adversaries = true;
+  const auto specs = robustCurriculum(plan);
+  ASSERT_EQ(specs.size(), 7u);  // r0, then (ego adversary, paper adversary, hero) per round
+  EXPECT_EQ(specs[1].layout, ObservationLayout::kEgo);
+  EXPECT_EQ(specs[2].layout, ObservationLayout::kPaper);
+  EXPECT_EQ(specs[2].output, "p/robust/adversary_paper_r1.ckpt");
+  EXPECT_NE(specs[2].seed_salt, specs[1].seed_salt);
+  EXPECT_EQ(specs[5].init_checkpoint, "p/robust/adversary_paper_r1.ckpt");
+  EXPECT_EQ(
+      specs[6].adversary_population,
+      (std::vector<std::string>{"p/robust/adversary_r1.ckpt", "p/robust/adversary_paper_r1.ckpt",
+                                "p/robust/adversary_r2.ckpt", "p/robust/adversary_paper_r2.ckpt"}));
+  EXPECT_EQ(lastRoundAdversary(plan), "p/robust/adversary_r2.ckpt");
+}
+
 TEST(RobustCurriculumTest, ExploiterRoundsHuntOnThePaperEncounterAndTheHeroAnswersAll) {
   RobustPlan plan;
   plan.policy_dir = "p";
   plan.rounds = 1;
+  plan.paper_layout_adversaries = false;
   plan.exploiter_rounds = 2;
   plan.exploiters_per_round = 2;
   plan.paper_adversary = "p/adversary_phase2.ckpt";
@@ -115,15 +136,19 @@ TEST(RobustCurriculumTest, SmallRunTrainsEgoPoliciesWithTheirRounds) {
   EXPECT_EQ(hero.layout, ObservationLayout::kEgo);
   EXPECT_EQ(hero.obsDim(), kEgoHeroObsDim);
   EXPECT_EQ(hero.features.size(), static_cast<std::size_t>(kEgoHeroObsDim));
-  ASSERT_EQ(hero.provenance.rounds.size(), 4u);
+  ASSERT_EQ(hero.provenance.rounds.size(), 5u);  // 0a, 0, both adversaries of round 1, hero r1
   EXPECT_NE(hero.provenance.rounds[0].find("cloned from the reference evader"), std::string::npos);
-  EXPECT_NE(hero.provenance.rounds[3].find("adversary_r1"), std::string::npos);
+  EXPECT_NE(hero.provenance.rounds[4].find("adversary_r1, adversary_paper_r1"), std::string::npos);
   const policy::Checkpoint final_hero = policy::loadCheckpoint(lastRoundHero(plan));
   EXPECT_EQ(final_hero.obsDim(), kEgoHeroObsDim);
-  ASSERT_EQ(final_hero.provenance.rounds.size(), 6u);
-  EXPECT_NE(final_hero.provenance.rounds[4].find("exploiter 1 fresh vs frozen hero_r1 on phase2"),
+  ASSERT_EQ(final_hero.provenance.rounds.size(), 7u);
+  EXPECT_NE(final_hero.provenance.rounds[5].find("exploiter 1 fresh vs frozen hero_r1 on phase2"),
             std::string::npos);
-  EXPECT_NE(final_hero.provenance.rounds[5].find("the paper's adversary"), std::string::npos);
+  EXPECT_NE(final_hero.provenance.rounds[6].find("the paper's adversary"), std::string::npos);
+  const policy::Checkpoint paper_adv =
+      policy::loadCheckpoint(dir / "robust/adversary_paper_r1.ckpt");
+  EXPECT_EQ(paper_adv.layout, ObservationLayout::kPaper);
+  EXPECT_EQ(paper_adv.obsDim(), kAdversaryObsDim);
   const policy::Checkpoint adv = policy::loadCheckpoint(dir / "robust/adversary_r1.ckpt");
   EXPECT_EQ(adv.role, policy::PolicyRole::kAdversary);
   EXPECT_EQ(adv.obsDim(), kEgoAdversaryObsDim);
