@@ -60,6 +60,23 @@ std::string heroRoundName(const RobustPlan& p, int exploiter_round) {
                               : fmt::format("hero_h{}", exploiter_round);
 }
 
+// An Adversary phase (Phase 2 rules) learning against the frozen `hero`.
+PhaseSpec adversaryRound(std::string scenario_file, std::uint64_t episodes, std::string output,
+                         std::string log, ObservationLayout layout, std::string hero,
+                         std::uint64_t seed_salt) {
+  PhaseSpec adv;
+  adv.phase = Phase::kPhase2;
+  adv.scenario_file = std::move(scenario_file);
+  adv.episodes = episodes;
+  adv.learning_rate = 3e-4;
+  adv.output = std::move(output);
+  adv.log_csv = std::move(log);
+  adv.layout = layout;
+  adv.hero_checkpoint = std::move(hero);
+  adv.seed_salt = seed_salt;
+  return adv;
+}
+
 // A Hero round fine-tuned from `init` on generated encounters against the scripted pursuers and
 // the trained `population`.
 PhaseSpec heroRound(const RobustPlan& p, std::uint64_t episodes, std::string output,
@@ -92,16 +109,11 @@ void appendExploiterRounds(const RobustPlan& plan, const std::vector<std::string
   for (int j = 1; j <= plan.exploiter_rounds; ++j) {
     const std::string hero_before = out.back().output;
     for (int k = 1; k <= plan.exploiters_per_round; ++k) {
-      PhaseSpec ex;
-      ex.phase = Phase::kPhase2;
-      ex.scenario_file = plan.exploiter_file;
-      ex.episodes = plan.exploiter_episodes;
-      ex.learning_rate = 3e-4;
-      ex.output = exploiterPath(plan, j, k);
-      ex.log_csv = fmt::format("{}/robust/train_exploiter_h{}_{}.csv", plan.policy_dir, j, k);
-      ex.layout = ObservationLayout::kEgo;
-      ex.hero_checkpoint = hero_before;
-      ex.seed_salt = 1000 * static_cast<std::uint64_t>(j) + static_cast<std::uint64_t>(k);
+      PhaseSpec ex =
+          adversaryRound(plan.exploiter_file, plan.exploiter_episodes, exploiterPath(plan, j, k),
+                         fmt::format("{}/robust/train_exploiter_h{}_{}.csv", plan.policy_dir, j, k),
+                         ObservationLayout::kEgo, hero_before,
+                         1000 * static_cast<std::uint64_t>(j) + static_cast<std::uint64_t>(k));
       history.push_back(fmt::format("round H{}: exploiter {} fresh vs frozen {} on {}, {} episodes",
                                     j, k, heroRoundName(plan, j - 1),
                                     std::filesystem::path(plan.exploiter_file).stem().string(),
@@ -160,22 +172,22 @@ std::vector<PhaseSpec> robustCurriculum(const RobustPlan& plan) {
   hero0.rounds = history;
   out.push_back(hero0);
   std::vector<std::string> population;
-  std::vector<const char*> kinds = {"adversary"};
-  if (plan.paper_layout_adversaries) kinds.push_back("adversary_paper");
+  // Each round's Adversaries: name, observation layout, PPO seed salt.
+  struct Kind {
+    const char* name;
+    ObservationLayout layout;
+    std::uint64_t seed_salt;
+  };
+  std::vector<Kind> kinds = {{"adversary", ObservationLayout::kEgo, 0}};
+  if (plan.paper_layout_adversaries)
+    kinds.push_back({"adversary_paper", ObservationLayout::kPaper, 1});
   std::string names;
   for (int k = 1; k <= plan.rounds; ++k) {
-    for (const char* kind : kinds) {
-      const bool paper = kinds.size() > 1 && kind == kinds[1];
-      PhaseSpec adv;
-      adv.phase = Phase::kPhase2;
-      adv.scenario_file = plan.scenario_file;
-      adv.episodes = plan.adversary_episodes;
-      adv.learning_rate = 3e-4;
-      adv.output = roundPath(plan, kind, k);
-      adv.log_csv = logPath(plan, kind, k);
-      adv.layout = paper ? ObservationLayout::kPaper : ObservationLayout::kEgo;
-      adv.seed_salt = paper ? 1 : 0;
-      adv.hero_checkpoint = roundPath(plan, "hero", k - 1);
+    for (const Kind& kd : kinds) {
+      const char* kind = kd.name;
+      PhaseSpec adv = adversaryRound(plan.scenario_file, plan.adversary_episodes,
+                                     roundPath(plan, kind, k), logPath(plan, kind, k), kd.layout,
+                                     roundPath(plan, "hero", k - 1), kd.seed_salt);
       adv.entropy_coef = plan.entropy_coef;
       if (k > 1) adv.init_checkpoint = roundPath(plan, kind, k - 1);
       history.push_back(fmt::format("round {}: {} {} vs frozen hero_r{}, {} episodes{}", k, kind,

@@ -108,12 +108,7 @@ TEST(MvpControllerTest, ResolvesAHeadOnEncounterBySidesteppingLeft) {
 // non-cooperative drone head-on: the pair resolves as one, manoeuvring in parallel, so the
 // partners keep their spacing and nobody collides.
 TEST(MvpControllerTest, FormationPairResolvesAsOne) {
-  Fleet f = emptyFleet();
-  addCruiser(f, "lead", FlightKind::kCooperative, Vec3(-60, 0, 20), Vec3(100, 0, 20));
-  addCruiser(f, "friend", FlightKind::kCooperative, Vec3(-60, 3, 20), Vec3(100, 3, 20));
-  addCruiser(f, "intruder", FlightKind::kNonCooperative, Vec3(60, 0, 20), Vec3(-100, 0, 20));
-  f.partner[0] = 1;
-  f.partner[1] = 0;
+  const Fleet f = utm::testing::formationMeetsIntruder();
   const Outcome none = fly(f, AvoidanceMode::kNone);
   EXPECT_GE(none.metrics.collisions, 1);
   const Outcome mvp = fly(f, AvoidanceMode::kMvpMoves);

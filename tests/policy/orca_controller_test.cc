@@ -95,12 +95,7 @@ TEST(OrcaControllerTest, NonCooperativeIntruderIsAvoidedWithFullResponsibility) 
 // A Hero + Friend formation (3 m apart, inside each other's zone) meets a non-cooperative drone
 // head-on: the partners avoid it and keep clear of each other (the partner half-space).
 TEST(OrcaControllerTest, FormationPartnersKeepClearOfEachOther) {
-  Fleet f = emptyFleet();
-  addCruiser(f, "lead", FlightKind::kCooperative, Vec3(-60, 0, 20), Vec3(100, 0, 20));
-  addCruiser(f, "friend", FlightKind::kCooperative, Vec3(-60, 3, 20), Vec3(100, 3, 20));
-  addCruiser(f, "intruder", FlightKind::kNonCooperative, Vec3(60, 0, 20), Vec3(-100, 0, 20));
-  f.partner[0] = 1;
-  f.partner[1] = 0;
+  const Fleet f = utm::testing::formationMeetsIntruder();
   EXPECT_GE(fly(f, AvoidanceMode::kNone).metrics.collisions, 1);
   const OrcaOutcome orca = fly(f, AvoidanceMode::kOrca);
   EXPECT_EQ(orca.metrics.collisions, 0);

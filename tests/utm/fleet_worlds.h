@@ -66,4 +66,16 @@ inline int addInterceptor(Fleet& f, const std::string& id, const Vec3& start, in
   return i;
 }
 
+/// A Hero + Friend formation (slots 0 and 1, 3 m apart, partners) flying east at 20 m and a
+/// non-cooperative drone (slot 2) meeting it head-on, 120 m ahead.
+inline Fleet formationMeetsIntruder() {
+  Fleet f = emptyFleet();
+  addCruiser(f, "lead", FlightKind::kCooperative, Vec3(-60, 0, 20), Vec3(100, 0, 20));
+  addCruiser(f, "friend", FlightKind::kCooperative, Vec3(-60, 3, 20), Vec3(100, 3, 20));
+  addCruiser(f, "intruder", FlightKind::kNonCooperative, Vec3(60, 0, 20), Vec3(-100, 0, 20));
+  f.partner[0] = 1;
+  f.partner[1] = 0;
+  return f;
+}
+
 }  // namespace utm::testing
