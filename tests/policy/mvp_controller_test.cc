@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "policy/fleet_controller.h"
+#include "tests/policy/closed_loop.h"
 #include "tests/utm/fleet_worlds.h"
 #include "utm/actions.h"
 
@@ -168,31 +169,21 @@ struct VelocityOutcome {
 };
 
 VelocityOutcome flyVelocity(const Fleet& fleet) {
-  const Fleet f = configureFleet(fleet, AvoidanceMode::kMvp);
-  FleetSim sim(f, 1);
-  FleetController c(f, AvoidanceMode::kMvp);
-  std::vector<int> actions(f.size(), 1);
-  std::vector<Vec3> velocities(f.size(), Vec3::Zero());
-  std::vector<Vec3> last(f.size(), Vec3::Zero());
+  std::vector<Vec3> last(fleet.size(), Vec3::Zero());
   VelocityOutcome out;
-  while (!sim.done()) {
-    sim.sense();
-    c.decide(sim, actions, velocities);
-    sim.advance(actions, velocities);
-    const SimState& s = sim.state();
-    for (int i = 0; i < f.size(); ++i) {
-      if (!s.flying(i) || f.world.agents[i].action_mode != ActionMode::kVelocity) continue;
-      out.max_horizontal_speed =
-          std::max(out.max_horizontal_speed, std::hypot(s.vel[i].x(), s.vel[i].y()));
-      out.max_speed_change = std::max(out.max_speed_change, (s.vel[i] - last[i]).norm());
-      last[i] = s.vel[i];
-    }
-    if (s.flying(0) && s.flying(1)) {
-      out.min_distance = std::min(out.min_distance, (s.pos[0] - s.pos[1]).norm());
-    }
-  }
-  sim.finish();
-  out.metrics = sim.metrics().Summary();
+  out.metrics = utm::testing::flyClosedLoop(
+      fleet, AvoidanceMode::kMvp, [&](const Fleet& f, const SimState& s) {
+        for (int i = 0; i < f.size(); ++i) {
+          if (!s.flying(i) || f.world.agents[i].action_mode != ActionMode::kVelocity) continue;
+          out.max_horizontal_speed =
+              std::max(out.max_horizontal_speed, std::hypot(s.vel[i].x(), s.vel[i].y()));
+          out.max_speed_change = std::max(out.max_speed_change, (s.vel[i] - last[i]).norm());
+          last[i] = s.vel[i];
+        }
+        if (s.flying(0) && s.flying(1)) {
+          out.min_distance = std::min(out.min_distance, (s.pos[0] - s.pos[1]).norm());
+        }
+      });
   return out;
 }
 

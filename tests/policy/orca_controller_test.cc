@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "policy/fleet_controller.h"
+#include "tests/policy/closed_loop.h"
 #include "tests/utm/fleet_worlds.h"
 
 namespace utm::policy {
@@ -25,17 +26,8 @@ struct OrcaOutcome {
 
 // Flies `fleet` closed loop with `mode` (kOrca or kNone).
 OrcaOutcome fly(const Fleet& fleet, AvoidanceMode mode) {
-  const Fleet f = configureFleet(fleet, mode);
-  FleetSim sim(f, 1);
-  FleetController c(f, mode);
-  std::vector<int> actions(f.size(), 1);
-  std::vector<Vec3> velocities(f.size(), Vec3::Zero());
   OrcaOutcome out;
-  while (!sim.done()) {
-    sim.sense();
-    c.decide(sim, actions, velocities);
-    sim.advance(actions, velocities);
-    const SimState& s = sim.state();
+  out.metrics = utm::testing::flyClosedLoop(fleet, mode, [&](const Fleet& f, const SimState& s) {
     for (int i = 0; i < f.size(); ++i) {
       if (!s.flying(i)) continue;
       out.max_horizontal_speed =
@@ -45,10 +37,8 @@ OrcaOutcome fly(const Fleet& fleet, AvoidanceMode mode) {
           out.min_distance = std::min(out.min_distance, (s.pos[i] - s.pos[j]).norm());
       }
     }
-  }
-  sim.finish();
-  out.metrics = sim.metrics().Summary();
-  out.final_pos = sim.state().pos;
+    out.final_pos = s.pos;
+  });
   return out;
 }
 
