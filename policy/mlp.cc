@@ -2,8 +2,10 @@
 
 #include <Eigen/QR>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "utm/rng.h"
 
@@ -36,7 +38,7 @@ Eigen::MatrixXd orthogonalMatrix(int rows, int cols, double gain, utm::Rng& rng)
 }  // namespace
 
 template <typename Scalar>
-Mlp<Scalar>::Mlp(std::vector<int> sizes) : sizes_(std::move(sizes)) {
+std::size_t Mlp<Scalar>::layOut() {
   if (sizes_.size() < 2) {
     throw std::invalid_argument("Mlp: need at least 2 layer sizes, got " +
                                 std::to_string(sizes_.size()));
@@ -48,6 +50,8 @@ Mlp<Scalar>::Mlp(std::vector<int> sizes) : sizes_(std::move(sizes)) {
                                   std::to_string(sizes_[l]) + ", must be >= 1");
     }
   }
+  weight_offset_.clear();
+  bias_offset_.clear();
   for (std::size_t l = 0; l + 1 < sizes_.size(); ++l) {
     const auto in = static_cast<std::size_t>(sizes_[l]);
     const auto out = static_cast<std::size_t>(sizes_[l + 1]);
@@ -56,7 +60,76 @@ Mlp<Scalar>::Mlp(std::vector<int> sizes) : sizes_(std::move(sizes)) {
     bias_offset_.push_back(offset);
     offset = roundUp(offset + out);
   }
-  params_.assign(offset, Scalar(0));
+  return offset;
+}
+
+template <typename Scalar>
+Mlp<Scalar>::Mlp(std::vector<int> sizes) : sizes_(std::move(sizes)) {
+  params_.assign(layOut(), Scalar(0));
+  data_ = params_.data();
+  size_ = params_.size();
+}
+
+template <typename Scalar>
+Mlp<Scalar> Mlp<Scalar>::view(std::vector<int> sizes, std::span<Scalar> buffer) {
+  Mlp net;
+  net.sizes_ = std::move(sizes);
+  const std::size_t need = net.layOut();
+  if (buffer.size() != need) {
+    throw std::invalid_argument("Mlp::view: buffer has " + std::to_string(buffer.size()) +
+                                " elements, the network needs " + std::to_string(need));
+  }
+  if (reinterpret_cast<std::uintptr_t>(buffer.data()) % 16 != 0) {
+    throw std::invalid_argument("Mlp::view: buffer is not 16-byte aligned");
+  }
+  net.data_ = buffer.data();
+  net.size_ = need;
+  return net;
+}
+
+template <typename Scalar>
+std::size_t Mlp<Scalar>::paramCount(const std::vector<int>& sizes) {
+  Mlp net;
+  net.sizes_ = sizes;
+  return net.layOut();
+}
+
+template <typename Scalar>
+Mlp<Scalar>::Mlp(const Mlp& other)
+    : sizes_(other.sizes_),
+      weight_offset_(other.weight_offset_),
+      bias_offset_(other.bias_offset_),
+      params_(other.data_, other.data_ + other.size_),
+      data_(params_.data()),
+      size_(params_.size()) {}
+
+template <typename Scalar>
+Mlp<Scalar>& Mlp<Scalar>::operator=(const Mlp& other) {
+  if (this != &other) *this = Mlp(other);
+  return *this;
+}
+
+template <typename Scalar>
+Mlp<Scalar>::Mlp(Mlp&& other) noexcept {
+  *this = std::move(other);
+}
+
+template <typename Scalar>
+Mlp<Scalar>& Mlp<Scalar>::operator=(Mlp&& other) noexcept {
+  if (this == &other) return *this;
+  sizes_ = std::move(other.sizes_);
+  weight_offset_ = std::move(other.weight_offset_);
+  bias_offset_ = std::move(other.bias_offset_);
+  params_ = std::move(other.params_);  // transfers the buffer: the allocator is stateless
+  data_ = params_.empty() ? other.data_ : params_.data();
+  size_ = other.size_;
+  other.sizes_.clear();
+  other.weight_offset_.clear();
+  other.bias_offset_.clear();
+  other.params_.clear();
+  other.data_ = nullptr;
+  other.size_ = 0;
+  return *this;
 }
 
 template <typename Scalar>

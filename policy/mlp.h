@@ -11,6 +11,11 @@
 //
 // Mlp<float> is the production type; Mlp<double> exists for finite-difference gradient checks.
 // Batched data is column-major, features by batch (one column per sample).
+//
+// Ownership: an Mlp normally owns its buffer. Mlp::view() instead makes a network whose
+// parameters live in external memory with the same layout, so a composite network (e.g.
+// IntruderSetNet) can keep several Mlps in slices of ONE flat buffer. Copying any Mlp (owning or
+// view) makes an owning deep copy; moving keeps the kind.
 #pragma once
 
 #include <Eigen/Core>
@@ -53,6 +58,20 @@ class Mlp {
   /// std::invalid_argument otherwise.
   explicit Mlp(std::vector<int> sizes);
 
+  /// Non-owning network of `sizes` over `buffer`, which must hold exactly paramCount(sizes)
+  /// elements in the params() layout and be 16-byte aligned; the buffer must outlive the view
+  /// (and its moved-to objects). Throws std::invalid_argument on a bad size or alignment.
+  static Mlp view(std::vector<int> sizes, std::span<Scalar> buffer);
+  /// Length of params() for a network of `sizes` (a multiple of 16; same rules as the
+  /// constructor).
+  static std::size_t paramCount(const std::vector<int>& sizes);
+
+  Mlp(const Mlp& other);
+  Mlp& operator=(const Mlp& other);
+  /// Moves leave `other` empty (numLayers() == 0, no parameters).
+  Mlp(Mlp&& other) noexcept;
+  Mlp& operator=(Mlp&& other) noexcept;
+
   /// Orthogonally initialised network (like torch.nn.init.orthogonal_): each weight matrix is
   /// the Q factor of a QR decomposition of a standard-normal matrix (sign-corrected so the
   /// result is Haar-distributed), scaled by `hidden_gain` for hidden layers and `output_gain`
@@ -69,16 +88,16 @@ class Mlp {
   int numLayers() const { return sizes_.empty() ? 0 : static_cast<int>(sizes_.size()) - 1; }
 
   /// All parameters in the flat aligned layout described above (padding included).
-  std::span<Scalar> params() { return {params_.data(), params_.size()}; }
-  std::span<const Scalar> params() const { return {params_.data(), params_.size()}; }
-  std::size_t numParams() const { return params_.size(); }
+  std::span<Scalar> params() { return {data_, size_}; }
+  std::span<const Scalar> params() const { return {data_, size_}; }
+  std::size_t numParams() const { return size_; }
 
   /// Weight matrix of layer l (sizes[l+1] x sizes[l]); 0 <= l < numLayers().
-  WeightMap weight(int l) { return weightIn(params_.data(), l); }
-  ConstWeightMap weight(int l) const { return constWeightIn(params_.data(), l); }
+  WeightMap weight(int l) { return weightIn(data_, l); }
+  ConstWeightMap weight(int l) const { return constWeightIn(data_, l); }
   /// Bias vector of layer l (sizes[l+1]).
-  BiasMap bias(int l) { return biasIn(params_.data(), l); }
-  ConstBiasMap bias(int l) const { return constBiasIn(params_.data(), l); }
+  BiasMap bias(int l) { return biasIn(data_, l); }
+  ConstBiasMap bias(int l) const { return constBiasIn(data_, l); }
 
   /// Views of layer l inside any buffer with the params() layout (e.g. a gradient buffer).
   WeightMap weightIn(Scalar* buffer, int l) const;
@@ -120,11 +139,15 @@ class Mlp {
 
  private:
   void prepare(Workspace& ws) const;
+  // Validates sizes_ and fills the offsets; returns the buffer length.
+  std::size_t layOut();
 
   std::vector<int> sizes_;
   std::vector<std::size_t> weight_offset_;
   std::vector<std::size_t> bias_offset_;
-  std::vector<Scalar, Eigen::aligned_allocator<Scalar>> params_;
+  std::vector<Scalar, Eigen::aligned_allocator<Scalar>> params_;  ///< empty for a view
+  Scalar* data_ = nullptr;  ///< params_.data() when owning, the external buffer for a view
+  std::size_t size_ = 0;
 };
 
 extern template class Mlp<float>;
