@@ -15,6 +15,7 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "policy/checkpoint.pb.h"
 
@@ -109,6 +110,83 @@ Mlp<float> netFromProto(const Network& msg, const std::string& origin, const std
   return net;
 }
 
+std::string sizesText(const std::vector<int>& sizes) {
+  std::string out = "{";
+  for (std::size_t i = 0; i < sizes.size(); ++i) out += (i ? ", " : "") + std::to_string(sizes[i]);
+  return out + "}";
+}
+
+void setNetToProto(const IntruderSetNet<float>& net, SetNetwork* out) {
+  out->set_own_dim(static_cast<std::uint32_t>(net.shape().own_dim));
+  out->set_intruder_dim(static_cast<std::uint32_t>(net.shape().intruder_dim));
+  out->set_max_intruders(static_cast<std::uint32_t>(net.shape().max_intruders));
+  toProto(net.encoder(), net.encoder().params(), out->mutable_encoder());
+  toProto(net.attentionNet(), net.attentionNet().params(), out->mutable_attention());
+  toProto(net.trunk(), net.trunk().params(), out->mutable_trunk());
+}
+
+// Checks that the three parts fit together as an IntruderSetNet and copies them into one.
+IntruderSetNet<float> setNetFromProto(const SetNetwork& msg, const std::string& origin,
+                                      const std::string& name) {
+  const std::uint64_t own = msg.own_dim();
+  const std::uint64_t idim = msg.intruder_dim();
+  const std::uint64_t slots = msg.max_intruders();
+  if (own == 0 || idim == 0 || slots == 0 || own + slots * idim > 1000000) {
+    invalid(origin, name + " has own_dim " + std::to_string(own) + ", intruder_dim " +
+                        std::to_string(idim) + ", max_intruders " + std::to_string(slots) +
+                        " (each must be >= 1, input dim <= 1000000)");
+  }
+  const std::vector<int> enc = shapeOf(msg.encoder(), origin, name + " encoder");
+  const std::vector<int> att = shapeOf(msg.attention(), origin, name + " attention");
+  const std::vector<int> trunk = shapeOf(msg.trunk(), origin, name + " trunk");
+  if (enc.size() != 3 || enc[0] != static_cast<int>(idim) || enc[1] != enc[2]) {
+    invalid(origin, name + " encoder has sizes " + sizesText(enc) + ", expected {" +
+                        std::to_string(idim) + ", embed, embed}");
+  }
+  const int embed = enc[2];
+  if (att.size() != 3 || att[0] != embed + static_cast<int>(own) || att[2] != 1) {
+    invalid(origin, name + " attention has sizes " + sizesText(att) + ", expected {" +
+                        std::to_string(embed + own) + ", hidden, 1}");
+  }
+  if (trunk[0] != embed + static_cast<int>(own)) {
+    invalid(origin, name + " trunk takes " + std::to_string(trunk[0]) + " inputs, expected " +
+                        std::to_string(embed + own) + " (own_dim + embed)");
+  }
+  SetNetShape shape{static_cast<int>(own),
+                    static_cast<int>(idim),
+                    static_cast<int>(slots),
+                    embed,
+                    att[1],
+                    {trunk.begin() + 1, trunk.end() - 1},
+                    trunk.back()};
+  IntruderSetNet<float> net(std::move(shape));
+  fromProto(msg.encoder(), net.encoder(), net.encoderIn(net.params()).data());
+  fromProto(msg.attention(), net.attentionNet(), net.attentionIn(net.params()).data());
+  fromProto(msg.trunk(), net.trunk(), net.trunkIn(net.params()).data());
+  return net;
+}
+
+void flatAdamToProto(const AdamMoments& adam, AdamState* out) {
+  out->set_step(adam.step);
+  out->mutable_flat_first_moment()->Add(adam.m.begin(), adam.m.end());
+  out->mutable_flat_second_moment()->Add(adam.v.begin(), adam.v.end());
+}
+
+AdamMoments flatAdamFromProto(const AdamState& msg, std::size_t num_params,
+                              const std::string& origin, const std::string& name) {
+  if (static_cast<std::size_t>(msg.flat_first_moment_size()) != num_params ||
+      static_cast<std::size_t>(msg.flat_second_moment_size()) != num_params) {
+    invalid(origin, name + " flat moments have " + std::to_string(msg.flat_first_moment_size()) +
+                        "/" + std::to_string(msg.flat_second_moment_size()) +
+                        " values, the set network has " + std::to_string(num_params));
+  }
+  AdamMoments adam;
+  adam.step = msg.step();
+  adam.m.assign(msg.flat_first_moment().begin(), msg.flat_first_moment().end());
+  adam.v.assign(msg.flat_second_moment().begin(), msg.flat_second_moment().end());
+  return adam;
+}
+
 void adamToProto(const Mlp<float>& net, const AdamMoments& adam, AdamState* out) {
   out->set_step(adam.step);
   toProto(net, adam.m, out->mutable_first_moment());
@@ -154,8 +232,18 @@ std::uint64_t fnv1a64(std::span<const char> bytes) {
   return h;
 }
 
-void validateCheckpoint(const Checkpoint& ckpt) {
-  const std::string origin = "checkpoint";
+void requireMlpPolicy(const Checkpoint& ckpt, const std::string& origin) {
+  if (ckpt.isSetNetwork()) {
+    throw std::invalid_argument(
+        origin + " is a set-network (fleet) policy; this command needs an MLP policy");
+  }
+}
+
+namespace {
+
+// MLP pair: dims chain and value output; returns the parameter counts (policy, value).
+std::pair<std::size_t, std::size_t> validateMlps(const Checkpoint& ckpt,
+                                                 const std::string& origin) {
   if (ckpt.policy.numLayers() == 0) invalid(origin, "policy network is empty");
   if (ckpt.value.numLayers() == 0) invalid(origin, "value network is empty");
   if (ckpt.value.inputDim() != ckpt.obsDim()) {
@@ -166,6 +254,51 @@ void validateCheckpoint(const Checkpoint& ckpt) {
     invalid(origin, "value network outputs " + std::to_string(ckpt.value.outputDim()) +
                         " values, expected 1");
   }
+  if (!allFinite(ckpt.policy.params())) invalid(origin, "policy contains a non-finite number");
+  if (!allFinite(ckpt.value.params())) invalid(origin, "value contains a non-finite number");
+  return {ckpt.policy.numParams(), ckpt.value.numParams()};
+}
+
+// Set-network pair: both present, same input dims, value output 1; returns the parameter
+// counts (policy, value).
+std::pair<std::size_t, std::size_t> validateSetNets(const Checkpoint& ckpt,
+                                                    const std::string& origin) {
+  if (!ckpt.set_policy || !ckpt.set_value) {
+    invalid(origin, std::string("set-network checkpoint has no ") +
+                        (ckpt.set_policy ? "set_value" : "set_policy") + " network");
+  }
+  if (ckpt.policy.numLayers() != 0 || ckpt.value.numLayers() != 0) {
+    invalid(origin, "holds both MLP and set networks (only one pair is allowed)");
+  }
+  const IntruderSetNet<float>& p = *ckpt.set_policy;
+  const IntruderSetNet<float>& v = *ckpt.set_value;
+  if (p.outputDim() == 0) invalid(origin, "set policy network is empty");
+  if (v.outputDim() == 0) invalid(origin, "set value network is empty");
+  const SetNetShape& ps = p.shape();
+  const SetNetShape& vs = v.shape();
+  if (ps.own_dim != vs.own_dim || ps.intruder_dim != vs.intruder_dim ||
+      ps.max_intruders != vs.max_intruders) {
+    const auto dims = [](const SetNetShape& s) {
+      return "own " + std::to_string(s.own_dim) + " + " + std::to_string(s.max_intruders) + " x " +
+             std::to_string(s.intruder_dim);
+    };
+    invalid(origin, "set value network reads " + dims(vs) + ", set policy reads " + dims(ps));
+  }
+  if (v.outputDim() != 1) {
+    invalid(origin,
+            "set value network outputs " + std::to_string(v.outputDim()) + " values, expected 1");
+  }
+  if (!allFinite(p.params())) invalid(origin, "set policy contains a non-finite number");
+  if (!allFinite(v.params())) invalid(origin, "set value contains a non-finite number");
+  return {p.numParams(), v.numParams()};
+}
+
+}  // namespace
+
+void validateCheckpoint(const Checkpoint& ckpt) {
+  const std::string origin = "checkpoint";
+  const auto [policy_params, value_params] =
+      ckpt.isSetNetwork() ? validateSetNets(ckpt, origin) : validateMlps(ckpt, origin);
   if (ckpt.normalizer.dim() != ckpt.obsDim()) {
     invalid(origin, "normalizer has " + std::to_string(ckpt.normalizer.dim()) +
                         " features, obs_dim is " + std::to_string(ckpt.obsDim()));
@@ -174,18 +307,16 @@ void validateCheckpoint(const Checkpoint& ckpt) {
     invalid(origin, "feature schema has " + std::to_string(ckpt.features.size()) +
                         " entries, obs_dim is " + std::to_string(ckpt.obsDim()));
   }
-  if (!allFinite(ckpt.policy.params())) invalid(origin, "policy contains a non-finite number");
-  if (!allFinite(ckpt.value.params())) invalid(origin, "value contains a non-finite number");
   if (ckpt.resume) {
-    const auto check = [&](const AdamMoments& a, const Mlp<float>& net, const char* name) {
-      if (a.m.size() != net.numParams() || a.v.size() != net.numParams()) {
+    const auto check = [&](const AdamMoments& a, std::size_t n, const char* name) {
+      if (a.m.size() != n || a.v.size() != n) {
         invalid(origin, std::string(name) + " Adam moments have " + std::to_string(a.m.size()) +
                             "/" + std::to_string(a.v.size()) + " values, network has " +
-                            std::to_string(net.numParams()));
+                            std::to_string(n));
       }
     };
-    check(ckpt.resume->policy_adam, ckpt.policy, "policy");
-    check(ckpt.resume->value_adam, ckpt.value, "value");
+    check(ckpt.resume->policy_adam, policy_params, "policy");
+    check(ckpt.resume->value_adam, value_params, "value");
   }
 }
 
@@ -195,8 +326,13 @@ std::string serializeCheckpoint(const Checkpoint& ckpt) {
   payload.set_role(ckpt.role == PolicyRole::kHero ? ROLE_HERO : ROLE_ADVERSARY);
   payload.set_obs_dim(static_cast<std::uint32_t>(ckpt.obsDim()));
   payload.set_act_dim(static_cast<std::uint32_t>(ckpt.actDim()));
-  toProto(ckpt.policy, ckpt.policy.params(), payload.mutable_policy());
-  toProto(ckpt.value, ckpt.value.params(), payload.mutable_value());
+  if (ckpt.isSetNetwork()) {
+    setNetToProto(*ckpt.set_policy, payload.mutable_set_policy());
+    setNetToProto(*ckpt.set_value, payload.mutable_set_value());
+  } else {
+    toProto(ckpt.policy, ckpt.policy.params(), payload.mutable_policy());
+    toProto(ckpt.value, ckpt.value.params(), payload.mutable_value());
+  }
   auto* norm = payload.mutable_normalizer();
   norm->set_count(ckpt.normalizer.count());
   norm->mutable_mean()->Add(ckpt.normalizer.mean().begin(), ckpt.normalizer.mean().end());
@@ -225,8 +361,13 @@ std::string serializeCheckpoint(const Checkpoint& ckpt) {
                                                             : ckpt.provenance.created_utc);
   if (ckpt.resume) {
     auto* r = payload.mutable_resume();
-    adamToProto(ckpt.policy, ckpt.resume->policy_adam, r->mutable_policy_adam());
-    adamToProto(ckpt.value, ckpt.resume->value_adam, r->mutable_value_adam());
+    if (ckpt.isSetNetwork()) {
+      flatAdamToProto(ckpt.resume->policy_adam, r->mutable_policy_adam());
+      flatAdamToProto(ckpt.resume->value_adam, r->mutable_value_adam());
+    } else {
+      adamToProto(ckpt.policy, ckpt.resume->policy_adam, r->mutable_policy_adam());
+      adamToProto(ckpt.value, ckpt.resume->value_adam, r->mutable_value_adam());
+    }
     r->set_rng_state(ckpt.resume->rng_state);
     r->set_updates(ckpt.resume->updates);
   }
@@ -286,14 +427,26 @@ Checkpoint parseCheckpoint(const std::string& bytes, const std::string& origin) 
     default:
       invalid(origin, "role is unspecified or unknown (" + std::to_string(payload.role()) + ")");
   }
-  ckpt.policy = netFromProto(payload.policy(), origin, "policy network");
-  ckpt.value = netFromProto(payload.value(), origin, "value network");
-  if (ckpt.policy.inputDim() != static_cast<int>(payload.obs_dim())) {
-    invalid(origin, "policy input " + std::to_string(ckpt.policy.inputDim()) + " != obs_dim " +
+  if (payload.has_set_policy() || payload.has_set_value()) {
+    if (payload.policy().layers_size() != 0 || payload.value().layers_size() != 0) {
+      invalid(origin, "holds both MLP and set networks (only one pair is allowed)");
+    }
+    if (!payload.has_set_policy() || !payload.has_set_value()) {
+      invalid(origin, std::string("set-network checkpoint has no ") +
+                          (payload.has_set_policy() ? "set_value" : "set_policy") + " network");
+    }
+    ckpt.set_policy = setNetFromProto(payload.set_policy(), origin, "set policy");
+    ckpt.set_value = setNetFromProto(payload.set_value(), origin, "set value");
+  } else {
+    ckpt.policy = netFromProto(payload.policy(), origin, "policy network");
+    ckpt.value = netFromProto(payload.value(), origin, "value network");
+  }
+  if (ckpt.obsDim() != static_cast<int>(payload.obs_dim())) {
+    invalid(origin, "policy input " + std::to_string(ckpt.obsDim()) + " != obs_dim " +
                         std::to_string(payload.obs_dim()));
   }
-  if (ckpt.policy.outputDim() != static_cast<int>(payload.act_dim())) {
-    invalid(origin, "policy output " + std::to_string(ckpt.policy.outputDim()) + " != act_dim " +
+  if (ckpt.actDim() != static_cast<int>(payload.act_dim())) {
+    invalid(origin, "policy output " + std::to_string(ckpt.actDim()) + " != act_dim " +
                         std::to_string(payload.act_dim()));
   }
   const auto& nm = payload.normalizer();
@@ -329,9 +482,16 @@ Checkpoint parseCheckpoint(const std::string& bytes, const std::string& origin) 
   ckpt.provenance.created_utc = prov.created_utc();
   if (payload.has_resume()) {
     ResumeState r;
-    r.policy_adam =
-        adamFromProto(payload.resume().policy_adam(), ckpt.policy, origin, "policy Adam");
-    r.value_adam = adamFromProto(payload.resume().value_adam(), ckpt.value, origin, "value Adam");
+    if (ckpt.isSetNetwork()) {
+      r.policy_adam = flatAdamFromProto(payload.resume().policy_adam(),
+                                        ckpt.set_policy->numParams(), origin, "policy Adam");
+      r.value_adam = flatAdamFromProto(payload.resume().value_adam(), ckpt.set_value->numParams(),
+                                       origin, "value Adam");
+    } else {
+      r.policy_adam =
+          adamFromProto(payload.resume().policy_adam(), ckpt.policy, origin, "policy Adam");
+      r.value_adam = adamFromProto(payload.resume().value_adam(), ckpt.value, origin, "value Adam");
+    }
     r.rng_state = payload.resume().rng_state();
     r.updates = payload.resume().updates();
     ckpt.resume = std::move(r);

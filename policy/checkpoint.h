@@ -2,6 +2,9 @@
 // (policy/checkpoint.proto). Files are written atomically (temporary file in the same directory,
 // fsync, rename, fsync of the directory) and verified on load (magic, version, FNV-1a 64
 // checksum of the payload, layer shapes, dimension chain, finite numbers).
+//
+// A checkpoint holds either an MLP policy/value pair (the paper's networks) or a set-network
+// pair (IntruderSetNet, the fleet policy over K masked intruders); isSetNetwork() tells which.
 #pragma once
 
 #include <cstdint>
@@ -11,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "policy/intruder_set_net.h"
 #include "policy/mlp.h"
 #include "policy/normalizer.h"
 #include "utm/observation_layout.h"
@@ -41,7 +45,7 @@ struct Provenance {
   std::vector<std::string> rounds;  ///< multi-round curricula: one line per round, in order
 };
 
-/// Adam state of one network, moments in the network's params() layout.
+/// Adam state of one network, moments in the network's params() layout (Mlp or IntruderSetNet).
 struct AdamMoments {
   std::uint64_t step = 0;
   std::vector<float> m;
@@ -60,20 +64,30 @@ struct ResumeState {
 struct Checkpoint {
   PolicyRole role = PolicyRole::kHero;
   ObservationLayout layout = ObservationLayout::kPaper;  ///< what the network reads
-  Mlp<float> policy;                                     ///< obs_dim -> ... -> act_dim logits
-  Mlp<float> value;                                      ///< obs_dim -> ... -> 1
-  Normalizer normalizer;                                 ///< dim == obs_dim
-  std::vector<FeatureInfo> features;                     ///< empty or obs_dim entries
+  Mlp<float> policy;  ///< obs_dim -> ... -> act_dim logits; empty for a set network
+  Mlp<float> value;   ///< obs_dim -> ... -> 1; empty for a set network
+  /// Set-network (fleet) pair instead of policy/value: both present or both absent; the same
+  /// own/intruder/slot dims; set_value has 1 output.
+  std::optional<IntruderSetNet<float>> set_policy;  ///< obs_dim -> act_dim logits
+  std::optional<IntruderSetNet<float>> set_value;   ///< obs_dim -> 1
+  Normalizer normalizer;                            ///< dim == obs_dim
+  std::vector<FeatureInfo> features;                ///< empty or obs_dim entries
   Provenance provenance;
-  std::optional<ResumeState> resume;
+  std::optional<ResumeState> resume;  ///< moments in the params() layout of the networks held
 
-  int obsDim() const { return policy.inputDim(); }
-  int actDim() const { return policy.outputDim(); }
+  bool isSetNetwork() const { return set_policy.has_value() || set_value.has_value(); }
+  /// Network input dim (set network: own_dim + max_intruders * intruder_dim).
+  int obsDim() const { return set_policy ? set_policy->inputDim() : policy.inputDim(); }
+  int actDim() const { return set_policy ? set_policy->outputDim() : policy.outputDim(); }
 };
 
 /// Checks internal consistency (dims chain, value output 1, normaliser/feature sizes, Adam
 /// moment sizes, finite weights). Throws std::invalid_argument naming the problem.
 void validateCheckpoint(const Checkpoint& ckpt);
+
+/// Throws std::invalid_argument "<origin> is a set-network (fleet) policy; this command needs an
+/// MLP policy" when `ckpt` holds set networks: for loaders that feed ckpt.policy to an Actor.
+void requireMlpPolicy(const Checkpoint& ckpt, const std::string& origin);
 
 /// Serialises (validating first) to the file format's bytes.
 std::string serializeCheckpoint(const Checkpoint& ckpt);

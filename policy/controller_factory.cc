@@ -23,6 +23,7 @@ std::vector<std::unique_ptr<Controller>> makeControllers(const scenario::Scenari
       const std::string& path = c.policy().checkpoint();
       auto it = cache.find(path);
       if (it == cache.end()) it = cache.emplace(path, loadCheckpoint(path)).first;
+      requireMlpPolicy(it->second, path);
       const PolicyRole want = adversary ? PolicyRole::kAdversary : PolicyRole::kHero;
       if (it->second.role != want) {
         throw std::runtime_error(fmt::format("{}: a {} policy cannot fly agent '{}'", path,

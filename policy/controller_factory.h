@@ -15,7 +15,8 @@ namespace utm::policy {
 /// Policy checkpoints are loaded once per distinct path. Throws std::runtime_error (with the
 /// checkpoint path) when a checkpoint cannot be loaded or does not fit its agent's role, and
 /// (with the agent id) when a reference_evader is given to an ADVERSARY or has out-of-range
-/// parameters (scenario files are checked earlier, with a location, by the loader).
+/// parameters (scenario files are checked earlier, with a location, by the loader); throws
+/// std::invalid_argument (requireMlpPolicy) for a set-network (fleet) checkpoint.
 std::vector<std::unique_ptr<Controller>> makeControllers(const scenario::Scenario& scenario,
                                                          const World& world);
 

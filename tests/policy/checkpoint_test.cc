@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -293,6 +294,139 @@ TEST_F(CheckpointTest, LayoutAndRoundsRoundTrip) {
   const Checkpoint d = loadCheckpoint(path("e.ckpt"));
   EXPECT_EQ(d.layout, ObservationLayout::kEgo);
   EXPECT_EQ(d.provenance.rounds, c.provenance.rounds);
+}
+
+// A fleet checkpoint: set-network policy and value over own 5 + 3 slots x 4.
+Checkpoint setSample() {
+  Checkpoint c;
+  c.role = PolicyRole::kHero;
+  c.layout = ObservationLayout::kEgo;
+  c.set_policy = IntruderSetNet<float>::orthogonal({5, 4, 3, 8, 6, {16, 8}, 6}, 1.4, 0.01, 3);
+  c.set_value = IntruderSetNet<float>::orthogonal({5, 4, 3, 6, 4, {12}, 1}, 1.4, 1.0, 4);
+  c.set_policy->params()[1] = 0.375f;
+  c.normalizer = Normalizer(17);
+  c.normalizer.update(std::vector<float>(17, 2.0f));
+  c.provenance.phase = "fleet";
+  c.provenance.created_utc = "2026-01-01T00:00:00Z";
+  ResumeState r;
+  r.policy_adam = {9, std::vector<float>(c.set_policy->numParams(), 0.5f),
+                   std::vector<float>(c.set_policy->numParams(), 0.25f)};
+  r.value_adam = {9, std::vector<float>(c.set_value->numParams(), 0.125f),
+                  std::vector<float>(c.set_value->numParams(), 2.0f)};
+  r.rng_state = "4 5 6";
+  c.resume = r;
+  return c;
+}
+
+TEST_F(CheckpointTest, SetNetworkRoundTrip) {
+  const Checkpoint c = setSample();
+  EXPECT_TRUE(c.isSetNetwork());
+  EXPECT_FALSE(sample().isSetNetwork());
+  saveCheckpoint(path("fleet.ckpt"), c);
+  const Checkpoint d = loadCheckpoint(path("fleet.ckpt"));
+  ASSERT_TRUE(d.isSetNetwork());
+  EXPECT_EQ(d.policy.numLayers(), 0);
+  EXPECT_EQ(d.obsDim(), 17);
+  EXPECT_EQ(d.actDim(), 6);
+  EXPECT_EQ(d.layout, ObservationLayout::kEgo);
+  ASSERT_EQ(d.set_policy->shape(), c.set_policy->shape());
+  ASSERT_EQ(d.set_value->shape(), c.set_value->shape());
+  EXPECT_TRUE(std::equal(d.set_policy->params().begin(), d.set_policy->params().end(),
+                         c.set_policy->params().begin()));
+  EXPECT_TRUE(std::equal(d.set_value->params().begin(), d.set_value->params().end(),
+                         c.set_value->params().begin()));
+  Eigen::MatrixXf in = Eigen::MatrixXf::Random(17, 4);
+  Eigen::MatrixXf mask(3, 4);
+  mask << 1, 0, 1, 0, 1, 1, 0, 0, 0, 1, 1, 0;
+  IntruderSetNet<float>::BatchCache a, b;
+  EXPECT_EQ(d.set_policy->forwardBatch(in, mask, a), c.set_policy->forwardBatch(in, mask, b));
+  ASSERT_TRUE(d.resume.has_value());
+  EXPECT_EQ(d.resume->policy_adam.step, 9u);
+  EXPECT_TRUE(d.resume->policy_adam.m == c.resume->policy_adam.m);
+  EXPECT_TRUE(d.resume->value_adam.v == c.resume->value_adam.v);
+  EXPECT_EQ(d.resume->rng_state, "4 5 6");
+  EXPECT_TRUE(serializeCheckpoint(c) == serializeCheckpoint(d));
+}
+
+TEST_F(CheckpointTest, InconsistentSetNetworksAreRejected) {
+  const auto expectInvalid = [](const Checkpoint& c, const std::string& what) {
+    try {
+      validateCheckpoint(c);
+      ADD_FAILURE() << "accepted: " << what;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_THAT(e.what(), HasSubstr(what));
+    }
+  };
+  Checkpoint c = setSample();
+  c.set_value.reset();
+  expectInvalid(c, "has no set_value network");
+  c = setSample();
+  c.policy = sample().policy;
+  expectInvalid(c, "holds both MLP and set networks");
+  c = setSample();
+  c.set_value = IntruderSetNet<float>({5, 4, 3, 6, 4, {12}, 2});
+  expectInvalid(c, "set value network outputs 2 values");
+  c = setSample();
+  c.set_value = IntruderSetNet<float>({5, 4, 4, 6, 4, {12}, 1});
+  expectInvalid(c, "set value network reads own 5 + 4 x 4, set policy reads own 5 + 3 x 4");
+  c = setSample();
+  c.normalizer = Normalizer(16);
+  expectInvalid(c, "normalizer has 16 features, obs_dim is 17");
+  c = setSample();
+  c.resume->value_adam.m.pop_back();
+  expectInvalid(c, "value Adam moments have");
+  c = setSample();
+  c.set_policy->params()[3] = NAN;
+  expectInvalid(c, "set policy contains a non-finite number");
+}
+
+TEST_F(CheckpointTest, CorruptedSetNetworkPayloadsAreRejected) {
+  const std::string good = serializeCheckpoint(setSample());
+  EXPECT_NO_THROW(parseCheckpoint(rewrap(payloadOf(good)), "ok"));
+  const auto expectInvalid = [](const Payload& p, const std::string& what) {
+    try {
+      parseCheckpoint(rewrap(p), "fleet.ckpt");
+      ADD_FAILURE() << "accepted: " << what;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_THAT(e.what(), HasSubstr("fleet.ckpt"));
+      EXPECT_THAT(e.what(), HasSubstr(what));
+    }
+  };
+  Payload p = payloadOf(good);
+  p.clear_set_policy();
+  expectInvalid(p, "has no set_policy network");
+  p = payloadOf(good);
+  *p.mutable_policy() = payloadOf(serializeCheckpoint(sample())).policy();
+  expectInvalid(p, "holds both MLP and set networks");
+  p = payloadOf(good);
+  p.mutable_set_policy()->set_own_dim(6);
+  expectInvalid(p, "set policy attention has sizes {13, 6, 1}, expected {14, hidden, 1}");
+  p = payloadOf(good);
+  p.mutable_set_value()->set_intruder_dim(5);
+  expectInvalid(p, "set value encoder has sizes {4, 6, 6}, expected {5, embed, embed}");
+  p = payloadOf(good);
+  p.mutable_set_policy()->set_max_intruders(0);
+  expectInvalid(p, "set policy has own_dim 5, intruder_dim 4, max_intruders 0");
+  p = payloadOf(good);
+  p.mutable_set_policy()->mutable_trunk()->mutable_layers(0)->set_weights(2, INFINITY);
+  expectInvalid(p, "set policy trunk layer 0 contains a non-finite number");
+  p = payloadOf(good);
+  p.set_obs_dim(18);
+  expectInvalid(p, "policy input 17 != obs_dim 18");
+  p = payloadOf(good);
+  p.mutable_resume()->mutable_policy_adam()->mutable_flat_second_moment()->RemoveLast();
+  expectInvalid(p, "policy Adam flat moments have");
+}
+
+TEST_F(CheckpointTest, RequireMlpPolicyNamesSetNetworks) {
+  EXPECT_NO_THROW(requireMlpPolicy(sample(), "hero.ckpt"));
+  try {
+    requireMlpPolicy(setSample(), "fleet.ckpt");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(),
+                 "fleet.ckpt is a set-network (fleet) policy; this command needs an MLP policy");
+  }
 }
 
 }  // namespace

@@ -13,6 +13,7 @@ policy::Checkpoint loadRoleCheckpoint(const std::string& path, policy::PolicyRol
     throw std::invalid_argument(fmt::format("{} policy not found: {} ({})", what, path, hint));
   }
   policy::Checkpoint ck = policy::loadCheckpoint(path);
+  policy::requireMlpPolicy(ck, path);
   if (ck.role != role) {
     throw std::invalid_argument(fmt::format("{}: not a checkpoint of the {} role", path, what));
   }

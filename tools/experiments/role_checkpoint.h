@@ -10,8 +10,9 @@ namespace utm::experiments {
 
 /// Loads checkpoint `path` and checks that it is of `role`. Throws std::invalid_argument
 /// "<what> policy not found: <path> (<hint>)" when the file does not exist and
-/// "<path>: not a checkpoint of the <what> role" for another role; loadCheckpoint's errors
-/// otherwise. `what` names the role in messages ("Hero"), `hint` says how to do without.
+/// "<path>: not a checkpoint of the <what> role" for another role, requireMlpPolicy()'s error
+/// for a set-network (fleet) checkpoint; loadCheckpoint's errors otherwise. `what` names the role
+/// in messages ("Hero"), `hint` says how to do without.
 policy::Checkpoint loadRoleCheckpoint(const std::string& path, policy::PolicyRole role,
                                       const char* what, const char* hint);
 
