@@ -24,6 +24,8 @@ void SeparationMetrics::Reserve(std::size_t num_flights) {
   flights_.resize(num_flights);
   prev_geofence_.resize(num_flights, 0);
   los_stamp_.resize(num_flights, 0);
+  degree_stamp_.resize(num_flights, 0);
+  degree_.resize(num_flights, 0);
 }
 
 void SeparationMetrics::CloseLossEvent(const PairState& s) {
@@ -64,6 +66,17 @@ void SeparationMetrics::Step(std::span<const PairEncounter> encounters, double d
     const std::uint8_t entered = e.flags & static_cast<std::uint8_t>(~before);
     FlightMetrics& a = flights_[static_cast<std::size_t>(e.i)];
     FlightMetrics& b = flights_[static_cast<std::size_t>(e.j)];
+    if (e.conflict()) {
+      for (const std::int32_t f : {e.i, e.j}) {
+        const auto fi = static_cast<std::size_t>(f);
+        if (degree_stamp_[fi] != stamp) {
+          degree_stamp_[fi] = stamp;
+          degree_[fi] = 0;
+        }
+        flights_[fi].max_conflict_degree =
+            std::max(flights_[fi].max_conflict_degree, ++degree_[fi]);
+      }
+    }
     if ((entered & encounter_flag::kConflict) != 0) {
       ++run_.conflicts;
       ++a.conflicts;
@@ -134,6 +147,7 @@ void SeparationMetrics::EndFlight(std::size_t flight, const FlightResult& result
   f.reached_goal = result.reached_goal;
   f.flown_length_m = result.flown_length_m;
   f.nominal_length_m = result.nominal_length_m;
+  f.nominal_time_s = result.nominal_time_s;
   f.path_efficiency = (std::isfinite(result.nominal_length_m) && result.nominal_length_m > 0.0)
                           ? result.flown_length_m / result.nominal_length_m
                           : kNaN;
@@ -151,11 +165,13 @@ RunMetrics SeparationMetrics::Summary() const {
       m.conflicts > 0 ? 1.0 - static_cast<double>(m.loss_events) / static_cast<double>(m.conflicts)
                       : 1.0;
   m.flights = static_cast<std::int64_t>(flights_.size());
-  double eff_sum = 0.0, delay_sum = 0.0;
+  double eff_sum = 0.0, delay_sum = 0.0, nominal_sum = 0.0;
   std::int64_t eff_n = 0, delay_n = 0;
   for (const FlightMetrics& f : flights_) {
     m.geofence_violations += f.geofence_violations;
     m.los_flight_time_s += f.los_time_s;
+    if (f.conflicts > 0) ++m.conflict_flights;
+    if (f.max_conflict_degree >= 2) ++m.multi_conflict_flights;
     if (!f.ended) continue;
     ++m.flights_ended;
     if (!f.reached_goal) continue;
@@ -166,6 +182,7 @@ RunMetrics SeparationMetrics::Summary() const {
     }
     if (std::isfinite(f.delay_s)) {
       delay_sum += f.delay_s;
+      nominal_sum += f.nominal_time_s;
       ++delay_n;
     }
   }
@@ -174,7 +191,13 @@ RunMetrics SeparationMetrics::Summary() const {
                     : 0.0;
   m.mean_path_efficiency = eff_n > 0 ? eff_sum / static_cast<double>(eff_n) : kNaN;
   m.mean_delay_s = delay_n > 0 ? delay_sum / static_cast<double>(delay_n) : kNaN;
+  m.mean_nominal_time_s = delay_n > 0 ? nominal_sum / static_cast<double>(delay_n) : kNaN;
   return m;
+}
+
+EventTotals SeparationMetrics::Totals() const {
+  return {run_.steps,       run_.collisions, run_.nmac_events,
+          run_.loss_events, run_.conflicts,  run_.los_pair_time_s};
 }
 
 }  // namespace utm

@@ -29,18 +29,22 @@ struct FlightResult {
 
 /// Per-flight metrics.
 struct FlightMetrics {
-  int conflicts = 0;              ///< conflict events involving this flight
-  int loss_events = 0;            ///< LoS events involving this flight
-  int nmac_events = 0;            ///< NMAC events involving this flight
-  int collisions = 0;             ///< collision events involving this flight
-  int geofence_violations = 0;    ///< geofence violation events of this flight
-  double los_time_s = 0.0;        ///< time in LoS with at least one other drone [s]
-  double geofence_time_s = 0.0;   ///< time flagged outside the geofence [s]
-  double max_severity = 0.0;      ///< largest intrusion severity of its LoS pairs, in [0, 1]
+  int conflicts = 0;             ///< conflict events involving this flight
+  int loss_events = 0;           ///< LoS events involving this flight
+  int nmac_events = 0;           ///< NMAC events involving this flight
+  int collisions = 0;            ///< collision events involving this flight
+  int geofence_violations = 0;   ///< geofence violation events of this flight
+  double los_time_s = 0.0;       ///< time in LoS with at least one other drone [s]
+  double geofence_time_s = 0.0;  ///< time flagged outside the geofence [s]
+  double max_severity = 0.0;     ///< largest intrusion severity of its LoS pairs, in [0, 1]
+  /// Largest number of other flights this flight was in conflict with at one step, >= 0
+  /// (>= 2: a multi-aircraft conflict).
+  int max_conflict_degree = 0;
   bool ended = false;             ///< EndFlight was called
   bool reached_goal = false;      ///< from FlightResult
   double flown_length_m = 0.0;    ///< from FlightResult [m]
   double nominal_length_m = 0.0;  ///< from FlightResult [m]
+  double nominal_time_s = 0.0;    ///< from FlightResult [s]
   /// flown / nominal length (1 = flew the nominal route, > 1 longer); NaN when not ended or the
   /// nominal length is not > 0.
   double path_efficiency = std::numeric_limits<double>::quiet_NaN();
@@ -73,6 +77,24 @@ struct RunMetrics {
   /// NaN when there is none.
   double mean_path_efficiency = 0.0;
   double mean_delay_s = 0.0;  ///< mean delay over goal-reaching flights [s]; NaN when none
+  /// Mean FlightResult::nominal_time_s over the flights averaged in mean_delay_s [s]; NaN when
+  /// none.
+  double mean_nominal_time_s = 0.0;
+  std::int64_t conflict_flights = 0;  ///< flight slots with at least one conflict event
+  /// Flight slots that were at some step in conflict with >= 2 others at once
+  /// (FlightMetrics::max_conflict_degree >= 2).
+  std::int64_t multi_conflict_flights = 0;
+};
+
+/// Running event totals after the Step calls so far: the same values as the fields of
+/// Summary() with the same names, in O(1).
+struct EventTotals {
+  std::int64_t steps = 0;        ///< Step calls
+  std::int64_t collisions = 0;   ///< distinct pair entries into collision
+  std::int64_t nmac_events = 0;  ///< distinct pair entries into NMAC
+  std::int64_t loss_events = 0;  ///< distinct pair entries into LoS
+  std::int64_t conflicts = 0;    ///< distinct pair entries into conflict
+  double los_pair_time_s = 0.0;  ///< sum over steps of (pairs in LoS) x dt [pair s]
 };
 
 /// Accumulates the metrics of one run. Feed every step's detector output in step order.
@@ -101,6 +123,8 @@ class SeparationMetrics {
 
   /// Metrics of the run so far (LoS events still open count with their peak so far).
   RunMetrics Summary() const;
+  /// Event totals so far (O(1), for per-step series; see EventTotals).
+  EventTotals Totals() const;
   /// Number of flight slots.
   std::size_t num_flights() const { return flights_.size(); }
   /// Per-flight metrics; flight < num_flights().
@@ -116,7 +140,9 @@ class SeparationMetrics {
 
   std::vector<FlightMetrics> flights_;
   std::vector<std::uint8_t> prev_geofence_;
-  std::vector<std::uint64_t> los_stamp_;  // last step index a flight got LoS time (+1)
+  std::vector<std::uint64_t> los_stamp_;     // last step index a flight got LoS time (+1)
+  std::vector<std::uint64_t> degree_stamp_;  // last step index a flight's degree_ was counted
+  std::vector<int> degree_;                  // conflicts of a flight at step degree_stamp_
   std::vector<PairState> prev_, cur_;
   RunMetrics run_;
   double closed_severity_sum_ = 0.0;

@@ -241,11 +241,49 @@ TEST(SeparationMetricsTest, GoalRatePathEfficiencyAndDelay) {
   EXPECT_DOUBLE_EQ(m.flight(2).path_efficiency, 0.3);
   EXPECT_DOUBLE_EQ(r.mean_path_efficiency, 1.1);
   EXPECT_DOUBLE_EQ(r.mean_delay_s, 1.5);
+  EXPECT_DOUBLE_EQ(r.mean_nominal_time_s, 16.0);  // of the goal-reaching flights 0 and 1
+  EXPECT_DOUBLE_EQ(m.flight(2).nominal_time_s, 16.0);
   EXPECT_TRUE(std::isnan(m.flight(3).delay_s));
   m.EndFlight(3, {true, 50.0, 0.0, 10.0, 10.0});  // no nominal length: efficiency undefined
   EXPECT_TRUE(std::isnan(m.flight(3).path_efficiency));
   EXPECT_DOUBLE_EQ(m.Summary().mean_path_efficiency, 1.1);
   EXPECT_DOUBLE_EQ(m.Summary().goal_rate, 0.75);
+  EXPECT_DOUBLE_EQ(m.Summary().mean_nominal_time_s, 14.0);  // (16 + 16 + 10) / 3
+}
+
+TEST(SeparationMetricsTest, MultiAircraftConflictsCountSimultaneousPartners) {
+  SeparationMetrics m(5);
+  // Step 1: 0-1 and 0-2 in conflict at once: flight 0 has degree 2, flights 1 and 2 degree 1.
+  m.Step(std::vector<PairEncounter>{Enc(0, 1, kC), Enc(0, 2, kC)}, 0.1);
+  // Step 2: 3-4 in conflict, and a pair with no conflict flag (not counted).
+  m.Step(std::vector<PairEncounter>{Enc(1, 2, 0), Enc(3, 4, kC)}, 0.1);
+  // Step 3: 3 with one other at a time only, although over two steps it met two.
+  m.Step(std::vector<PairEncounter>{Enc(2, 3, kC)}, 0.1);
+  EXPECT_EQ(m.flight(0).max_conflict_degree, 2);
+  EXPECT_EQ(m.flight(1).max_conflict_degree, 1);
+  EXPECT_EQ(m.flight(3).max_conflict_degree, 1);
+  const RunMetrics r = m.Summary();
+  EXPECT_EQ(r.conflict_flights, 5);
+  EXPECT_EQ(r.multi_conflict_flights, 1);
+}
+
+TEST(SeparationMetricsTest, TotalsMatchTheSummary) {
+  SeparationMetrics m(3);
+  m.Step(std::vector<PairEncounter>{Enc(0, 1, kL, 0.2), Enc(1, 2, kC)}, 0.5);
+  const EventTotals early = m.Totals();
+  m.Step(std::vector<PairEncounter>{Enc(0, 1, kX, 0.9), Enc(1, 2, kN, 0.4)}, 0.5);
+  const EventTotals t = m.Totals();
+  const RunMetrics r = m.Summary();
+  EXPECT_EQ(early.steps, 1);
+  EXPECT_EQ(early.loss_events, 1);
+  EXPECT_EQ(t.steps, r.steps);
+  EXPECT_EQ(t.conflicts, r.conflicts);
+  EXPECT_EQ(t.loss_events, r.loss_events);
+  EXPECT_EQ(t.nmac_events, r.nmac_events);
+  EXPECT_EQ(t.collisions, r.collisions);
+  EXPECT_DOUBLE_EQ(t.los_pair_time_s, r.los_pair_time_s);
+  EXPECT_EQ(t.loss_events, 2);
+  EXPECT_DOUBLE_EQ(t.los_pair_time_s, 1.5);
 }
 
 }  // namespace
