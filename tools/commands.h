@@ -41,5 +41,7 @@ void addSweepCommand(CLI::App& app, int& exit_code);
 /// `utm regress DIR [--update --reason TEXT]`: batch scenario regression against golden metrics
 /// and invariants
 void addRegressCommand(CLI::App& app, int& exit_code);
+/// `utm generate-corridor --seed N [--kind box|tube|any] [--flights N] --out FILE.pbtxt`
+void addGenerateCorridorCommand(CLI::App& app, int& exit_code);
 
 }  // namespace utm::tools

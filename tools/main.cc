@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   utm::tools::addFleetBenchCommand(app, exit_code);
   utm::tools::addSweepCommand(app, exit_code);
   utm::tools::addRegressCommand(app, exit_code);
+  utm::tools::addGenerateCorridorCommand(app, exit_code);
   utm::tools::setCommandLine(argc, argv);
   try {
     app.parse(argc, argv);
