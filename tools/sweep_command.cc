@@ -1,16 +1,22 @@
-// `utm sweep CORRIDOR --densities LIST [--seeds N] [--controller hero|mvp|mvp-moves|orca|none]...
-// --out DIR [--json] [--threads N] [--policy FILE] [--interceptor policy|pursuit]
-// [--adversary-policy FILE]`: runs every density x seed x controller of a corridor
+// `utm sweep CORRIDOR (--densities LIST | --protocol standard) [--seeds N]
+// [--controller hero|mvp|mvp-moves|orca|none]... --out DIR [--json] [--threads N]
+// [--policy FILE] [--interceptor policy|pursuit] [--adversary-policy FILE]
+// [--steady-fraction F]`: runs every density x seed x controller of a corridor
 // (tools/experiments/sweep.h; interceptors fly the Adversary policy by default,
 // policy::InterceptorMode), writes DIR/sweep.csv and DIR/sweep.json (every metric per density
-// and controller, mean over seeds, with the XAI scores per density), DIR/sweep_parameters.csv
-// (each controller's parameters, also in sweep.json) and PNG plots through tools/plot_sweep.py.
+// and controller, mean over seeds and 95 % interval, with the XAI scores per density; the JSON
+// also every run), DIR/sweep_runs.csv (every run), DIR/sweep_parameters.csv (each controller's
+// parameters, also in sweep.json), DIR/report.md (who wins where,
+// tools/experiments/sweep_report.h) and PNG plots through tools/plot_sweep.py. --protocol
+// standard presets densities, seeds and controllers (experiments::standardProtocol); explicit
+// flags override it.
 #include <fmt/format.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -18,6 +24,7 @@
 #include "scenarios/scenario_error.h"
 #include "tools/commands.h"
 #include "tools/experiments/sweep.h"
+#include "tools/experiments/sweep_report.h"
 #include "tools/kind_hint.h"
 
 namespace utm::tools {
@@ -28,6 +35,8 @@ namespace fs = std::filesystem;
 struct SweepOptions {
   experiments::SweepConfig config;
   std::vector<std::string> controllers;
+  std::string protocol;                ///< "" or "standard"
+  int seeds = 0;                       ///< --seeds; 0: not given (the protocol's, else 1)
   std::string interceptor = "policy";  ///< policy::InterceptorMode name
   std::string out;
   bool json = false;
@@ -56,8 +65,17 @@ void plot(const fs::path& csv, const std::string& out) {
 }
 
 int runSweep(SweepOptions& o) {
-  for (const std::string& c : o.controllers) {
-    o.config.modes.push_back(policy::parseAvoidanceMode(c));
+  experiments::SweepConfig& c = o.config;
+  if (!o.protocol.empty()) {
+    const experiments::SweepConfig preset = experiments::standardProtocol(c.corridor);
+    if (c.densities.empty()) c.densities = preset.densities;
+    if (o.seeds == 0) o.seeds = preset.seeds;
+    if (o.controllers.empty()) c.modes = preset.modes;
+  }
+  if (c.densities.empty()) throw std::invalid_argument("--densities or --protocol is required");
+  c.seeds = o.seeds > 0 ? o.seeds : 1;
+  for (const std::string& name : o.controllers) {
+    c.modes.push_back(policy::parseAvoidanceMode(name));
   }
   o.config.interceptors = policy::parseInterceptorMode(o.interceptor);
   const experiments::SweepResult result = experiments::runSweep(o.config, printJob);
@@ -68,8 +86,16 @@ int runSweep(SweepOptions& o) {
     experiments::writeSweepCsv(result, f);
   }
   {
+    std::ofstream f(fs::path(o.out) / "sweep_runs.csv");
+    experiments::writeSweepRunsCsv(result, f);
+  }
+  {
     std::ofstream f(fs::path(o.out) / "sweep_parameters.csv");
     experiments::writeSweepParametersCsv(result, f);
+  }
+  {
+    std::ofstream f(fs::path(o.out) / "report.md");
+    experiments::writeSweepReport(result, f);
   }
   const nlohmann::json table = experiments::sweepJson(result);
   std::ofstream(fs::path(o.out) / "sweep.json") << table.dump(2) << "\n";
@@ -77,7 +103,8 @@ int runSweep(SweepOptions& o) {
   if (o.json)
     std::cout << table.dump(2) << "\n";
   else
-    std::cout << "wrote " << csv.string() << ", sweep_parameters.csv and sweep.json\n";
+    std::cout << "wrote " << csv.string()
+              << ", sweep_runs.csv, sweep_parameters.csv, sweep.json and report.md\n";
   return kExitOk;
 }
 
@@ -88,13 +115,23 @@ void addSweepCommand(CLI::App& app, int& exit_code) {
   experiments::SweepConfig& c = o->config;
   CLI::App* cmd = app.add_subcommand("sweep", "Density sweep of a corridor per controller");
   cmd->add_option("corridor", c.corridor, "corridor file (.pbtxt)")->required();
-  cmd->add_option("--densities", c.densities, "flights per run (comma list)")
-      ->delimiter(',')
-      ->required();
-  cmd->add_option("--seeds", c.seeds, "seeds per density")->check(CLI::PositiveNumber);
+  cmd->add_option("--densities", c.densities,
+                  "flights per run (comma list; required without --protocol)")
+      ->delimiter(',');
+  cmd->add_option("--protocol", o->protocol,
+                  "standard: densities 50,100,200,400,700,1000, 10 seeds, controllers none, mvp, "
+                  "mvp-moves, orca, hero (explicit --densities, --seeds, --controller override)")
+      ->check(CLI::IsMember({"standard"}));
+  cmd->add_option("--seeds", o->seeds, "seeds per density (default 1; 95 % intervals need >= 2)")
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--controller", o->controllers,
                   "hero, mvp (velocity commands), mvp-moves (MVP on the six moves), orca "
-                  "(ORCA-3D, velocity commands), none (repeatable; default hero, mvp, none)");
+                  "(ORCA-3D, velocity commands), none (repeatable; default hero, mvp, none; "
+                  "'none' is the domino effect reference)");
+  cmd->add_option("--steady-fraction", c.steady_fraction,
+                  "steady-state window: from the first to the last step with at least this "
+                  "fraction of the peak airborne count, in (0, 1]")
+      ->capture_default_str();
   cmd->add_option("--out", o->out, "output folder")->required();
   cmd->add_flag("--json", o->json, "print the JSON table");
   cmd->add_option("--threads", c.threads, "parallel runs")->check(CLI::PositiveNumber);
@@ -109,7 +146,8 @@ void addSweepCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--adversary-policy", c.adversary_policy,
                   "Adversary checkpoint (--interceptor policy)")
       ->capture_default_str();
-  cmd->add_option("--xai-samples", c.xai_samples, "sampled Hero decisions per run");
+  cmd->add_option("--xai-samples", c.xai_samples, "sampled Hero decisions per run")
+      ->check(CLI::Range(0, std::numeric_limits<int>::max()));
   cmd->add_flag("!--no-plots", o->plots, "skip the PNG plots");
   cmd->callback([o, &exit_code] {
     try {

@@ -14,6 +14,7 @@
 #include "scenarios/corridor_builder.h"
 #include "scenarios/corridor_loader.h"
 #include "tools/experiments/role_checkpoint.h"
+#include "tools/experiments/sweep_window.h"
 #include "utm/feature_schema.h"
 #include "xai/consistency.h"
 #include "xai/decision.h"
@@ -24,11 +25,14 @@
 namespace utm::experiments {
 namespace {
 
+constexpr double kNaN = NAN;
+
 struct Job {
   int density_index = 0;
   int seed = 0;
   policy::AvoidanceMode mode = policy::AvoidanceMode::kNone;
   policy::FleetRunResult result;
+  std::vector<std::pair<std::string, double>> metrics;  ///< metricList of the run
   std::vector<xai::Decision> decisions;  ///< sampled Hero decisions (episode = flight slot)
 };
 
@@ -70,9 +74,18 @@ XaiScores score(const xai::MlpPolicyModel& model, std::vector<xai::Decision> dec
   return s;
 }
 
-// Every metric of a run, by name, in CSV column order.
-std::vector<std::pair<std::string, double>> metricList(const policy::FleetRunResult& r) {
+// a / b, NaN when b is not > 0.
+double ratio(double a, double b) { return b > 0.0 ? a / b : kNaN; }
+
+// Every metric of a run, by name, in CSV column order (sweepMetricNames); "dep" is NaN here and
+// filled in once the "none" run of the same density and seed is known.
+std::vector<std::pair<std::string, double>> metricList(const policy::FleetRunResult& r,
+                                                       const SteadyStateRecorder& rec,
+                                                       double steady_fraction) {
   const RunMetrics& m = r.metrics;
+  const double flights = double(m.flights_ended);
+  const double fh = rec.flightHours();
+  const SteadyWindowMetrics w = rec.window(steady_fraction);
   return {
       {"drones", double(r.drones)},
       {"peak_airborne", double(r.peak_airborne)},
@@ -93,12 +106,82 @@ std::vector<std::pair<std::string, double>> metricList(const policy::FleetRunRes
       {"mean_path_efficiency", m.mean_path_efficiency},
       {"mean_delay_s", m.mean_delay_s},
       {"collisions_per_flight", m.flights_ended > 0 ? double(m.collisions) / m.flights_ended : 0.0},
-      {"los_per_flight", m.flights_ended > 0 ? double(m.loss_events) / m.flights_ended : 0.0}};
+      {"los_per_flight", m.flights_ended > 0 ? double(m.loss_events) / m.flights_ended : 0.0},
+      {"flight_hours", fh},
+      {"nmac_per_flight", ratio(double(m.nmac_events), flights)},
+      {"conflicts_per_flight", ratio(double(m.conflicts), flights)},
+      {"los_time_per_flight_s", ratio(m.los_pair_time_s, flights)},
+      {"collisions_per_flight_hour", ratio(double(m.collisions), fh)},
+      {"los_per_flight_hour", ratio(double(m.loss_events), fh)},
+      {"nmac_per_flight_hour", ratio(double(m.nmac_events), fh)},
+      {"conflicts_per_flight_hour", ratio(double(m.conflicts), fh)},
+      {"los_time_per_flight_hour_s", ratio(m.los_pair_time_s, fh)},
+      {"multi_conflict_share",
+       m.conflict_flights > 0 ? double(m.multi_conflict_flights) / m.conflict_flights : 0.0},
+      {"extra_path_pct", 100.0 * (m.mean_path_efficiency - 1.0)},
+      {"delay_pct", 100.0 * ratio(m.mean_delay_s, m.mean_nominal_time_s)},
+      {"dep", kNaN},
+      {"steady_first_step", double(w.first_step)},
+      {"steady_last_step", double(w.last_step)},
+      {"steady_time_s", w.time_s},
+      {"steady_flight_hours", w.flight_hours},
+      {"steady_collisions", double(w.collisions)},
+      {"steady_nmac_events", double(w.nmac_events)},
+      {"steady_loss_events", double(w.loss_events)},
+      {"steady_conflicts", double(w.conflicts)},
+      {"steady_los_pair_time_s", w.los_pair_time_s},
+      {"steady_intrusion_prevention_rate",
+       w.conflicts > 0 ? 1.0 - double(w.loss_events) / double(w.conflicts) : 1.0},
+      {"steady_collisions_per_flight_hour", ratio(double(w.collisions), w.flight_hours)},
+      {"steady_los_per_flight_hour", ratio(double(w.loss_events), w.flight_hours)},
+      {"steady_nmac_per_flight_hour", ratio(double(w.nmac_events), w.flight_hours)},
+      {"steady_conflicts_per_flight_hour", ratio(double(w.conflicts), w.flight_hours)},
+      {"steady_los_time_per_flight_hour_s", ratio(w.los_pair_time_s, w.flight_hours)},
+      {"steady_flights_ended", double(w.flights_ended)},
+      {"steady_goal_rate", ratio(double(w.goals_reached), double(w.flights_ended))},
+      {"steady_extra_path_pct", 100.0 * (w.mean_path_efficiency - 1.0)},
+      {"steady_delay_pct", 100.0 * ratio(w.mean_delay_s, w.mean_nominal_time_s)}};
+}
+
+// Index of the named metric in metricList's order.
+std::size_t metricIndex(const std::string& name) {
+  const auto& names = sweepMetricNames();
+  return static_cast<std::size_t>(std::find(names.begin(), names.end(), name) - names.begin());
 }
 
 nlohmann::json finiteOrNull(double v) { return std::isfinite(v) ? nlohmann::json(v) : nullptr; }
 
+// An interval bound for the CSV: empty when undefined.
+std::string csvValue(double v) { return std::isfinite(v) ? fmt::format("{:.10g}", v) : ""; }
+
 }  // namespace
+
+SweepConfig standardProtocol(const std::string& corridor) {
+  SweepConfig c;
+  c.corridor = corridor;
+  c.densities = {50, 100, 200, 400, 700, 1000};
+  c.seeds = 10;
+  c.modes = {policy::AvoidanceMode::kNone, policy::AvoidanceMode::kMvp,
+             policy::AvoidanceMode::kMvpMoves, policy::AvoidanceMode::kOrca,
+             policy::AvoidanceMode::kHero};
+  return c;
+}
+
+const std::vector<std::string>& sweepMetricNames() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n;
+    for (const auto& [k, v] : metricList({}, {}, 1.0)) n.push_back(k);
+    return n;
+  }();
+  return names;
+}
+
+const MeanInterval& SweepRow::metric(const std::string& name) const {
+  for (const auto& [k, v] : metrics) {
+    if (k == name) return v;
+  }
+  throw std::out_of_range("no sweep metric " + name);
+}
 
 SweepResult runSweep(const SweepConfig& config,
                      const std::function<void(const SweepJobReport&)>& on_job) {
@@ -110,6 +193,10 @@ SweepResult runSweep(const SweepConfig& config,
     if (d < 1) throw std::invalid_argument("density " + std::to_string(d) + " < 1");
   }
   if (o.seeds < 1) throw std::invalid_argument("seeds < 1");
+  if (o.threads < 1) throw std::invalid_argument("threads < 1");
+  if (!(o.steady_fraction > 0.0 && o.steady_fraction <= 1.0)) {
+    throw std::invalid_argument(fmt::format("steady fraction {} not in (0, 1]", o.steady_fraction));
+  }
   if (o.modes.empty()) {
     o.modes = {policy::AvoidanceMode::kHero, policy::AvoidanceMode::kMvp,
                policy::AvoidanceMode::kNone};
@@ -144,7 +231,7 @@ SweepResult runSweep(const SweepConfig& config,
       co.flights = o.densities[d];
       fleets[d * o.seeds + s] =
           scenario::buildCorridorFleet(corridor, corridor.seed() + s, co, o.corridor);
-      for (const auto m : o.modes) jobs.push_back({d, s, m, {}, {}});
+      for (const auto m : o.modes) jobs.push_back({d, s, m, {}, {}, {}});
     }
   }
   for (const auto m : o.modes)
@@ -155,16 +242,18 @@ SweepResult runSweep(const SweepConfig& config,
     for (std::size_t k; (k = next.fetch_add(1)) < jobs.size();) {
       Job& j = jobs[k];
       const Fleet& f = fleets[j.density_index * o.seeds + j.seed];
-      policy::FleetStepHook hook;
-      if (j.mode == policy::AvoidanceMode::kHero) {
-        // Episode ids unique over the jobs pooled per (density, controller).
-        const int base = static_cast<int>(k) * f.size();
-        hook = [&, base](const FleetSim& sim, const policy::FleetController& c) {
-          sampleDecisions(c, sim.state().step, o.xai_samples, base, j.decisions);
-        };
-      }
+      SteadyStateRecorder recorder;
+      const bool sample = j.mode == policy::AvoidanceMode::kHero;
+      // Episode ids unique over the jobs pooled per (density, controller).
+      const int base = static_cast<int>(k) * f.size();
+      const policy::FleetStepHook hook = [&, base](const FleetSim& sim,
+                                                   const policy::FleetController& c) {
+        recorder.record(sim);
+        if (sample) sampleDecisions(c, sim.state().step, o.xai_samples, base, j.decisions);
+      };
       j.result = policy::runFleet(f, j.mode, hero.get(), deriveSeed(corridor.seed(), j.seed), hook,
                                   DetectionMode::kGrid, o.interceptors, adversary.get());
+      j.metrics = metricList(j.result, recorder, o.steady_fraction);
       const std::size_t n = ++done;
       if (on_job) {
         std::lock_guard<std::mutex> lock(report_mutex);
@@ -176,24 +265,38 @@ SweepResult runSweep(const SweepConfig& config,
   for (int t = 0; t < std::max(1, o.threads); ++t) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
 
-  // Aggregate: mean over seeds per (density, controller); XAI pooled over seeds.
+  // Domino effect parameter: (conflicts - conflicts of "none") / conflicts of "none", on the
+  // same fleet and seed; jobs are ordered (density, seed, controller).
+  const auto none = std::find(o.modes.begin(), o.modes.end(), policy::AvoidanceMode::kNone);
+  res.dep_reference = none != o.modes.end();
+  if (res.dep_reference) {
+    const std::size_t nm = o.modes.size(), none_at = none - o.modes.begin();
+    const std::size_t conflicts = metricIndex("conflicts"), dep = metricIndex("dep");
+    for (std::size_t k = 0; k < jobs.size(); ++k) {
+      const double ref = jobs[k - k % nm + none_at].metrics[conflicts].second;
+      jobs[k].metrics[dep].second = ratio(jobs[k].metrics[conflicts].second - ref, ref);
+    }
+  }
+
+  // Aggregate: mean and interval over seeds per (density, controller); XAI pooled over seeds.
+  for (const Job& j : jobs) {
+    res.runs.push_back({o.densities[j.density_index], j.seed, j.mode, j.metrics});
+  }
   for (int d = 0; d < nd; ++d) {
     for (const auto m : o.modes) {
       SweepRow row;
       row.density = o.densities[d];
       row.mode = m;
+      std::vector<std::vector<double>> samples(sweepMetricNames().size());
       std::vector<xai::Decision> pooled;
       for (const Job& j : jobs) {
         if (j.density_index != d || j.mode != m) continue;
-        const auto list = metricList(j.result);
-        if (row.metrics.empty()) {
-          row.metrics = list;
-          for (auto& [k, v] : row.metrics) v = 0;
-        }
-        for (std::size_t i = 0; i < list.size(); ++i) {
-          row.metrics[i].second += list[i].second / o.seeds;
-        }
+        for (std::size_t i = 0; i < j.metrics.size(); ++i)
+          samples[i].push_back(j.metrics[i].second);
         pooled.insert(pooled.end(), j.decisions.begin(), j.decisions.end());
+      }
+      for (std::size_t i = 0; i < samples.size(); ++i) {
+        row.metrics.emplace_back(sweepMetricNames()[i], meanInterval(samples[i]));
       }
       if (m == policy::AvoidanceMode::kHero) row.xai = score(*hero_model, std::move(pooled));
       res.rows.push_back(std::move(row));
@@ -207,17 +310,31 @@ void writeSweepCsv(const SweepResult& result, std::ostream& out) {
     const SweepRow& row = result.rows[r];
     if (r == 0) {
       out << "density,controller";
-      for (const auto& [k, v] : row.metrics) out << "," << k;
+      for (const auto& [k, v] : row.metrics) out << "," << k << "," << k << "_lo," << k << "_hi";
       out << ",xai_decisions,decision_transparency,attribution_consistency\n";
     }
     out << row.density << "," << policy::avoidanceModeName(row.mode);
-    for (const auto& [k, v] : row.metrics) out << "," << fmt::format("{:.10g}", v);
+    for (const auto& [k, v] : row.metrics) {
+      out << "," << fmt::format("{:.10g}", v.mean) << "," << csvValue(v.lo) << ","
+          << csvValue(v.hi);
+    }
     if (row.mode == policy::AvoidanceMode::kHero) {
       out << "," << row.xai.decisions << "," << fmt::format("{:.6g}", row.xai.transparency) << ","
           << fmt::format("{:.6g}", row.xai.consistency) << "\n";
     } else {
       out << ",,,\n";
     }
+  }
+}
+
+void writeSweepRunsCsv(const SweepResult& result, std::ostream& out) {
+  out << "density,controller,seed";
+  for (const std::string& k : sweepMetricNames()) out << "," << k;
+  out << "\n";
+  for (const SweepRun& run : result.runs) {
+    out << run.density << "," << policy::avoidanceModeName(run.mode) << "," << run.seed;
+    for (const auto& [k, v] : run.metrics) out << "," << fmt::format("{:.10g}", v);
+    out << "\n";
   }
 }
 
@@ -236,6 +353,8 @@ nlohmann::json sweepJson(const SweepResult& result) {
   nlohmann::json out;
   out["corridor"] = o.corridor;
   out["seeds"] = o.seeds;
+  out["steady_fraction"] = o.steady_fraction;
+  out["dep_reference"] = result.dep_reference ? nlohmann::json("none") : nlohmann::json(nullptr);
   out["policy"] = result.hero ? o.policy : "";
   out["interceptors"] = policy::interceptorModeName(o.interceptors);
   out["adversary_policy"] = result.adversary ? o.adversary_policy : "";
@@ -248,13 +367,27 @@ nlohmann::json sweepJson(const SweepResult& result) {
     nlohmann::json row;
     row["density"] = r.density;
     row["controller"] = policy::avoidanceModeName(r.mode);
-    for (const auto& [k, v] : r.metrics) row[k] = finiteOrNull(v);
+    for (const auto& [k, v] : r.metrics) {
+      row[k] = finiteOrNull(v.mean);
+      row[k + "_ci"] = std::isfinite(v.lo) && std::isfinite(v.hi)
+                           ? nlohmann::json::array({v.lo, v.hi})
+                           : nlohmann::json(nullptr);
+    }
     if (r.mode == policy::AvoidanceMode::kHero) {
       row["xai_decisions"] = r.xai.decisions;
       row["decision_transparency"] = finiteOrNull(r.xai.transparency);
       row["attribution_consistency"] = finiteOrNull(r.xai.consistency);
     }
     out["rows"].push_back(row);
+  }
+  out["runs"] = nlohmann::json::array();
+  for (const SweepRun& run : result.runs) {
+    nlohmann::json j;
+    j["density"] = run.density;
+    j["seed"] = run.seed;
+    j["controller"] = policy::avoidanceModeName(run.mode);
+    for (const auto& [k, v] : run.metrics) j[k] = finiteOrNull(v);
+    out["runs"].push_back(j);
   }
   return out;
 }

@@ -1,6 +1,14 @@
 // Density sweep of a corridor (docs/corridors.md): every density x seed x controller of one
-// corridor file is flown, and the metrics are averaged over seeds per (density, controller),
-// with XAI scores of the Hero policy per density.
+// corridor file is flown; every run's metrics are kept (SweepResult::runs) and summarised per
+// (density, controller) as the mean over seeds with a 95 % Student t interval
+// (tools/experiments/confidence_interval.h), with XAI scores of the Hero policy per density.
+//
+// Metrics per run (sweepMetricNames() lists them in order): SeparationMetrics' whole-run values,
+// per flight (per ended flight) and per flight hour (airborne drone-hours) rates, the share of
+// conflicting drones in multi-aircraft conflicts, extra path and delay in %, the domino effect
+// parameter against the "none" run of the same density and seed (NaN without a "none"
+// controller), and the same counts and rates inside the steady-state window
+// (tools/experiments/sweep_window.h), prefixed "steady_".
 //
 // XAI scores (Hero only, on a deterministic sample of decisions: every 10th step, up to
 // xai_samples per run, drones in slot order), computed by the xai/ library as `utm explain`
@@ -22,6 +30,7 @@
 
 #include "policy/controller_parameters.h"
 #include "policy/fleet_controller.h"
+#include "tools/experiments/confidence_interval.h"
 
 namespace utm::experiments {
 
@@ -37,7 +46,13 @@ struct SweepConfig {
   /// Adversary checkpoint flown by the interceptors (InterceptorMode::kPolicy only).
   std::string adversary_policy = "policy/adversary_phase2.ckpt";
   int xai_samples = 2000;  ///< sampled Hero decisions per run, >= 0
+  /// Steady-state window level as a fraction of the run's peak airborne count, in (0, 1].
+  double steady_fraction = 0.9;
 };
+
+/// The standard protocol (`utm sweep --protocol standard`): densities 50, 100, 200, 400, 700,
+/// 1000 flights, 10 seeds, controllers none, mvp, mvp-moves, orca, hero; other fields default.
+SweepConfig standardProtocol(const std::string& corridor);
 
 /// XAI scores of one (density, Hero) row; NaN when there were too few decisions.
 struct XaiScores {
@@ -46,20 +61,39 @@ struct XaiScores {
   int decisions = 0;          ///< decisions scored
 };
 
-/// One (density, controller) row: metrics are means over the seeds.
+/// One run (density, seed, controller): every metric by name, in sweepMetricNames() order
+/// (counts, rates in [0, 1], times [s], ...; NaN where undefined).
+struct SweepRun {
+  int density = 0;
+  int seed = 0;  ///< seed index in [0, seeds) (fleet seed = corridor file seed + seed)
+  policy::AvoidanceMode mode = policy::AvoidanceMode::kNone;
+  std::vector<std::pair<std::string, double>> metrics;
+};
+
+/// One (density, controller) row: every metric's mean over the seeds and its 95 % interval.
 struct SweepRow {
   int density = 0;
   policy::AvoidanceMode mode = policy::AvoidanceMode::kNone;
-  /// Every metric by name, in CSV column order (counts, rates in [0, 1], times [s], ...).
-  std::vector<std::pair<std::string, double>> metrics;
+  /// Every metric by name, in sweepMetricNames() order.
+  std::vector<std::pair<std::string, MeanInterval>> metrics;
   XaiScores xai;  ///< kHero rows only
+
+  /// The named metric; throws std::out_of_range for an unknown name.
+  const MeanInterval& metric(const std::string& name) const;
 };
+
+/// Names of the per-run metrics, in CSV column order.
+const std::vector<std::string>& sweepMetricNames();
 
 struct SweepResult {
   SweepConfig config;          ///< the configuration that was run (modes filled in)
   bool hero = false;           ///< a Hero policy was flown (config.policy)
   bool adversary = false;      ///< interceptors flew config.adversary_policy
   std::vector<SweepRow> rows;  ///< by density (config order), then controller (config order)
+  /// Every run, by density (config order), seed, then controller (config order).
+  std::vector<SweepRun> runs;
+  /// The domino effect parameter has a reference (a kNone controller was flown).
+  bool dep_reference = false;
   /// Each controller's parameters (policy::controllerParameters on the first fleet; they come
   /// from the corridor file, so every density shares them), in config order.
   std::vector<std::pair<policy::AvoidanceMode, std::vector<policy::NamedParameter>>> parameters;
@@ -74,21 +108,28 @@ struct SweepJobReport {
 };
 
 /// Runs the sweep. `on_job` is called (serialised, from worker threads) after each run.
-/// Throws std::invalid_argument for a density < 1, seeds or threads < 1, or a missing or
-/// wrong-role checkpoint; scenario::ScenarioError for a bad corridor file.
+/// Throws std::invalid_argument for a density < 1, seeds or threads < 1, a steady fraction
+/// outside (0, 1], or a missing or wrong-role checkpoint; scenario::ScenarioError for a bad
+/// corridor file.
 SweepResult runSweep(const SweepConfig& config,
                      const std::function<void(const SweepJobReport&)>& on_job = {});
 
-/// The table as CSV: header "density,controller,<metrics>,xai_decisions,
-/// decision_transparency,attribution_consistency", one line per row.
+/// The table as CSV: header "density,controller,<m>,<m>_lo,<m>_hi for every metric m,
+/// xai_decisions,decision_transparency,attribution_consistency", one line per row; <m> is the
+/// mean over seeds, _lo/_hi its 95 % interval (empty with one seed or an undefined metric).
 void writeSweepCsv(const SweepResult& result, std::ostream& out);
+
+/// Every run as CSV: header "density,controller,seed,<metrics>", one line per run.
+void writeSweepRunsCsv(const SweepResult& result, std::ostream& out);
 
 /// The controllers' parameters as CSV: header "controller,parameter,value", one line each.
 void writeSweepParametersCsv(const SweepResult& result, std::ostream& out);
 
-/// The table as JSON: {"corridor", "seeds", "policy", "interceptors", "adversary_policy",
-/// "parameters": {<controller>: {<name>: value}}, "rows": [{"density", "controller",
-/// <metrics>, [xai fields]}]}; non-finite values are null.
+/// The table as JSON: {"corridor", "seeds", "steady_fraction", "dep_reference" ("none" or
+/// null), "policy", "interceptors", "adversary_policy", "parameters": {<controller>: {<name>:
+/// value}}, "rows": [{"density", "controller", <metric>: mean, <metric>_ci: [lo, hi] or null,
+/// [xai fields]}], "runs": [{"density", "seed", "controller", <metric>: value}]}; non-finite
+/// values are null.
 nlohmann::json sweepJson(const SweepResult& result);
 
 }  // namespace utm::experiments

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -117,6 +119,134 @@ TEST(SweepTest, OrcaRunsAndEveryControllerPublishesItsParameters) {
   writeSweepParametersCsv(r, csv);
   EXPECT_EQ(csv.str().rfind("controller,parameter,value\n", 0), 0u);
   EXPECT_NE(csv.str().find("orca,zone_radius_m,11\n"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace utm::experiments
+
+namespace utm::experiments {
+namespace {
+
+// 2 densities x 3 seeds x {none, mvp} on a small regression corridor.
+SweepConfig intervalSweep(int threads) {
+  SweepConfig c = smallSweep(threads);
+  c.densities = {6, 12};
+  c.seeds = 3;
+  c.modes = {policy::AvoidanceMode::kNone, policy::AvoidanceMode::kMvp};
+  return c;
+}
+
+TEST(SweepTest, IntervalsSummariseThePerSeedRuns) {
+  const SweepResult r = runSweep(intervalSweep(1));
+  ASSERT_EQ(r.rows.size(), 4u);
+  ASSERT_EQ(r.runs.size(), 12u);
+  EXPECT_TRUE(r.dep_reference);
+  const nlohmann::json j = sweepJson(r);
+  ASSERT_EQ(j["runs"].size(), 12u);
+  for (const SweepRow& row : r.rows) {
+    for (const auto& [name, m] : row.metrics) {
+      if (!std::isfinite(m.mean)) continue;
+      SCOPED_TRACE(name);
+      // The row's mean and interval are those of its three runs.
+      std::vector<double> v;
+      for (const SweepRun& run : r.runs) {
+        if (run.density != row.density || run.mode != row.mode) continue;
+        for (const auto& [k, x] : run.metrics) {
+          if (k == name) v.push_back(x);
+        }
+      }
+      ASSERT_EQ(v.size(), 3u);
+      const MeanInterval expect = meanInterval(v);
+      EXPECT_DOUBLE_EQ(m.mean, expect.mean);
+      EXPECT_DOUBLE_EQ(m.lo, expect.lo);
+      EXPECT_DOUBLE_EQ(m.hi, expect.hi);
+      EXPECT_LE(m.lo, m.mean);
+      EXPECT_LE(m.mean, m.hi);
+    }
+    const std::string controller = policy::avoidanceModeName(row.mode);
+    const nlohmann::json* jrow = nullptr;
+    for (const auto& x : j["rows"]) {
+      if (x["density"] == row.density && x["controller"] == controller) jrow = &x;
+    }
+    ASSERT_NE(jrow, nullptr);
+    EXPECT_DOUBLE_EQ((*jrow)["collisions"].get<double>(), row.metric("collisions").mean);
+    EXPECT_DOUBLE_EQ((*jrow)["conflicts_ci"][0].get<double>(), row.metric("conflicts").lo);
+    EXPECT_DOUBLE_EQ((*jrow)["conflicts_ci"][1].get<double>(), row.metric("conflicts").hi);
+    // Flight hours and the window.
+    EXPECT_GT(row.metric("flight_hours").mean, 0.0);
+    EXPECT_GT(row.metric("steady_flight_hours").mean, 0.0);
+    EXPECT_LE(row.metric("steady_flight_hours").mean, row.metric("flight_hours").mean);
+  }
+  for (const SweepRun& run : r.runs) {
+    std::map<std::string, double> m(run.metrics.begin(), run.metrics.end());
+    EXPECT_LE(m["steady_conflicts"], m["conflicts"]);
+    EXPECT_LE(m["steady_loss_events"], m["loss_events"]);
+    EXPECT_LE(m["steady_nmac_events"], m["nmac_events"]);
+    EXPECT_LE(m["steady_collisions"], m["collisions"]);
+    EXPECT_LE(m["steady_los_pair_time_s"], m["los_pair_time_s"] + 1e-9);
+    EXPECT_LE(m["steady_flights_ended"], m["flights_ended"]);
+    EXPECT_GT(m["flight_hours"], 0.0);
+    EXPECT_NEAR(m["collisions_per_flight_hour"] * m["flight_hours"], m["collisions"], 1e-9);
+    EXPECT_GE(m["multi_conflict_share"], 0.0);
+    EXPECT_LE(m["multi_conflict_share"], 1.0);
+    if (run.mode == policy::AvoidanceMode::kNone) {
+      ASSERT_GT(m["conflicts"], 0.0);
+      EXPECT_EQ(m["dep"], 0.0);
+    }
+  }
+  // DEP of mvp: against the none run of the same density and seed (runs: density, seed, mode).
+  for (std::size_t k = 0; k < r.runs.size(); k += 2) {
+    std::map<std::string, double> none(r.runs[k].metrics.begin(), r.runs[k].metrics.end());
+    std::map<std::string, double> mvp(r.runs[k + 1].metrics.begin(), r.runs[k + 1].metrics.end());
+    ASSERT_EQ(r.runs[k].seed, r.runs[k + 1].seed);
+    EXPECT_DOUBLE_EQ(mvp["dep"], (mvp["conflicts"] - none["conflicts"]) / none["conflicts"]);
+  }
+}
+
+TEST(SweepTest, IntervalOutputsAreIdenticalAtOneAndTwoThreads) {
+  const SweepResult one = runSweep(intervalSweep(1));
+  const SweepResult two = runSweep(intervalSweep(2));
+  EXPECT_EQ(csvOf(one), csvOf(two));
+  EXPECT_EQ(sweepJson(one).dump(), sweepJson(two).dump());
+  std::ostringstream a, b;
+  writeSweepRunsCsv(one, a);
+  writeSweepRunsCsv(two, b);
+  const std::string runs = a.str();
+  EXPECT_EQ(runs, b.str());
+  EXPECT_EQ(std::count(runs.begin(), runs.end(), '\n'), 13);  // header + 12 runs
+  const std::string csv = csvOf(one);
+  EXPECT_NE(csv.find(",collisions_per_flight,collisions_per_flight_lo,collisions_per_flight_hi,"),
+            std::string::npos);
+}
+
+TEST(SweepTest, WithoutNoneTheDominoEffectIsUndefinedAndOneSeedHasNoInterval) {
+  SweepConfig c = intervalSweep(1);
+  c.densities = {6};
+  c.seeds = 1;
+  c.modes = {policy::AvoidanceMode::kMvp};
+  const SweepResult r = runSweep(c);
+  EXPECT_FALSE(r.dep_reference);
+  EXPECT_TRUE(std::isnan(r.rows[0].metric("dep").mean));
+  EXPECT_TRUE(std::isnan(r.rows[0].metric("collisions").lo));
+  EXPECT_TRUE(std::isfinite(r.rows[0].metric("collisions").mean));
+  const nlohmann::json j = sweepJson(r);
+  EXPECT_TRUE(j["dep_reference"].is_null());
+  EXPECT_TRUE(j["rows"][0]["collisions_ci"].is_null());
+  EXPECT_NE(csvOf(r).find(",,"), std::string::npos);  // empty interval cells
+  SweepConfig bad = c;
+  bad.steady_fraction = 0.0;
+  EXPECT_THROW(runSweep(bad), std::invalid_argument);
+  bad.steady_fraction = 1.5;
+  EXPECT_THROW(runSweep(bad), std::invalid_argument);
+}
+
+TEST(SweepTest, StandardProtocolPassesAThousandFlights) {
+  const SweepConfig p = standardProtocol("x.pbtxt");
+  EXPECT_GE(p.densities.size(), 6u);
+  EXPECT_GE(p.densities.back(), 1000);
+  EXPECT_GE(p.seeds, 10);
+  EXPECT_EQ(p.modes.size(), 5u);
+  EXPECT_EQ(p.modes.front(), policy::AvoidanceMode::kNone);
 }
 
 }  // namespace
