@@ -3,7 +3,9 @@
 namespace utm::policy {
 
 std::vector<NamedParameter> controllerParameters(const Fleet& fleet, AvoidanceMode mode,
-                                                 const MvpOptions& mvp, const OrcaOptions& orca) {
+                                                 const MvpOptions& mvp, const OrcaOptions& orca,
+                                                 const IntruderObservationParams& fleet_obs,
+                                                 const FleetShield& shield) {
   const World& w = fleet.world;
   const ConflictParams& c = fleet.conflict;
   const bool velocity = velocityCommanded(mode);
@@ -47,6 +49,16 @@ std::vector<NamedParameter> controllerParameters(const Fleet& fleet, AvoidanceMo
       out.emplace_back("radius_factor", orca.radius_factor);
       break;
     }
+    case AvoidanceMode::kFleet:
+    case AvoidanceMode::kHybrid:
+      out.emplace_back("sensing_range_m", fleet_obs.sensing_range_m);
+      out.emplace_back("max_intruders", fleet_obs.max_intruders);
+      out.emplace_back("horizon_s", fleet_obs.horizon_s);
+      if (mode == AvoidanceMode::kHybrid) {
+        out.emplace_back("shield_time_to_loss_s", shield.time_to_loss_s);
+        out.emplace_back("shield_resolution_factor", mvp.resolution_factor);
+      }
+      break;
     case AvoidanceMode::kNone:
       break;
   }

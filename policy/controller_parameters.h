@@ -24,10 +24,14 @@ using NamedParameter = std::pair<std::string, double>;
 ///   resolution_factor, min_tcpa_s, vertical (0/1);
 /// * orca: the OrcaParameters (sensing_range_m, time_horizon_s, zone_radius_m,
 ///   zone_half_height_m, partner_radius_m, max_neighbors, control_step_s) and radius_factor;
+/// * fleet, hybrid: sensing_range_m, max_intruders (K of `fleet_obs`, the policy's), horizon_s;
+///   hybrid also shield_time_to_loss_s and the shield MVP's shield_resolution_factor;
 /// * none: nothing more.
 /// Throws std::invalid_argument as orcaParameters does (kOrca).
 std::vector<NamedParameter> controllerParameters(const Fleet& fleet, AvoidanceMode mode,
                                                  const MvpOptions& mvp = {},
-                                                 const OrcaOptions& orca = {});
+                                                 const OrcaOptions& orca = {},
+                                                 const IntruderObservationParams& fleet_obs = {},
+                                                 const FleetShield& shield = {});
 
 }  // namespace utm::policy

@@ -25,6 +25,10 @@ const char* avoidanceModeName(AvoidanceMode m) {
       return "none";
     case AvoidanceMode::kOrca:
       return "orca";
+    case AvoidanceMode::kFleet:
+      return "fleet";
+    case AvoidanceMode::kHybrid:
+      return "hybrid";
   }
   return "unknown";
 }
@@ -35,8 +39,14 @@ AvoidanceMode parseAvoidanceMode(const std::string& name) {
   if (name == "mvp-moves") return AvoidanceMode::kMvpMoves;
   if (name == "none") return AvoidanceMode::kNone;
   if (name == "orca") return AvoidanceMode::kOrca;
+  if (name == "fleet") return AvoidanceMode::kFleet;
+  if (name == "hybrid") return AvoidanceMode::kHybrid;
   throw std::invalid_argument("unknown controller '" + name +
-                              "' (expected hero, mvp, mvp-moves, orca or none)");
+                              "' (expected hero, fleet, hybrid, mvp, mvp-moves, orca or none)");
+}
+
+bool fleetPolicyMode(AvoidanceMode m) {
+  return m == AvoidanceMode::kFleet || m == AvoidanceMode::kHybrid;
 }
 
 bool velocityCommanded(AvoidanceMode m) {
@@ -88,13 +98,16 @@ int selectIntruder(const World& world, const SimState& state, const SpatialGrid&
 FleetController::FleetController(const Fleet& fleet, AvoidanceMode mode,
                                  std::unique_ptr<Actor> hero, const MvpOptions& mvp,
                                  InterceptorMode interceptors, std::unique_ptr<Actor> adversary,
-                                 const OrcaOptions& orca)
+                                 const OrcaOptions& orca, std::unique_ptr<FleetActor> fleet_policy,
+                                 const FleetShield& shield)
     : fleet_(fleet),
       mode_(mode),
       hero_(std::move(hero)),
       mvp_(fleet.conflict, mvp),
       interceptor_mode_(interceptors),
-      adversary_(std::move(adversary)) {
+      adversary_(std::move(adversary)),
+      fleet_policy_(std::move(fleet_policy)),
+      shield_(shield) {
   if (mode_ == AvoidanceMode::kOrca) orca_.emplace(fleet.world, fleet.conflict, orca);
   if (interceptor_mode_ == InterceptorMode::kPolicy) {
     if (!adversary_) {
@@ -116,8 +129,25 @@ FleetController::FleetController(const Fleet& fleet, AvoidanceMode mode,
                                   std::to_string(kHeroObsDim) + " and 6");
     }
   }
+  if (fleetPolicyMode(mode_)) {
+    if (!fleet_policy_) {
+      throw std::invalid_argument(std::string("FleetController: ") + avoidanceModeName(mode_) +
+                                  " mode needs a fleet policy");
+    }
+    fleet_params_.max_intruders = fleet_policy_->maxIntruders();
+    fleet_params_.zones = fleet.conflict;
+    fleet_params_.validate();
+    if (fleet_policy_->obsDim() != fleet_params_.dim() ||
+        fleet_policy_->numActions() != kNumActions) {
+      throw std::invalid_argument(
+          "FleetController: fleet policy has " + std::to_string(fleet_policy_->obsDim()) +
+          " inputs and " + std::to_string(fleet_policy_->numActions()) + " actions, expected " +
+          std::to_string(fleet_params_.dim()) + " and 6");
+    }
+  }
   const int n = fleet.size();
   coop_mask_.assign(n, 0);
+  shielded_.assign(n, 0);
   intruder_.assign(n, -1);
   const ActionMode wanted = velocityCommanded(mode) ? ActionMode::kVelocity : ActionMode::kDiscrete;
   for (int i = 0; i < n; ++i) {
@@ -173,6 +203,10 @@ void FleetController::decide(const FleetSim& sim, std::span<int> actions,
     case AvoidanceMode::kOrca:
       orca_->decide(w, s, coop_mask_, fleet_.partner, velocities);
       return;
+    case AvoidanceMode::kFleet:
+    case AvoidanceMode::kHybrid:
+      decideFleet(sim, actions);
+      return;
     case AvoidanceMode::kHero:
       break;
   }
@@ -200,6 +234,47 @@ void FleetController::decide(const FleetSim& sim, std::span<int> actions,
   for (Eigen::Index k = 0; k < m; ++k) actions[coop_[k]] = batch_actions_[k];
 }
 
+void FleetController::decideFleet(const FleetSim& sim, std::span<int> actions) {
+  const World& w = fleet_.world;
+  const SimState& s = sim.state();
+  coop_.clear();
+  for (int i = 0; i < fleet_.size(); ++i) {
+    if (coop_mask_[i] && s.flying(i)) coop_.push_back(i);
+  }
+  if (coop_.empty()) return;
+  const int d = fleet_params_.dim();
+  const int k = fleet_params_.max_intruders;
+  grid_.Build(s.pos, sim.activeMask(), fleet_params_.sensing_range_m * (1.0 + 1e-6));
+  const auto m = static_cast<Eigen::Index>(coop_.size());
+  if (fleet_obs_.cols() < m) {
+    const Eigen::Index cols = std::max<Eigen::Index>(m, 2 * fleet_obs_.cols());
+    fleet_obs_.resize(d, cols);
+    fleet_mask_.resize(k, cols);
+  }
+  for (Eigen::Index c = 0; c < m; ++c) {
+    const int i = coop_[c];
+    buildIntruderObservation(w, s, grid_, coop_mask_, i, fleet_.partner[i], fleet_params_,
+                             {fleet_obs_.col(c).data(), static_cast<std::size_t>(d)},
+                             {fleet_mask_.col(c).data(), static_cast<std::size_t>(k)},
+                             fleet_scratch_);
+  }
+  batch_actions_.resize(coop_.size());
+  fleet_policy_->greedyBatch(fleet_obs_.leftCols(m), fleet_mask_.leftCols(m), batch_actions_);
+  for (Eigen::Index c = 0; c < m; ++c) actions[coop_[c]] = batch_actions_[c];
+  if (mode_ != AvoidanceMode::kHybrid) return;
+  // The shield: the six-move MVP's action where the first intruder is close in time.
+  shield_actions_.assign(actions.begin(), actions.end());
+  mvp_.decide(w, s, sim.encounters(), coop_mask_, fleet_.partner, shield_actions_, {});
+  std::fill(shielded_.begin(), shielded_.end(), 0);
+  for (Eigen::Index c = 0; c < m; ++c) {
+    const bool near = fleet_mask_(0, c) > 0 &&
+                      fleet_obs_(int{kFleetOwnDim} + kFiTimeToLoss, c) < shield_.time_to_loss_s;
+    if (!near) continue;
+    actions[coop_[c]] = shield_actions_[coop_[c]];
+    shielded_[coop_[c]] = 1;
+  }
+}
+
 void FleetController::decideInterceptors(const SimState& s, std::span<int> actions) {
   if (interceptors_.empty()) return;
   const auto m = static_cast<Eigen::Index>(interceptors_.size());
@@ -224,7 +299,8 @@ namespace utm::policy {
 
 FleetRunResult runFleet(const Fleet& fleet, AvoidanceMode mode, const Actor* hero,
                         std::uint64_t seed, const FleetStepHook& hook, DetectionMode detection,
-                        InterceptorMode interceptors, const Actor* adversary) {
+                        InterceptorMode interceptors, const Actor* adversary,
+                        const FleetActor* fleet_policy) {
   const Fleet configured = configureFleet(fleet, mode);
   FleetSim sim(configured, seed, detection);
   FleetController controller(
@@ -233,7 +309,10 @@ FleetRunResult runFleet(const Fleet& fleet, AvoidanceMode mode, const Actor* her
       {}, interceptors,
       interceptors == InterceptorMode::kPolicy && adversary != nullptr
           ? std::make_unique<Actor>(*adversary)
-          : nullptr);
+          : nullptr,
+      {},
+      fleetPolicyMode(mode) && fleet_policy != nullptr ? std::make_unique<FleetActor>(*fleet_policy)
+                                                       : nullptr);
   std::vector<int> actions(fleet.size(), static_cast<int>(Action::kForwardLevel));
   std::vector<Vec3> velocities(velocityCommanded(mode) ? fleet.size() : 0, Vec3::Zero());
   FleetRunResult r;

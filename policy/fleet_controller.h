@@ -11,6 +11,12 @@
 //   * kMvpMoves: the same resolution mapped onto the six discrete moves.
 //   * kOrca: ORCA-3D (policy/orca_controller.h) on velocity commands, like kMvp.
 //   * kNone: route follower without avoidance.
+//   * kFleet: the dense-traffic fleet policy (docs/fleet-policy.md): a set network
+//     (policy/fleet_actor.h) on each drone's multi-intruder observation
+//     (utm/intruder_observation.h: K most threatening neighbours by time to loss of separation),
+//     one batched forward pass per step for all cooperative drones, the six moves.
+//   * kHybrid: kFleet with an MVP shield: a drone whose most threatening intruder is in LoS or
+//     will be within FleetShield::time_to_loss_s flies the six-move MVP's action instead.
 // - Non-cooperative drones follow their route.
 // - Interceptors (Role::kAdversary, chasing their own AgentSpec::target) fly the chosen
 //   InterceptorMode:
@@ -35,18 +41,20 @@
 #include <vector>
 
 #include "policy/actor.h"
+#include "policy/fleet_actor.h"
 #include "policy/mvp_controller.h"
 #include "policy/orca_controller.h"
 #include "utm/fleet_step.h"
+#include "utm/intruder_observation.h"
 #include "utm/spatial_grid.h"
 #include "utm/template_frame.h"
 
 namespace utm::policy {
 
 /// Avoidance used by cooperative drones.
-enum class AvoidanceMode : std::uint8_t { kHero, kMvp, kMvpMoves, kNone, kOrca };
+enum class AvoidanceMode : std::uint8_t { kHero, kMvp, kMvpMoves, kNone, kOrca, kFleet, kHybrid };
 
-/// "hero", "mvp", "mvp-moves", "none", "orca".
+/// "hero", "mvp", "mvp-moves", "none", "orca", "fleet", "hybrid".
 const char* avoidanceModeName(AvoidanceMode m);
 /// Parses a name of avoidanceModeName; throws std::invalid_argument naming the value.
 AvoidanceMode parseAvoidanceMode(const std::string& name);
@@ -71,6 +79,14 @@ InterceptorMode parseInterceptorMode(const std::string& name);
 int selectIntruder(const World& world, const SimState& state, const SpatialGrid& grid, int self,
                    int partner, std::vector<std::int32_t>& scratch);
 
+/// True for the modes that fly the fleet policy (kFleet, kHybrid).
+bool fleetPolicyMode(AvoidanceMode m);
+
+/// When kHybrid hands a drone to the MVP shield.
+struct FleetShield {
+  double time_to_loss_s = 3.0;  ///< shield when the first intruder's time to LoS is below [s]
+};
+
 /// True for the modes whose cooperative drones fly velocity commands (kMvp, kOrca).
 bool velocityCommanded(AvoidanceMode m);
 
@@ -86,10 +102,14 @@ class FleetController {
   /// kAdversaryObsDim inputs (ignored for kPursuit); the cooperative drones' action modes must
   /// be those of configureFleet(fleet, mode); throws std::invalid_argument otherwise (and, for
   /// kOrca, as orcaParameters does).
+  /// `fleet_policy` is required for kFleet and kHybrid (6 actions; its observation is
+  /// utm::IntruderObservationParams with its K and the fleet's conflict zones).
   FleetController(const Fleet& fleet, AvoidanceMode mode, std::unique_ptr<Actor> hero = nullptr,
                   const MvpOptions& mvp = {},
                   InterceptorMode interceptors = InterceptorMode::kPursuit,
-                  std::unique_ptr<Actor> adversary = nullptr, const OrcaOptions& orca = {});
+                  std::unique_ptr<Actor> adversary = nullptr, const OrcaOptions& orca = {},
+                  std::unique_ptr<FleetActor> fleet_policy = nullptr,
+                  const FleetShield& shield = {});
 
   /// Writes the commands of the flying drones of `sim` after sim.sense(): actions (size
   /// fleet.size()) for discrete drones, velocities [m/s] (size fleet.size(), needed only when
@@ -105,6 +125,19 @@ class FleetController {
   std::span<const int> lastCooperative() const { return coop_; }
   /// kHero: adversary-slot intruder chosen for slot i at the last decide() (-1 none).
   int lastIntruder(int i) const { return intruder_[i]; }
+  /// kFleet / kHybrid: the raw observations and masks of the last decide() (one column per
+  /// cooperative flying drone, in slot order, as lastCooperative()).
+  Eigen::Ref<const Eigen::MatrixXf> lastFleetObservations() const {
+    return fleet_obs_.leftCols(static_cast<Eigen::Index>(coop_.size()));
+  }
+  Eigen::Ref<const Eigen::MatrixXf> lastFleetMasks() const {
+    return fleet_mask_.leftCols(static_cast<Eigen::Index>(coop_.size()));
+  }
+  /// kHybrid: drones the shield flew at the last decide() (1 = MVP action), per slot.
+  std::span<const std::uint8_t> lastShielded() const { return shielded_; }
+  FleetActor* fleetPolicy() { return fleet_policy_.get(); }
+  const FleetActor* fleetPolicy() const { return fleet_policy_.get(); }
+  const IntruderObservationParams& fleetObservation() const { return fleet_params_; }
   Actor* hero() { return hero_.get(); }
   const Actor* hero() const { return hero_.get(); }
 
@@ -120,6 +153,8 @@ class FleetController {
  private:
   /// kPolicy: batched Adversary decisions of the flying interceptors.
   void decideInterceptors(const SimState& s, std::span<int> actions);
+  /// kFleet / kHybrid: batched fleet-policy decisions of the cooperative drones.
+  void decideFleet(const FleetSim& sim, std::span<int> actions);
 
   const Fleet& fleet_;
   AvoidanceMode mode_;
@@ -139,6 +174,13 @@ class FleetController {
   std::vector<int> interceptors_;  // kPolicy: flying interceptors of the last decide()
   std::vector<int> adv_actions_;
   Eigen::MatrixXf adv_obs_;
+  std::unique_ptr<FleetActor> fleet_policy_;
+  FleetShield shield_;
+  IntruderObservationParams fleet_params_;
+  IntruderScratch fleet_scratch_;
+  Eigen::MatrixXf fleet_obs_, fleet_mask_;
+  std::vector<std::uint8_t> shielded_;
+  std::vector<int> shield_actions_;
 };
 
 }  // namespace utm::policy
@@ -157,13 +199,13 @@ struct FleetRunResult {
 using FleetStepHook = std::function<void(const FleetSim&, const FleetController&)>;
 
 /// Runs `fleet` to the end with cooperative drones in `mode` and interceptors in `interceptors`:
-/// sense, decide, advance until done(), then finish(). `hero` (kHero only) and `adversary`
-/// (InterceptorMode::kPolicy only) are copied, so one prototype can serve many runs and threads.
-/// Same inputs -> identical result.
+/// sense, decide, advance until done(), then finish(). `hero` (kHero only), `adversary`
+/// (InterceptorMode::kPolicy only) and `fleet_policy` (kFleet, kHybrid) are copied, so one
+/// prototype can serve many runs and threads. Same inputs -> identical result.
 FleetRunResult runFleet(const Fleet& fleet, AvoidanceMode mode, const Actor* hero,
                         std::uint64_t seed, const FleetStepHook& hook = {},
                         DetectionMode detection = DetectionMode::kGrid,
                         InterceptorMode interceptors = InterceptorMode::kPursuit,
-                        const Actor* adversary = nullptr);
+                        const Actor* adversary = nullptr, const FleetActor* fleet_policy = nullptr);
 
 }  // namespace utm::policy

@@ -11,6 +11,7 @@
 #include "tools/progress.h"
 #include "tools/provenance.h"
 #include "training/curriculum.h"
+#include "training/fleet_phase.h"
 #include "training/robust_curriculum.h"
 
 namespace utm::tools {
@@ -41,19 +42,52 @@ struct TrainCliOptions {
   int threads = 2;
   bool resume = false;
   int checkpoint_every = 10;
+  training::FleetPhasePlan fleet;  // --phase fleet
+  int max_intruders = IntruderObservationParams{}.max_intruders;
 };
+
+// --phase fleet: the dense-traffic policy (training/fleet_phase.h).
+int runFleetTrain(const TrainCliOptions& o, const std::string& command_line) {
+  training::FleetPhasePlan plan = o.fleet;
+  plan.output = o.policy_dir + "/hero_fleet.ckpt";
+  plan.log_csv = o.policy_dir + "/train_fleet.csv";
+  plan.ppo.threads = std::max(1, o.threads);
+  plan.ppo.episodes_per_update = std::max(plan.ppo.episodes_per_update, plan.ppo.threads);
+  plan.ppo.observation.max_intruders = o.max_intruders;
+  try {
+    const training::FleetPhaseResult r = training::trainFleetPhase(
+        plan, o.seed, command_line, gitCommit(), [](const training::FleetPhaseProgress& p) {
+          std::cout << fmt::format("{:<5} {:>4}/{:<4} {}\n", p.stage, p.done, p.total, p.detail)
+                    << std::flush;
+        });
+    std::cout << fmt::format(
+        "fleet: {} pool fleets, clone agreement {:.1f}% over {} decisions, {} updates in {:.1f} s "
+        "(last update: goal {:.1f}%, crash {:.2f}% of learners)  -> {}\n",
+        r.pool_fleets, 100 * r.clone_accuracy, r.clone_samples, r.updates, r.seconds,
+        100 * r.last_goal_rate, 100 * r.last_crash_rate, plan.output);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "utm train: fleet: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "utm train: fleet: " << e.what() << "\n";
+    return kExitFailure;
+  }
+  return kExitOk;
+}
 
 int runTrain(const TrainCliOptions& o, const std::string& command_line) {
   if (static_cast<int>(o.curriculum) + static_cast<int>(o.robust) + (o.phase.empty() ? 0 : 1) !=
       1) {
-    std::cerr << "utm train: give exactly one of --phase {1,2,s1,s2,corridor}, --curriculum or "
-                 "--robust\n";
+    std::cerr
+        << "utm train: give exactly one of --phase {1,2,s1,s2,corridor,fleet}, --curriculum or "
+           "--robust\n";
     return kExitBadInput;
   }
   if (o.rounds < 1) {
     std::cerr << "utm train: --rounds must be >= 1\n";
     return kExitBadInput;
   }
+  if (o.phase == "fleet") return runFleetTrain(o, command_line);
   std::vector<training::PhaseSpec> specs =
       training::stockCurriculum(o.scenario_dir, o.policy_dir, o.episode_scale);
   training::RobustPlan plan;
@@ -101,7 +135,7 @@ int runTrain(const TrainCliOptions& o, const std::string& command_line) {
       return o.phase != training::phaseName(s.phase);
     });
     if (specs.empty()) {
-      std::cerr << "utm train: --phase must be 1, 2, s1, s2 or corridor (got '" << o.phase
+      std::cerr << "utm train: --phase must be 1, 2, s1, s2, corridor or fleet (got '" << o.phase
                 << "')\n";
       return kExitBadInput;
     }
@@ -174,8 +208,9 @@ void addTrainCommand(CLI::App& app, int& exit_code) {
   auto* cmd = app.add_subcommand(
       "train", "Train policies with PPO: one curriculum phase or the whole curriculum");
   cmd->add_option("--phase", o->phase,
-                  "Phase to train: 1, 2, s1, s2 (the paper's) or corridor (fine-tunes the "
-                  "Scenario 2 Hero in corridor traffic)");
+                  "Phase to train: 1, 2, s1, s2 (the paper's), corridor (fine-tunes the "
+                  "Scenario 2 Hero in corridor traffic) or fleet (the dense-traffic policy: "
+                  "multi-agent PPO in corridor fleets, docs/fleet-policy.md)");
   cmd->add_flag("--curriculum", o->curriculum, "Train the paper's four phases in order");
   cmd->add_flag("--robust", o->robust,
                 "Train the robust curriculum: a Hero on generated encounters with the ego-centric "
@@ -238,6 +273,34 @@ void addTrainCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--checkpoint-every", o->checkpoint_every,
                   "PPO updates between resume checkpoints (<output>.resume)")
       ->capture_default_str();
+  cmd->add_option("--updates", o->fleet.updates, "--phase fleet: PPO updates after cloning")
+      ->capture_default_str();
+  cmd->add_option("--clone-runs", o->fleet.clone_episodes,
+                  "--phase fleet: fleet runs of the cloned teacher (six-move MVP; 0: no cloning)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--fleet-corridor", o->fleet.corridors,
+                  "--phase fleet: corridor files of the training pool (repeat the option)")
+      ->capture_default_str();
+  cmd->add_option("--generated", o->fleet.generated,
+                  "--phase fleet: generated corridor shapes in the pool (generator seeds 5000..)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--pool", o->fleet.pool, "--phase fleet: fleets in the training pool")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--densities", o->fleet.densities,
+                  "--phase fleet: flights per pool fleet, cycled over the pool")
+      ->delimiter(',')
+      ->capture_default_str();
+  cmd->add_option("--episode-steps", o->fleet.ppo.episode_steps,
+                  "--phase fleet: steps per fleet run (truncation)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--max-intruders", o->max_intruders,
+                  "--phase fleet: K, intruder slots of the observation")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 64));
   cmd->add_flag("--resume", o->resume,
                 "Continue an interrupted phase from its last checkpoint (<output>.resume)");
   cmd->callback([o, &exit_code] { exit_code = runTrain(*o, commandLine()); });
