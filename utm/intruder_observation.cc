@@ -152,6 +152,12 @@ std::vector<Feature> intruderFeatureSchema(const World& w, const IntruderObserva
   return f;
 }
 
+void intruderMaskOf(std::span<const float> obs, std::span<float> mask) {
+  for (std::size_t k = 0; k < mask.size(); ++k) {
+    mask[k] = obs[kFleetOwnDim + k * kFleetIntruderDim + kFiDistance] > 0.0f ? 1.0f : 0.0f;
+  }
+}
+
 void rankIntruders(const SimState& s, const SpatialGrid& grid, int self, int partner,
                    const IntruderObservationParams& p, IntruderScratch& scratch) {
   grid.FindNeighbours(s.pos[self], p.sensing_range_m, &scratch.neighbours);

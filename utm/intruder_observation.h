@@ -102,6 +102,11 @@ void buildIntruderObservation(const World& world, const SimState& state, const S
                               const IntruderObservationParams& params, std::span<float> out,
                               std::span<float> mask, IntruderScratch& scratch);
 
+/// The mask of an observation from its features alone: slot k is real iff its distance feature
+/// is > 0 (a padded slot is all zero; a real intruder is never at distance 0, it would have
+/// collided). `obs` has kFleetOwnDim + K * kFleetIntruderDim floats, `mask` K.
+void intruderMaskOf(std::span<const float> obs, std::span<float> mask);
+
 /// The slot order of buildIntruderObservation into scratch.ranked (see the file comment).
 void rankIntruders(const SimState& state, const SpatialGrid& grid, int self, int partner,
                    const IntruderObservationParams& params, IntruderScratch& scratch);

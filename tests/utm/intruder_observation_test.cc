@@ -122,6 +122,19 @@ TEST(IntruderObservationTest, KeepsTheKMostThreateningAndCountsTheRest) {
   for (int k = 0; k < 3; ++k) EXPECT_EQ(o.mask[k], 1.0f);
 }
 
+TEST(IntruderObservationTest, TheMaskFollowsFromTheFeatures) {
+  Fleet f = emptyFleet();
+  addCruiser(f, "me", FlightKind::kCooperative, Vec3(0, 0, 20), Vec3(150, 0, 20));
+  addCruiser(f, "them", FlightKind::kNonCooperative, Vec3(20, 5, 20), Vec3(-150, 5, 20));
+  addCruiser(f, "other", FlightKind::kNonCooperative, Vec3(-20, 5, 22), Vec3(-150, 5, 22));
+  const Observed o = observe(f, 0);
+  std::vector<float> mask(8, -1.0f);
+  intruderMaskOf(o.obs, mask);
+  EXPECT_EQ(mask, o.mask);
+  EXPECT_EQ(mask[1], 1.0f);
+  EXPECT_EQ(mask[2], 0.0f);
+}
+
 TEST(IntruderObservationTest, SameVectorWhenTheEncounterIsRotatedAndMoved) {
   auto build = [](double angle, const Vec3& shift) {
     const Eigen::AngleAxisd rot(angle, Vec3::UnitZ());
