@@ -1,6 +1,7 @@
 // `utm sweep CORRIDOR (--densities LIST | --protocol standard) [--seeds N]
-// [--controller hero|mvp|mvp-moves|orca|none]... --out DIR [--json] [--threads N]
-// [--policy FILE] [--interceptor policy|pursuit] [--adversary-policy FILE]
+// [--controller hero|fleet|hybrid|mvp|mvp-moves|orca|none]... --out DIR [--json]
+// [--threads N] [--policy FILE] [--fleet-policy FILE] [--interceptor policy|pursuit]
+// [--adversary-policy FILE]
 // [--steady-fraction F]`: runs every density x seed x controller of a corridor
 // (tools/experiments/sweep.h; interceptors fly the Adversary policy by default,
 // policy::InterceptorMode), writes DIR/sweep.csv and DIR/sweep.json (every metric per density
@@ -125,7 +126,8 @@ void addSweepCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--seeds", o->seeds, "seeds per density (default 1; 95 % intervals need >= 2)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--controller", o->controllers,
-                  "hero, mvp (velocity commands), mvp-moves (MVP on the six moves), orca "
+                  "hero, fleet (the dense-traffic set-network policy), hybrid (fleet with an "
+                  "MVP shield), mvp (velocity commands), mvp-moves (MVP on the six moves), orca "
                   "(ORCA-3D, velocity commands), none (repeatable; default hero, mvp, none; "
                   "'none' is the domino effect reference)");
   cmd->add_option("--steady-fraction", c.steady_fraction,
@@ -135,6 +137,10 @@ void addSweepCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--out", o->out, "output folder")->required();
   cmd->add_flag("--json", o->json, "print the JSON table");
   cmd->add_option("--threads", c.threads, "parallel runs")->check(CLI::PositiveNumber);
+  cmd->add_option("--fleet-policy", c.fleet_policy,
+                  "fleet-policy checkpoint of --controller fleet / hybrid (utm train --phase "
+                  "fleet)")
+      ->capture_default_str();
   cmd->add_option("--policy", c.policy,
                   "Hero checkpoint (default: the corridor-trained Hero; "
                   "policy/paper/hero_scenario2.ckpt for the template Hero)")

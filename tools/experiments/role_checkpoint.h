@@ -16,4 +16,9 @@ namespace utm::experiments {
 policy::Checkpoint loadRoleCheckpoint(const std::string& path, policy::PolicyRole role,
                                       const char* what, const char* hint);
 
+/// Loads the set-network (fleet) Hero checkpoint `path` (utm train --phase fleet). Throws
+/// std::invalid_argument "fleet policy not found: <path> (<hint>)" when it does not exist and
+/// "<path>: not a fleet policy ..." for an MLP or Adversary checkpoint.
+policy::Checkpoint loadFleetCheckpoint(const std::string& path, const char* hint);
+
 }  // namespace utm::experiments

@@ -211,6 +211,12 @@ SweepResult runSweep(const SweepConfig& config,
     hero = std::make_unique<policy::Actor>(ck.policy, ck.normalizer);
     hero_model = std::make_unique<xai::MlpPolicyModel>(ck);
   }
+  std::unique_ptr<policy::FleetActor> fleet_policy;
+  if (std::any_of(o.modes.begin(), o.modes.end(), policy::fleetPolicyMode)) {
+    const policy::Checkpoint ck = loadFleetCheckpoint(
+        o.fleet_policy, "pass --fleet-policy FILE or drop --controller fleet/hybrid");
+    fleet_policy = std::make_unique<policy::FleetActor>(*ck.set_policy, ck.normalizer);
+  }
   std::unique_ptr<policy::Actor> adversary;
   if (o.interceptors == policy::InterceptorMode::kPolicy) {
     const policy::Checkpoint ck =
@@ -219,6 +225,7 @@ SweepResult runSweep(const SweepConfig& config,
     adversary = std::make_unique<policy::Actor>(ck.policy, ck.normalizer);
   }
   res.hero = hero != nullptr;
+  res.fleet = fleet_policy != nullptr;
   res.adversary = adversary != nullptr;
 
   // Fleets per (density, seed), built once and shared read-only by the controllers' jobs.
@@ -234,8 +241,11 @@ SweepResult runSweep(const SweepConfig& config,
       for (const auto m : o.modes) jobs.push_back({d, s, m, {}, {}, {}});
     }
   }
-  for (const auto m : o.modes)
-    res.parameters.emplace_back(m, policy::controllerParameters(fleets[0], m));
+  IntruderObservationParams fleet_obs;
+  if (fleet_policy) fleet_obs.max_intruders = fleet_policy->maxIntruders();
+  for (const auto m : o.modes) {
+    res.parameters.emplace_back(m, policy::controllerParameters(fleets[0], m, {}, {}, fleet_obs));
+  }
   std::atomic<std::size_t> next{0}, done{0};
   std::mutex report_mutex;
   auto worker = [&] {
@@ -252,7 +262,8 @@ SweepResult runSweep(const SweepConfig& config,
         if (sample) sampleDecisions(c, sim.state().step, o.xai_samples, base, j.decisions);
       };
       j.result = policy::runFleet(f, j.mode, hero.get(), deriveSeed(corridor.seed(), j.seed), hook,
-                                  DetectionMode::kGrid, o.interceptors, adversary.get());
+                                  DetectionMode::kGrid, o.interceptors, adversary.get(),
+                                  fleet_policy.get());
       j.metrics = metricList(j.result, recorder, o.steady_fraction);
       const std::size_t n = ++done;
       if (on_job) {
@@ -356,6 +367,7 @@ nlohmann::json sweepJson(const SweepResult& result) {
   out["steady_fraction"] = o.steady_fraction;
   out["dep_reference"] = result.dep_reference ? nlohmann::json("none") : nlohmann::json(nullptr);
   out["policy"] = result.hero ? o.policy : "";
+  out["fleet_policy"] = result.fleet ? o.fleet_policy : "";
   out["interceptors"] = policy::interceptorModeName(o.interceptors);
   out["adversary_policy"] = result.adversary ? o.adversary_policy : "";
   for (const auto& [mode, list] : result.parameters) {

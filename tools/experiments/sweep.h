@@ -42,6 +42,8 @@ struct SweepConfig {
   std::vector<policy::AvoidanceMode> modes;
   int threads = 1;  ///< parallel runs, >= 1 (results do not depend on it)
   std::string policy = "policy/hero_corridor.ckpt";  ///< Hero checkpoint path (kHero)
+  /// Fleet-policy checkpoint (kFleet, kHybrid): a set network of utm train --phase fleet.
+  std::string fleet_policy = "policy/hero_fleet.ckpt";
   policy::InterceptorMode interceptors = policy::InterceptorMode::kPolicy;
   /// Adversary checkpoint flown by the interceptors (InterceptorMode::kPolicy only).
   std::string adversary_policy = "policy/adversary_phase2.ckpt";
@@ -88,6 +90,7 @@ const std::vector<std::string>& sweepMetricNames();
 struct SweepResult {
   SweepConfig config;          ///< the configuration that was run (modes filled in)
   bool hero = false;           ///< a Hero policy was flown (config.policy)
+  bool fleet = false;          ///< a fleet policy was flown (config.fleet_policy)
   bool adversary = false;      ///< interceptors flew config.adversary_policy
   std::vector<SweepRow> rows;  ///< by density (config order), then controller (config order)
   /// Every run, by density (config order), seed, then controller (config order).

@@ -9,7 +9,9 @@
 #include <stdexcept>
 #include <string>
 
+#include "policy/checkpoint.h"
 #include "scenarios/scenario_error.h"
+#include "utm/intruder_observation.h"
 
 namespace utm::experiments {
 namespace {
@@ -247,6 +249,67 @@ TEST(SweepTest, StandardProtocolPassesAThousandFlights) {
   EXPECT_GE(p.seeds, 10);
   EXPECT_EQ(p.modes.size(), 5u);
   EXPECT_EQ(p.modes.front(), policy::AvoidanceMode::kNone);
+}
+
+}  // namespace
+}  // namespace utm::experiments
+
+namespace utm::experiments {
+namespace {
+
+// A random set-network fleet policy with K = 2, saved where the sweep can load it.
+std::string randomFleetPolicy() {
+  policy::SetNetShape shape;
+  shape.own_dim = kFleetOwnDim;
+  shape.intruder_dim = kFleetIntruderDim;
+  shape.max_intruders = 2;
+  shape.embed = 8;
+  shape.attention_hidden = 4;
+  shape.trunk = {16};
+  shape.outputs = 6;
+  policy::Checkpoint ck;
+  ck.set_policy = policy::IntruderSetNet<float>::orthogonal(shape, 1.4, 0.5, 3);
+  shape.outputs = 1;
+  ck.set_value = policy::IntruderSetNet<float>::orthogonal(shape, 1.4, 1.0, 4);
+  ck.normalizer = policy::Normalizer(shape.inputDim());
+  const std::string path = ::testing::TempDir() + "/sweep_fleet_policy.ckpt";
+  policy::saveCheckpoint(path, ck);
+  return path;
+}
+
+TEST(SweepTest, FleetAndHybridFlyTheSetNetworkPolicy) {
+  SweepConfig c = smallSweep(1);
+  c.densities = {8};
+  c.seeds = 1;
+  c.modes = {policy::AvoidanceMode::kFleet, policy::AvoidanceMode::kHybrid,
+             policy::AvoidanceMode::kNone};
+  c.fleet_policy = randomFleetPolicy();
+  const SweepResult r = runSweep(c);
+  ASSERT_EQ(r.rows.size(), 3u);
+  const nlohmann::json j = sweepJson(r);
+  EXPECT_EQ(j["fleet_policy"], c.fleet_policy);
+  EXPECT_EQ(j["parameters"]["fleet"]["max_intruders"], 2.0);
+  EXPECT_TRUE(j["parameters"]["hybrid"].contains("shield_time_to_loss_s"));
+  for (const auto& row : j["rows"]) EXPECT_GT(row["flights_ended"].get<double>(), 0.0);
+  // The hybrid differs from the fleet policy only through its shield: both must have flown.
+  EXPECT_EQ(j["rows"][0]["controller"], "fleet");
+  EXPECT_EQ(j["rows"][1]["controller"], "hybrid");
+}
+
+TEST(SweepTest, FleetControllerNeedsAFleetPolicy) {
+  SweepConfig c = smallSweep(1);
+  c.densities = {4};
+  c.seeds = 1;
+  c.modes = {policy::AvoidanceMode::kFleet};
+  c.fleet_policy = "/nonexistent.ckpt";
+  EXPECT_THROW(runSweep(c), std::invalid_argument);
+  c.fleet_policy = kSrc + "/policy/hero_corridor.ckpt";  // an MLP Hero
+  try {
+    runSweep(c);
+    FAIL() << "an MLP checkpoint was accepted as a fleet policy";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("not a fleet policy"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
