@@ -19,8 +19,10 @@
 #include "xai/consistency.h"
 #include "xai/decision.h"
 #include "xai/entropy_metrics.h"
+#include "xai/intruder_attribution.h"
 #include "xai/mlp_policy_model.h"
 #include "xai/saliency.h"
+#include "xai/set_policy_model.h"
 
 namespace utm::experiments {
 namespace {
@@ -39,24 +41,32 @@ struct Job {
 // Samples the Hero decisions of the current step (every 10th step, drones in slot order, up to
 // max_samples per run). The episode id is the flight slot plus `episode_base`, so consistency
 // splits group whole flights.
+// Fleet-policy controllers (kFleet, kHybrid) sample their multi-intruder observations.
 void sampleDecisions(const policy::FleetController& c, int step, int max_samples, int episode_base,
                      std::vector<xai::Decision>& out) {
   if (step % 10 != 0) return;
-  const auto obs = c.lastObservations();
+  const bool fleet = policy::fleetPolicyMode(c.mode());
+  const auto obs = fleet ? c.lastFleetObservations() : c.lastObservations();
   const auto slots = c.lastCooperative();
   for (Eigen::Index k = 0; k < obs.cols() && static_cast<int>(out.size()) < max_samples; ++k) {
     xai::Decision d;
     d.episode = episode_base + slots[k];
     d.step = step;
-    d.obs.assign(obs.col(k).data(), obs.col(k).data() + kHeroObsDim);
+    d.obs.assign(obs.col(k).data(), obs.col(k).data() + obs.rows());
     out.push_back(std::move(d));
   }
+}
+
+// True for the rows that carry XAI scores (a learned policy decides).
+bool explained(policy::AvoidanceMode m) {
+  return m == policy::AvoidanceMode::kHero || policy::fleetPolicyMode(m);
 }
 
 // Decision transparency (xai/entropy_metrics.h) and attribution consistency (xai/consistency.h,
 // 5 splits of whole flights) with the `utm explain` defaults: saliency of the chosen action's
 // logit, in the network's input space. The greedy fleet controller took argmax pi.
-XaiScores score(const xai::MlpPolicyModel& model, std::vector<xai::Decision> decisions) {
+// Fleet policies also get the per-intruder attribution (xai/intruder_attribution.h).
+XaiScores score(const xai::PolicyModel& model, std::vector<xai::Decision> decisions) {
   XaiScores s;
   s.decisions = static_cast<int>(decisions.size());
   if (decisions.empty()) return s;
@@ -71,6 +81,13 @@ XaiScores score(const xai::MlpPolicyModel& model, std::vector<xai::Decision> dec
       xai::saliencyMatrix(model, decisions, xai::AttributionTarget::kChosenLogit);
   xai::scaleColumns(sal, model.inputScale());
   s.consistency = xai::attributionConsistency(sal, decisions, kSplits).mean;
+  if (const auto* set = dynamic_cast<const xai::SetPolicyModel*>(&model)) {
+    const xai::IntruderAttributionSummary a =
+        xai::summariseIntruderAttributions(xai::intruderAttributions(*set, decisions));
+    s.attention_first = a.mean_attention_slot0;
+    s.top_attention_first = a.top_attention_is_slot0;
+    s.attribution_agreement = a.gradient_agrees_with_attention;
+  }
   return s;
 }
 
@@ -212,10 +229,12 @@ SweepResult runSweep(const SweepConfig& config,
     hero_model = std::make_unique<xai::MlpPolicyModel>(ck);
   }
   std::unique_ptr<policy::FleetActor> fleet_policy;
+  std::unique_ptr<xai::SetPolicyModel> fleet_model;
   if (std::any_of(o.modes.begin(), o.modes.end(), policy::fleetPolicyMode)) {
     const policy::Checkpoint ck = loadFleetCheckpoint(
         o.fleet_policy, "pass --fleet-policy FILE or drop --controller fleet/hybrid");
     fleet_policy = std::make_unique<policy::FleetActor>(*ck.set_policy, ck.normalizer);
+    fleet_model = std::make_unique<xai::SetPolicyModel>(ck);
   }
   std::unique_ptr<policy::Actor> adversary;
   if (o.interceptors == policy::InterceptorMode::kPolicy) {
@@ -253,7 +272,7 @@ SweepResult runSweep(const SweepConfig& config,
       Job& j = jobs[k];
       const Fleet& f = fleets[j.density_index * o.seeds + j.seed];
       SteadyStateRecorder recorder;
-      const bool sample = j.mode == policy::AvoidanceMode::kHero;
+      const bool sample = explained(j.mode);
       // Episode ids unique over the jobs pooled per (density, controller).
       const int base = static_cast<int>(k) * f.size();
       const policy::FleetStepHook hook = [&, base](const FleetSim& sim,
@@ -310,6 +329,7 @@ SweepResult runSweep(const SweepConfig& config,
         row.metrics.emplace_back(sweepMetricNames()[i], meanInterval(samples[i]));
       }
       if (m == policy::AvoidanceMode::kHero) row.xai = score(*hero_model, std::move(pooled));
+      if (policy::fleetPolicyMode(m)) row.xai = score(*fleet_model, std::move(pooled));
       res.rows.push_back(std::move(row));
     }
   }
@@ -322,18 +342,22 @@ void writeSweepCsv(const SweepResult& result, std::ostream& out) {
     if (r == 0) {
       out << "density,controller";
       for (const auto& [k, v] : row.metrics) out << "," << k << "," << k << "_lo," << k << "_hi";
-      out << ",xai_decisions,decision_transparency,attribution_consistency\n";
+      out << ",xai_decisions,decision_transparency,attribution_consistency,attention_first_"
+             "intruder,"
+             "top_attention_first_intruder,attribution_agreement\n";
     }
     out << row.density << "," << policy::avoidanceModeName(row.mode);
     for (const auto& [k, v] : row.metrics) {
       out << "," << fmt::format("{:.10g}", v.mean) << "," << csvValue(v.lo) << ","
           << csvValue(v.hi);
     }
-    if (row.mode == policy::AvoidanceMode::kHero) {
+    if (explained(row.mode)) {
       out << "," << row.xai.decisions << "," << fmt::format("{:.6g}", row.xai.transparency) << ","
-          << fmt::format("{:.6g}", row.xai.consistency) << "\n";
+          << fmt::format("{:.6g}", row.xai.consistency) << "," << csvValue(row.xai.attention_first)
+          << "," << csvValue(row.xai.top_attention_first) << ","
+          << csvValue(row.xai.attribution_agreement) << "\n";
     } else {
-      out << ",,,\n";
+      out << ",,,,,,\n";
     }
   }
 }
@@ -385,10 +409,15 @@ nlohmann::json sweepJson(const SweepResult& result) {
                            ? nlohmann::json::array({v.lo, v.hi})
                            : nlohmann::json(nullptr);
     }
-    if (r.mode == policy::AvoidanceMode::kHero) {
+    if (explained(r.mode)) {
       row["xai_decisions"] = r.xai.decisions;
       row["decision_transparency"] = finiteOrNull(r.xai.transparency);
       row["attribution_consistency"] = finiteOrNull(r.xai.consistency);
+    }
+    if (policy::fleetPolicyMode(r.mode)) {
+      row["attention_first_intruder"] = finiteOrNull(r.xai.attention_first);
+      row["top_attention_first_intruder"] = finiteOrNull(r.xai.top_attention_first);
+      row["attribution_agreement"] = finiteOrNull(r.xai.attribution_agreement);
     }
     out["rows"].push_back(row);
   }

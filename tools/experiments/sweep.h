@@ -56,11 +56,16 @@ struct SweepConfig {
 /// 1000 flights, 10 seeds, controllers none, mvp, mvp-moves, orca, hero; other fields default.
 SweepConfig standardProtocol(const std::string& corridor);
 
-/// XAI scores of one (density, Hero) row; NaN when there were too few decisions.
+/// XAI scores of one (density, learned controller) row; NaN when there were too few decisions.
 struct XaiScores {
   double transparency = NAN;  ///< decision transparency in [0, 1]
   double consistency = NAN;   ///< attribution consistency in [-1, 1] (needs >= 5 flights)
   int decisions = 0;          ///< decisions scored
+  // Fleet policies (kFleet, kHybrid) only, over the decisions with at least one intruder
+  // (xai/intruder_attribution.h): which intruder drove the decision.
+  double attention_first = NAN;        ///< mean attention on the most threatening intruder, [0, 1]
+  double top_attention_first = NAN;    ///< share whose most-attended intruder is it, [0, 1]
+  double attribution_agreement = NAN;  ///< share whose gradient and attention agree, [0, 1]
 };
 
 /// One run (density, seed, controller): every metric by name, in sweepMetricNames() order
@@ -78,7 +83,7 @@ struct SweepRow {
   policy::AvoidanceMode mode = policy::AvoidanceMode::kNone;
   /// Every metric by name, in sweepMetricNames() order.
   std::vector<std::pair<std::string, MeanInterval>> metrics;
-  XaiScores xai;  ///< kHero rows only
+  XaiScores xai;  ///< kHero, kFleet and kHybrid rows only
 
   /// The named metric; throws std::out_of_range for an unknown name.
   const MeanInterval& metric(const std::string& name) const;
@@ -118,8 +123,10 @@ SweepResult runSweep(const SweepConfig& config,
                      const std::function<void(const SweepJobReport&)>& on_job = {});
 
 /// The table as CSV: header "density,controller,<m>,<m>_lo,<m>_hi for every metric m,
-/// xai_decisions,decision_transparency,attribution_consistency", one line per row; <m> is the
-/// mean over seeds, _lo/_hi its 95 % interval (empty with one seed or an undefined metric).
+/// xai_decisions,decision_transparency,attribution_consistency,attention_first_intruder,
+/// top_attention_first_intruder,attribution_agreement", one line per row; <m> is the mean over
+/// seeds, _lo/_hi its 95 % interval (empty with one seed or an undefined metric); the XAI columns
+/// are empty for rule-based controllers, the last three also for the Hero.
 void writeSweepCsv(const SweepResult& result, std::ostream& out);
 
 /// Every run as CSV: header "density,controller,seed,<metrics>", one line per run.

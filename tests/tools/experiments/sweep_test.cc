@@ -294,6 +294,18 @@ TEST(SweepTest, FleetAndHybridFlyTheSetNetworkPolicy) {
   // The hybrid differs from the fleet policy only through its shield: both must have flown.
   EXPECT_EQ(j["rows"][0]["controller"], "fleet");
   EXPECT_EQ(j["rows"][1]["controller"], "hybrid");
+  // Their decisions are explained, with the per-intruder attribution.
+  for (int k = 0; k < 2; ++k) {
+    const nlohmann::json& row = j["rows"][k];
+    EXPECT_GT(row["xai_decisions"].get<int>(), 0);
+    const double t = row["decision_transparency"].get<double>();
+    EXPECT_TRUE(t >= 0.0 && t <= 1.0) << t;
+    const double a = row["attention_first_intruder"].get<double>();
+    EXPECT_TRUE(a > 0.0 && a <= 1.0) << a;
+    const double top = row["top_attention_first_intruder"].get<double>();
+    EXPECT_TRUE(top >= 0.0 && top <= 1.0) << top;
+  }
+  EXPECT_FALSE(j["rows"][2].contains("xai_decisions"));
 }
 
 TEST(SweepTest, FleetControllerNeedsAFleetPolicy) {
