@@ -76,6 +76,22 @@ FleetPhaseResult trainFleetPhase(const FleetPhasePlan& plan, std::uint64_t seed,
                                  policy::avoidanceModeName(plan.teacher), plan.clone_episodes,
                                  res.clone_samples, res.clone_accuracy));
   }
+  // Writes plan.output with the stages so far plus `last` (also mid-run, so that a long run can
+  // be evaluated and is not lost).
+  auto save = [&](const std::string& last) {
+    policy::Checkpoint ck;
+    trainer.exportTo(ck);
+    ck.provenance.command_line = command_line;
+    ck.provenance.seed = seed;
+    ck.provenance.git_commit = git_commit;
+    ck.provenance.phase = "fleet";
+    ck.provenance.rounds = rounds;
+    ck.provenance.rounds.push_back(last);
+    ck.provenance.final_metrics["goal_rate"] = res.last_goal_rate;
+    ck.provenance.final_metrics["crash_rate"] = res.last_crash_rate;
+    ck.provenance.final_metrics["clone_accuracy"] = res.clone_accuracy;
+    policy::saveCheckpoint(plan.output, ck);
+  };
   std::ofstream log(plan.log_csv);
   if (!log) throw std::runtime_error("cannot write " + plan.log_csv);
   log << "update,episodes,samples,learners,goal_rate,crash_rate,los_share,mean_reward,"
@@ -113,22 +129,13 @@ FleetPhaseResult trainFleetPhase(const FleetPhasePlan& plan, std::uint64_t seed,
                             u.entropy, u.approx_kl)});
         learners = goals = crashes = eps = 0;
         los = reward = 0;
+        if (plan.checkpoint_every > 0 && (u.update + 1) % plan.checkpoint_every == 0) {
+          save(fmt::format("mappo: {} of {} updates", u.update + 1, plan.updates));
+        }
       });
   res.updates = trainer.updatesDone();
-  rounds.push_back(fmt::format("mappo: {} updates x {} fleet runs of {} steps", res.updates,
-                               cfg.episodes_per_update, cfg.episode_steps));
-
-  policy::Checkpoint ck;
-  trainer.exportTo(ck);
-  ck.provenance.command_line = command_line;
-  ck.provenance.seed = seed;
-  ck.provenance.git_commit = git_commit;
-  ck.provenance.phase = "fleet";
-  ck.provenance.rounds = rounds;
-  ck.provenance.final_metrics["goal_rate"] = res.last_goal_rate;
-  ck.provenance.final_metrics["crash_rate"] = res.last_crash_rate;
-  ck.provenance.final_metrics["clone_accuracy"] = res.clone_accuracy;
-  policy::saveCheckpoint(plan.output, ck);
+  save(fmt::format("mappo: {} updates x {} fleet runs of {} steps", res.updates,
+                   cfg.episodes_per_update, cfg.episode_steps));
   res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return res;
 }

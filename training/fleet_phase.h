@@ -33,7 +33,8 @@ struct FleetPhasePlan {
   std::uint64_t updates = 30;                      ///< PPO updates after cloning, >= 0
   std::string output = "policy/hero_fleet.ckpt";   ///< checkpoint written at the end
   std::string log_csv = "policy/train_fleet.csv";  ///< one line per update
-  FleetPpoConfig ppo;                              ///< PPO settings (seed: the run's seed)
+  int checkpoint_every = 10;  ///< also write `output` every n updates (0: only at the end)
+  FleetPpoConfig ppo;         ///< PPO settings (seed: the run's seed)
 };
 
 struct FleetPhaseProgress {
