@@ -23,14 +23,14 @@ struct FleetPhasePlan {
   /// Corridor files in the pool.
   std::vector<std::string> corridors = {"scenarios/corridors/corridor_high.pbtxt",
                                         "scenarios/corridors/corridor_tube.pbtxt"};
-  int generated = 6;                            ///< generated corridor shapes, >= 0
-  std::uint64_t generated_seed_base = 5000;     ///< generator seeds of the training shapes
-  std::vector<int> densities = {60, 120, 240};  ///< flights per pool fleet, each >= 1
-  int pool = 24;                                ///< fleets in the pool, >= 1
-  std::uint64_t pool_seed_base = 1000;          ///< fleet seeds pool_seed_base + j
+  int generated = 6;                                 ///< generated corridor shapes, >= 0
+  std::uint64_t generated_seed_base = 5000;          ///< generator seeds of the training shapes
+  std::vector<int> densities = {60, 150, 300, 450};  ///< flights per pool fleet, each >= 1
+  int pool = 32;                                     ///< fleets in the pool, >= 1
+  std::uint64_t pool_seed_base = 1000;               ///< fleet seeds pool_seed_base + j
   policy::AvoidanceMode teacher = policy::AvoidanceMode::kMvpMoves;  ///< cloning teacher
   int clone_episodes = 8;                          ///< teacher fleet runs (0: no cloning)
-  std::uint64_t updates = 30;                      ///< PPO updates after cloning, >= 0
+  std::uint64_t updates = 70;                      ///< PPO updates after cloning, >= 0
   std::string output = "policy/hero_fleet.ckpt";   ///< checkpoint written at the end
   std::string log_csv = "policy/train_fleet.csv";  ///< one line per update
   int checkpoint_every = 10;  ///< also write `output` every n updates (0: only at the end)

@@ -161,7 +161,9 @@ TEST(IntruderSetNetTest, PaddedSlotsAreIgnored) {
   for (int b = 0; b < 4; ++b) {
     double sum = 0;
     for (int k = 0; k < 3; ++k) {
-      if (mask(k, b) == 0) EXPECT_EQ(att(k, b), 0.0);
+      if (mask(k, b) == 0) {
+        EXPECT_EQ(att(k, b), 0.0);
+      }
       sum += att(k, b);
     }
     EXPECT_NEAR(sum, mask.col(b).sum() > 0 ? 1.0 : 0.0, 1e-12) << "sample " << b;
