@@ -185,6 +185,7 @@ bool placePads(Rng& rng, const CorridorGeneratorOptions& o, const Frame& f, doub
                const Plan& plan, std::vector<Pad>& pads) {
   const int n = plan.vertiports, hubs = plan.hubs;
   std::vector<utm::Vec2> hub_centre;
+  hub_centre.reserve(static_cast<std::size_t>(std::max(0, hubs)));
   for (int j = 0; j < hubs; ++j) {
     hub_centre.push_back(
         f.at((j + rng.uniform(0.2, 0.8)) / hubs * f.length, rng.uniform(-0.5, 0.5) * f.half_width));
@@ -195,8 +196,8 @@ bool placePads(Rng& rng, const CorridorGeneratorOptions& o, const Frame& f, doub
   // (at least kEndSpan, at most half of the length).
   const double pitch = 2.0 * r_max + kPadGap;
   const double across = std::max(1.0, std::floor(2.0 * f.half_width / pitch));
-  const double end_span =
-      std::clamp(std::ceil((n + 1) / 2 / across) * pitch, kEndSpan * f.length, 0.5 * f.length);
+  const double end_span = std::clamp(std::ceil(static_cast<double>((n + 1) / 2) / across) * pitch,
+                                     kEndSpan * f.length, 0.5 * f.length);
   for (int k = 0; k < n; ++k) {
     const double r = round1(rng.uniform(o.pad_radius_m.min, r_max));
     const double lateral = std::max(0.0, f.half_width - r);  // |t| keeping a box pad inside

@@ -42,8 +42,8 @@ double zoneMargin(double horizontal, double vertical, double r, double h) {
 /// Closest point of the current leg (previous waypoint, or the start, to the next waypoint).
 Vec3 closestOnLeg(const AgentSpec& spec, int next, const Vec3& p) {
   if (spec.route.empty()) return p;
-  const Vec3 b = spec.route[next];
-  const Vec3 a = next > 0 ? spec.route[next - 1] : spec.start;
+  const Vec3& b = spec.route[next];
+  const Vec3& a = next > 0 ? spec.route[next - 1] : spec.start;
   const Vec3 ab = b - a;
   const double len2 = ab.squaredNorm();
   if (len2 < 1e-12) return b;

@@ -328,8 +328,11 @@ SweepResult runSweep(const SweepConfig& config,
       for (std::size_t i = 0; i < samples.size(); ++i) {
         row.metrics.emplace_back(sweepMetricNames()[i], meanInterval(samples[i]));
       }
-      if (m == policy::AvoidanceMode::kHero) row.xai = score(*hero_model, std::move(pooled));
-      if (policy::fleetPolicyMode(m)) row.xai = score(*fleet_model, std::move(pooled));
+      if (m == policy::AvoidanceMode::kHero) {
+        row.xai = score(*hero_model, std::move(pooled));
+      } else if (policy::fleetPolicyMode(m)) {
+        row.xai = score(*fleet_model, std::move(pooled));
+      }
       res.rows.push_back(std::move(row));
     }
   }
