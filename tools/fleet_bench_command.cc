@@ -27,18 +27,19 @@ int runFleetBench(const FleetBenchOptions& o) {
     if (res.rows.size() == 1) {
       std::cout << fmt::format(
           "Fleet step at {} drones/km^2 ({:.0f} % interceptors), single thread, policy: {}, "
-          "adversary policy: {}, dense kernel: {}\n"
-          "{:>7} {:>10} {:>10} {:>10} {:>12} {:>12} {:>12} {:>8}\n",
+          "adversary policy: {}, fleet policy: {}, dense kernel: {}\n"
+          "{:>7} {:>10} {:>10} {:>10} {:>12} {:>12} {:>12} {:>8} {:>10}\n",
           c.density_per_km2, 100.0 * c.interceptor_share, res.policy_source, res.adversary_source,
-          res.dense_kernel, "drones", "step_ms", "decide", "advance", "us/drone", "candidates",
-          "brute_ms", "ratio");
+          res.fleet_source, res.dense_kernel, "drones", "step_ms", "decide", "advance", "us/drone",
+          "candidates", "brute_ms", "ratio", "fleet_ms");
     }
     const experiments::FleetBenchRow& r = res.rows.back();
     const experiments::FleetStepTiming& g = r.grid;
     std::cout << fmt::format(
-                     "{:>7} {:>10.3f} {:>10.3f} {:>10.3f} {:>12.3f} {:>12} {:>12.3f} {:>8.1f}\n",
+                     "{:>7} {:>10.3f} {:>10.3f} {:>10.3f} {:>12.3f} {:>12} {:>12.3f} {:>8.1f} "
+                     "{:>10.3f}\n",
                      r.drones, g.step_ms, g.decide_ms, g.advance_ms, 1000.0 * g.step_ms / r.drones,
-                     g.candidates, r.brute.step_ms, r.brute.step_ms / g.step_ms)
+                     g.candidates, r.brute.step_ms, r.brute.step_ms / g.step_ms, r.fleet.step_ms)
               << std::flush;
   };
   const experiments::FleetBenchResult res = experiments::runFleetBench(c, print_row);
@@ -47,6 +48,7 @@ int runFleetBench(const FleetBenchOptions& o) {
   out["fleet"]["density_per_km2"] = c.density_per_km2;
   out["fleet"]["policy"] = res.policy_source;
   out["fleet"]["adversary_policy"] = res.adversary_source;
+  out["fleet"]["fleet_policy"] = res.fleet_source;
   out["fleet"]["interceptor_share"] = c.interceptor_share;
   out["fleet"]["threads"] = 1;
   out["fleet"]["dense_kernel"] = res.dense_kernel;
@@ -62,6 +64,8 @@ int runFleetBench(const FleetBenchOptions& o) {
     j["bruteforce_step_ms"] = r.brute.step_ms;
     j["bruteforce_advance_ms"] = r.brute.advance_ms;
     j["bruteforce_ratio"] = r.brute.step_ms / r.grid.step_ms;
+    j["fleet_policy_step_ms"] = r.fleet.step_ms;
+    j["fleet_policy_decide_ms"] = r.fleet.decide_ms;
   }
   std::cout << out.dump(2) << "\n";
   return kExitOk;

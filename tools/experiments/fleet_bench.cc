@@ -11,8 +11,10 @@
 
 #include "policy/checkpoint.h"
 #include "policy/dense_kernel.h"
+#include "policy/fleet_actor.h"
 #include "utm/actions.h"
 #include "utm/feature_schema.h"
+#include "utm/intruder_observation.h"
 #include "utm/rng.h"
 
 namespace utm::experiments {
@@ -34,6 +36,25 @@ std::unique_ptr<policy::Actor> loadOrFresh(const std::string& path, int inputs,
       policy::Mlp<float>::orthogonal(policy::paperSizes(inputs, kNumActions), std::sqrt(2.0), 0.01,
                                      1),
       policy::Normalizer(inputs));
+}
+
+std::unique_ptr<policy::FleetActor> loadOrFreshFleet(const std::string& path, std::string& source) {
+  if (std::filesystem::exists(path)) {
+    policy::Checkpoint ck = policy::loadCheckpoint(path);
+    if (ck.isSetNetwork()) {
+      source = path;
+      return std::make_unique<policy::FleetActor>(*ck.set_policy, ck.normalizer);
+    }
+  }
+  source = "fresh orthogonal init (no fleet checkpoint found)";
+  policy::SetNetShape shape;
+  shape.own_dim = kFleetOwnDim;
+  shape.intruder_dim = kFleetIntruderDim;
+  shape.max_intruders = IntruderObservationParams{}.max_intruders;
+  shape.outputs = kNumActions;
+  return std::make_unique<policy::FleetActor>(
+      policy::IntruderSetNet<float>::orthogonal(shape, std::sqrt(2.0), 0.01, 1),
+      policy::Normalizer(shape.inputDim()));
 }
 
 }  // namespace
@@ -99,11 +120,14 @@ Fleet syntheticFleet(int n, double density_per_km2, double interceptor_share, st
 }
 
 FleetStepTiming timeFleetSteps(const Fleet& f, const policy::Actor& hero,
-                               const policy::Actor& adversary, DetectionMode mode, int steps) {
+                               const policy::Actor& adversary, DetectionMode mode, int steps,
+                               const policy::FleetActor* fleet_policy) {
   FleetSim sim(f, 1, mode);
-  policy::FleetController c(f, policy::AvoidanceMode::kHero, std::make_unique<policy::Actor>(hero),
-                            {}, policy::InterceptorMode::kPolicy,
-                            std::make_unique<policy::Actor>(adversary));
+  policy::FleetController c(
+      f, fleet_policy ? policy::AvoidanceMode::kFleet : policy::AvoidanceMode::kHero,
+      std::make_unique<policy::Actor>(hero), {}, policy::InterceptorMode::kPolicy,
+      std::make_unique<policy::Actor>(adversary), {},
+      fleet_policy ? std::make_unique<policy::FleetActor>(*fleet_policy) : nullptr);
   std::vector<int> actions(f.size(), static_cast<int>(Action::kForwardLevel));
   for (int k = 0; k < 3; ++k) {  // warm-up: velocities set, buffers sized
     sim.sense();
@@ -139,6 +163,7 @@ FleetBenchResult runFleetBench(const FleetBenchConfig& o,
   FleetBenchResult res;
   const auto hero = loadOrFresh(o.policy, kHeroObsDim, res.policy_source);
   const auto adversary = loadOrFresh(o.adversary_policy, kAdversaryObsDim, res.adversary_source);
+  const auto fleet_policy = loadOrFreshFleet(o.fleet_policy, res.fleet_source);
   res.dense_kernel = policy::denseKernelName(policy::bestDenseKernel());
   for (const int n : o.sizes) {
     const Fleet f = syntheticFleet(n, o.density_per_km2, o.interceptor_share, 42);
@@ -148,6 +173,8 @@ FleetBenchResult runFleetBench(const FleetBenchConfig& o,
     row.grid = timeFleetSteps(f, *hero, *adversary, DetectionMode::kGrid, o.steps);
     row.brute = timeFleetSteps(f, *hero, *adversary, DetectionMode::kBruteForce,
                                n >= 10000 ? o.bruteforce_steps : o.steps);
+    row.fleet =
+        timeFleetSteps(f, *hero, *adversary, DetectionMode::kGrid, o.steps, fleet_policy.get());
     res.rows.push_back(row);
     if (on_row) on_row(res);
   }

@@ -26,6 +26,8 @@ struct FleetBenchConfig {
   /// Adversary checkpoint for the interceptors (fresh net if missing).
   std::string adversary_policy = "policy/adversary_phase2.ckpt";
   double interceptor_share = 0.05;  ///< share of the drones that are interceptors, [0, 1)
+  /// Fleet (set-network) policy, timed as a third mode (fresh K = 8 net if missing).
+  std::string fleet_policy = "policy/hero_fleet.ckpt";
 };
 
 /// `n` drones over a square whose side keeps `density_per_km2` drones per km^2:
@@ -48,9 +50,11 @@ struct FleetStepTiming {
 };
 
 /// Times `steps` (>= 1) steps of `fleet` after 3 warm-up steps, all cooperative drones on the
-/// Hero policy and interceptors on the Adversary policy.
+/// Hero policy, or on `fleet_policy` (AvoidanceMode::kFleet) when it is given, and interceptors
+/// on the Adversary policy.
 FleetStepTiming timeFleetSteps(const Fleet& fleet, const policy::Actor& hero,
-                               const policy::Actor& adversary, DetectionMode mode, int steps);
+                               const policy::Actor& adversary, DetectionMode mode, int steps,
+                               const policy::FleetActor* fleet_policy = nullptr);
 
 /// One fleet size.
 struct FleetBenchRow {
@@ -58,11 +62,13 @@ struct FleetBenchRow {
   int interceptors = 0;
   FleetStepTiming grid;   ///< grid detector
   FleetStepTiming brute;  ///< brute-force detector
+  FleetStepTiming fleet;  ///< grid detector, cooperative drones on the fleet policy
 };
 
 struct FleetBenchResult {
   std::string policy_source;        ///< checkpoint path, or "fresh orthogonal init (...)"
   std::string adversary_source;     ///< likewise for the Adversary
+  std::string fleet_source;         ///< likewise for the fleet policy
   std::string dense_kernel;         ///< policy::denseKernelName of the kernel in use
   std::vector<FleetBenchRow> rows;  ///< in config.sizes order
 };

@@ -38,6 +38,7 @@ TEST(FleetBenchTest, TimesEverySizeWithFreshNetsWhenCheckpointsAreMissing) {
   c.steps = 1;
   c.policy = "/nonexistent/hero.ckpt";
   c.adversary_policy = "/nonexistent/adversary.ckpt";
+  c.fleet_policy = "/nonexistent/fleet.ckpt";
   int calls = 0;
   const FleetBenchResult r = runFleetBench(c, [&](const FleetBenchResult& so_far) {
     ++calls;
@@ -49,7 +50,9 @@ TEST(FleetBenchTest, TimesEverySizeWithFreshNetsWhenCheckpointsAreMissing) {
   EXPECT_EQ(r.rows[1].interceptors, 2);
   EXPECT_GT(r.rows[0].grid.step_ms, 0.0);
   EXPECT_GT(r.rows[0].brute.step_ms, 0.0);
+  EXPECT_GT(r.rows[0].fleet.step_ms, 0.0);
   EXPECT_NE(r.policy_source.find("fresh"), std::string::npos);
+  EXPECT_NE(r.fleet_source.find("fresh"), std::string::npos);
   EXPECT_FALSE(r.dense_kernel.empty());
   c.interceptor_share = 1.0;
   EXPECT_THROW(runFleetBench(c), std::invalid_argument);
