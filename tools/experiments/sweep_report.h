@@ -32,7 +32,8 @@ struct Verdict {
   bool intervals = false;  ///< best and every other controller have a finite interval
 };
 
-/// Verdict on `metric` among the rows of `density` (rows with a NaN mean are skipped; with
+/// Verdict on `metric` among the rows of `density` (rows with a NaN mean are skipped, and so is
+/// `none` when another controller was flown: it is the reference, not a contender; with
 /// one controller, or without intervals, nobody is tied and `intervals` says why).
 Verdict verdict(const SweepResult& result, int density, const HeadlineMetric& metric);
 

@@ -53,9 +53,20 @@ TEST(SweepReportTest, BestWinsOnlyWithDisjointIntervals) {
   EXPECT_EQ(b.best, AvoidanceMode::kOrca);
   ASSERT_EQ(b.tied.size(), 1u);
   EXPECT_EQ(b.tied[0], AvoidanceMode::kMvp);
-  // Higher is better: none has the largest value.
-  EXPECT_EQ(verdict(res, 10, kGoal).best, AvoidanceMode::kNone);
+  // Higher is better: none has the largest value, but it is the reference, not a contender;
+  // orca is best among the resolvers.
+  EXPECT_EQ(verdict(res, 10, kGoal).best, AvoidanceMode::kOrca);
   EXPECT_TRUE(verdict(res, 10, kGoal).tied.empty());
+}
+
+TEST(SweepReportTest, NoneIsRankedWhenItIsTheOnlyController) {
+  SweepResult res;
+  res.config.densities = {10};
+  res.config.seeds = 3;
+  res.config.modes = {AvoidanceMode::kNone};
+  res.rows.push_back(row(10, AvoidanceMode::kNone, 5.0, 4.5, 5.5));
+  EXPECT_EQ(verdict(res, 10, kGoal).best, AvoidanceMode::kNone);
+  EXPECT_TRUE(verdict(res, 10, kGoal).defined);
 }
 
 TEST(SweepReportTest, OneSeedHasNoVerdictOnIntervals) {
