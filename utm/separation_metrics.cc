@@ -17,6 +17,28 @@ std::uint64_t PairKey(std::int32_t i, std::int32_t j) {
 
 }  // namespace
 
+void GoalFlightMeans::add(double path_efficiency, double delay_s, double nominal_time_s) {
+  if (std::isfinite(path_efficiency)) {
+    eff_sum_ += path_efficiency;
+    ++eff_n_;
+  }
+  if (std::isfinite(delay_s)) {
+    delay_sum_ += delay_s;
+    nominal_sum_ += nominal_time_s;
+    ++delay_n_;
+  }
+}
+
+double GoalFlightMeans::pathEfficiency() const {
+  return eff_n_ > 0 ? eff_sum_ / static_cast<double>(eff_n_) : kNaN;
+}
+double GoalFlightMeans::delay() const {
+  return delay_n_ > 0 ? delay_sum_ / static_cast<double>(delay_n_) : kNaN;
+}
+double GoalFlightMeans::nominalTime() const {
+  return delay_n_ > 0 ? nominal_sum_ / static_cast<double>(delay_n_) : kNaN;
+}
+
 SeparationMetrics::SeparationMetrics(std::size_t num_flights) { Reserve(num_flights); }
 
 void SeparationMetrics::Reserve(std::size_t num_flights) {
@@ -165,8 +187,7 @@ RunMetrics SeparationMetrics::Summary() const {
       m.conflicts > 0 ? 1.0 - static_cast<double>(m.loss_events) / static_cast<double>(m.conflicts)
                       : 1.0;
   m.flights = static_cast<std::int64_t>(flights_.size());
-  double eff_sum = 0.0, delay_sum = 0.0, nominal_sum = 0.0;
-  std::int64_t eff_n = 0, delay_n = 0;
+  GoalFlightMeans goal;
   for (const FlightMetrics& f : flights_) {
     m.geofence_violations += f.geofence_violations;
     m.los_flight_time_s += f.los_time_s;
@@ -176,22 +197,14 @@ RunMetrics SeparationMetrics::Summary() const {
     ++m.flights_ended;
     if (!f.reached_goal) continue;
     ++m.goals_reached;
-    if (std::isfinite(f.path_efficiency)) {
-      eff_sum += f.path_efficiency;
-      ++eff_n;
-    }
-    if (std::isfinite(f.delay_s)) {
-      delay_sum += f.delay_s;
-      nominal_sum += f.nominal_time_s;
-      ++delay_n;
-    }
+    goal.add(f.path_efficiency, f.delay_s, f.nominal_time_s);
   }
   m.goal_rate = m.flights_ended > 0
                     ? static_cast<double>(m.goals_reached) / static_cast<double>(m.flights_ended)
                     : 0.0;
-  m.mean_path_efficiency = eff_n > 0 ? eff_sum / static_cast<double>(eff_n) : kNaN;
-  m.mean_delay_s = delay_n > 0 ? delay_sum / static_cast<double>(delay_n) : kNaN;
-  m.mean_nominal_time_s = delay_n > 0 ? nominal_sum / static_cast<double>(delay_n) : kNaN;
+  m.mean_path_efficiency = goal.pathEfficiency();
+  m.mean_delay_s = goal.delay();
+  m.mean_nominal_time_s = goal.nominalTime();
   return m;
 }
 

@@ -97,6 +97,20 @@ struct EventTotals {
   double los_pair_time_s = 0.0;  ///< sum over steps of (pairs in LoS) x dt [pair s]
 };
 
+/// Means over goal-reaching flights of path efficiency, delay and nominal flight time (NaN while
+/// no flight with a finite value was added); shared by the run metrics and windowed summaries.
+struct GoalFlightMeans {
+  /// Adds one goal-reaching flight; non-finite path_efficiency / delay_s values are skipped.
+  void add(double path_efficiency, double delay_s, double nominal_time_s);
+  double pathEfficiency() const;  ///< mean flown / nominal length
+  double delay() const;           ///< mean delay [s]
+  double nominalTime() const;     ///< mean nominal time of the flights with a delay [s]
+
+ private:
+  double eff_sum_ = 0.0, delay_sum_ = 0.0, nominal_sum_ = 0.0;
+  std::int64_t eff_n_ = 0, delay_n_ = 0;
+};
+
 /// Accumulates the metrics of one run. Feed every step's detector output in step order.
 /// After warm-up Step allocates only when the number of flights or pairs grows.
 class SeparationMetrics {

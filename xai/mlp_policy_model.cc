@@ -53,14 +53,7 @@ void MlpPolicyModel::logitGradient(std::span<const float> obs, int action,
 
 void MlpPolicyModel::logProbGradient(std::span<const float> obs, int action,
                                      std::span<float> grad) const {
-  std::vector<float> z(numActions());
-  logits(obs, z);
-  std::vector<double> pi(z.size());
-  softmax(z, pi);
-  std::vector<float> w(z.size());
-  for (std::size_t a = 0; a < z.size(); ++a) {
-    w[a] = static_cast<float>((static_cast<int>(a) == action ? 1.0 : 0.0) - pi[a]);
-  }
+  const std::vector<float> w = logProbWeights(*this, obs, action);
   gradientWithWeights(obs, w, grad);
 }
 

@@ -74,4 +74,17 @@ int greedyAction(const PolicyModel& model, std::span<const float> obs) {
   return static_cast<int>(std::max_element(logit.begin(), logit.end()) - logit.begin());
 }
 
+std::vector<float> logProbWeights(const PolicyModel& model, std::span<const float> obs,
+                                  int action) {
+  std::vector<float> z(static_cast<std::size_t>(model.numActions()));
+  model.logits(obs, z);
+  std::vector<double> pi(z.size());
+  softmax(z, pi);
+  std::vector<float> w(z.size());
+  for (std::size_t a = 0; a < z.size(); ++a) {
+    w[a] = static_cast<float>((static_cast<int>(a) == action ? 1.0 : 0.0) - pi[a]);
+  }
+  return w;
+}
+
 }  // namespace utm::xai

@@ -56,6 +56,10 @@ void logSoftmax(std::span<const float> logits, std::span<double> log_probs);
 /// pi(.|obs) of `model` (numActions() entries).
 std::vector<double> actionProbabilities(const PolicyModel& model, std::span<const float> obs);
 
+/// Output weights e_action - pi(.|obs) of `model`: weighting the logits' gradients by them gives
+/// d log pi(action|obs) / d obs (for adapters' logProbGradient overrides).
+std::vector<float> logProbWeights(const PolicyModel& model, std::span<const float> obs, int action);
+
 /// Index of the largest entry (first one on ties); values.size() >= 1.
 int argmax(std::span<const double> values);
 

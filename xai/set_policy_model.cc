@@ -115,14 +115,7 @@ void SetPolicyModel::logitGradient(std::span<const float> obs, int action,
 
 void SetPolicyModel::logProbGradient(std::span<const float> obs, int action,
                                      std::span<float> grad) const {
-  std::vector<float> z(numActions());
-  logits(obs, z);
-  std::vector<double> pi(z.size());
-  softmax(z, pi);
-  std::vector<float> w(z.size());
-  for (std::size_t a = 0; a < z.size(); ++a) {
-    w[a] = static_cast<float>((static_cast<int>(a) == action ? 1.0 : 0.0) - pi[a]);
-  }
+  const std::vector<float> w = logProbWeights(*this, obs, action);
   normalizedGradientWithWeights(obs, w, grad);
   normalizer_.chainGradient(obs, grad, grad);
 }

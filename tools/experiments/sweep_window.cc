@@ -49,28 +49,17 @@ SteadyWindowMetrics SteadyStateRecorder::window(double fraction) const {
   w.loss_events = end.loss_events - before.loss_events;
   w.conflicts = end.conflicts - before.conflicts;
   w.los_pair_time_s = end.los_pair_time_s - before.los_pair_time_s;
-  double eff_sum = 0.0, delay_sum = 0.0, nominal_sum = 0.0;
-  int eff_n = 0, delay_n = 0;
+  GoalFlightMeans goal;
   for (const EndedFlight& f : ended_flights_) {
     if (f.step < a || f.step > b) continue;
     ++w.flights_ended;
     if (!f.reached_goal) continue;
     ++w.goals_reached;
-    if (std::isfinite(f.path_efficiency)) {
-      eff_sum += f.path_efficiency;
-      ++eff_n;
-    }
-    if (std::isfinite(f.delay_s)) {
-      delay_sum += f.delay_s;
-      nominal_sum += f.nominal_time_s;
-      ++delay_n;
-    }
+    goal.add(f.path_efficiency, f.delay_s, f.nominal_time_s);
   }
-  if (eff_n > 0) w.mean_path_efficiency = eff_sum / eff_n;
-  if (delay_n > 0) {
-    w.mean_delay_s = delay_sum / delay_n;
-    w.mean_nominal_time_s = nominal_sum / delay_n;
-  }
+  w.mean_path_efficiency = goal.pathEfficiency();
+  w.mean_delay_s = goal.delay();
+  w.mean_nominal_time_s = goal.nominalTime();
   return w;
 }
 
