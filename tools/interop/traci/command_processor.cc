@@ -56,6 +56,11 @@ bool ReadIntegral(Reader& r, int* value) {
   return r.ok();
 }
 
+/// The reason a request could not be read: the limit it broke, else `otherwise`.
+std::string Why(const Reader& r, const std::string& what, const std::string& otherwise) {
+  return what + ": " + (r.limit_error().empty() ? otherwise : r.limit_error() + ".");
+}
+
 bool ParseBool(const std::string& v, bool* out) {
   if (v == "1" || v == "true" || v == "True" || v == "on") {
     *out = true;
@@ -70,8 +75,8 @@ bool ParseBool(const std::string& v, bool* out) {
 
 }  // namespace
 
-CommandProcessor::CommandProcessor(Backend& backend, std::string version)
-    : backend_(backend), version_(std::move(version)) {}
+CommandProcessor::CommandProcessor(Backend& backend, std::string version, CommandLimits limits)
+    : backend_(backend), version_(std::move(version)), limits_(limits) {}
 
 double CommandProcessor::StepTarget(double requested) const {
   return requested == 0.0 ? backend_.Time() + backend_.DeltaT() : requested;
@@ -82,11 +87,18 @@ bool CommandProcessor::Reached(double target) const {
 }
 
 CommandProcessor::Outcome CommandProcessor::ProcessMessage(ClientSession& session,
+                                                           std::vector<std::uint8_t>&& body,
+                                                           Writer* out) {
+  session.message = std::move(body);
+  session.resume_at = 0;
+  session.commands_run = 0;
+  return RunCommands(session, 0, out);
+}
+
+CommandProcessor::Outcome CommandProcessor::ProcessMessage(ClientSession& session,
                                                            std::span<const std::uint8_t> body,
                                                            Writer* out) {
-  session.message.assign(body.begin(), body.end());
-  session.resume_at = 0;
-  return RunCommands(session, 0, out);
+  return ProcessMessage(session, std::vector<std::uint8_t>(body.begin(), body.end()), out);
 }
 
 CommandProcessor::Outcome CommandProcessor::ResumeAfterStep(ClientSession& session, Writer* out) {
@@ -119,8 +131,28 @@ CommandProcessor::Outcome CommandProcessor::ResumeAfterStep(ClientSession& sessi
 
 void CommandProcessor::AfterStep() {
   for (auto it = parameters_.begin(); it != parameters_.end();) {
-    it = backend_.Vehicle(it->first) ? std::next(it) : parameters_.erase(it);
+    if (backend_.Vehicle(it->first)) {
+      ++it;
+      continue;
+    }
+    for (const auto& [key, value] : it->second) parameter_bytes_ -= key.size() + value.size();
+    it = parameters_.erase(it);
   }
+}
+
+bool CommandProcessor::StoreParameter(const std::string& id, const std::string& key,
+                                      const std::string& value) {
+  auto& stored = parameters_[id];
+  const auto it = stored.find(key);
+  const std::size_t old_bytes = it == stored.end() ? 0 : key.size() + it->second.size();
+  const std::size_t new_bytes = key.size() + value.size();
+  if (parameter_bytes_ - old_bytes + new_bytes > limits_.max_parameter_bytes) {
+    if (stored.empty()) parameters_.erase(id);
+    return false;
+  }
+  parameter_bytes_ = parameter_bytes_ - old_bytes + new_bytes;
+  stored[key] = value;
+  return true;
 }
 
 CommandProcessor::Outcome CommandProcessor::RunCommands(ClientSession& session, std::size_t from,
@@ -133,6 +165,21 @@ CommandProcessor::Outcome CommandProcessor::RunCommands(ClientSession& session, 
     if (r == CommandCursor::Result::kMalformed) {
       AppendStatus(*out, cursor.malformed_id(), libsumo::RTYPE_ERR,
                    "Malformed command: length field does not fit the message.");
+      return {};
+    }
+    // Bounds on one message (checked before the command runs): its answer stays bounded.
+    if (++session.commands_run > limits_.max_commands_per_message) {
+      AppendStatus(*out, cmd.id, libsumo::RTYPE_ERR,
+                   "The message holds more than " +
+                       std::to_string(limits_.max_commands_per_message) +
+                       " commands, the server's limit; the rest of it is skipped.");
+      return {};
+    }
+    if (out->size() >= limits_.max_answer_bytes) {
+      AppendStatus(*out, cmd.id, libsumo::RTYPE_ERR,
+                   "The answer to this message reached " +
+                       std::to_string(limits_.max_answer_bytes) +
+                       " bytes, the server's limit; the rest of the message is skipped.");
       return {};
     }
     switch (cmd.id) {
@@ -185,7 +232,7 @@ void CommandProcessor::Version(Writer* out) {
 
 void CommandProcessor::SetOrder(ClientSession& session, std::span<const std::uint8_t> content,
                                 Writer* out) {
-  Reader reader(content);
+  Reader reader(content, ReadLimits{limits_.max_string_bytes, limits_.max_list_items});
   const std::int32_t order = reader.Int();
   if (!reader.ok() || !reader.at_end()) {
     AppendStatus(*out, libsumo::CMD_SETORDER, libsumo::RTYPE_ERR,
@@ -212,12 +259,12 @@ VarStatus CommandProcessor::WriteVariable(int domain_command, int var, const std
 
 void CommandProcessor::GetVariable(int command, std::span<const std::uint8_t> content,
                                    Writer* out) {
-  Reader reader(content);
+  Reader reader(content, ReadLimits{limits_.max_string_bytes, limits_.max_list_items});
   const int var = reader.UByte();
   const std::string id = reader.String();
   if (!reader.ok()) {
     AppendStatus(*out, command, libsumo::RTYPE_ERR,
-                 "Get " + DomainName(command) + " Variable: truncated request.");
+                 Why(reader, "Get " + DomainName(command) + " Variable", "truncated request."));
     return;
   }
   Writer value;
@@ -231,7 +278,9 @@ void CommandProcessor::GetVariable(int command, std::span<const std::uint8_t> co
   }
   if (status == VarStatus::kError || !reader.at_end()) {
     AppendStatus(*out, command, libsumo::RTYPE_ERR,
-                 status == VarStatus::kError
+                 !reader.limit_error().empty()
+                     ? Why(reader, "Get " + DomainName(command) + " Variable", "")
+                 : status == VarStatus::kError
                      ? error
                      : "Get " + DomainName(command) + " Variable: trailing bytes in request.");
     return;
@@ -246,11 +295,12 @@ void CommandProcessor::GetVariable(int command, std::span<const std::uint8_t> co
 
 void CommandProcessor::SetVehicleVariable(std::span<const std::uint8_t> content, Writer* out) {
   constexpr int kCmd = libsumo::CMD_SET_VEHICLE_VARIABLE;
-  Reader r(content);
+  Reader r(content, ReadLimits{limits_.max_string_bytes, limits_.max_list_items});
   const int var = r.UByte();
   const std::string id = r.String();
   if (!r.ok()) {
-    AppendStatus(*out, kCmd, libsumo::RTYPE_ERR, "Change Vehicle State: truncated request.");
+    AppendStatus(*out, kCmd, libsumo::RTYPE_ERR,
+                 Why(r, "Change Vehicle State", "truncated request."));
     return;
   }
   std::string error;
@@ -277,7 +327,7 @@ void CommandProcessor::SetVehicleVariable(std::span<const std::uint8_t> content,
     const std::string value = n == 2 ? r.TypedString() : "";
     if (!r.ok() || n != 2 || !r.at_end()) {
       AppendStatus(*out, kCmd, libsumo::RTYPE_ERR,
-                   "setParameter needs a compound of two strings (key, value).");
+                   Why(r, "setParameter", "needs a compound of two strings (key, value)."));
       return;
     }
     const std::optional<VehicleState> state = backend_.Vehicle(id);
@@ -309,8 +359,11 @@ void CommandProcessor::SetVehicleVariable(std::span<const std::uint8_t> content,
         AppendStatus(*out, kCmd, libsumo::RTYPE_ERR, error);
         return;
       }
-    } else {
-      parameters_[id][key] = value;
+    } else if (!StoreParameter(id, key, value)) {
+      AppendStatus(*out, kCmd, libsumo::RTYPE_ERR,
+                   "setParameter: the stored parameters would pass " +
+                       std::to_string(limits_.max_parameter_bytes) + " bytes, the server's limit.");
+      return;
     }
     AppendStatus(*out, kCmd, libsumo::RTYPE_OK, "");
     return;
@@ -348,8 +401,9 @@ void CommandProcessor::MoveToXY(const std::string& id, Reader& r, Writer* out) {
   }
   if (!r.ok() || !r.at_end()) {
     AppendStatus(*out, kCmd, libsumo::RTYPE_ERR,
-                 "moveToXY needs a compound of 4 to 8 items: edge, lane, x, y, angle, keepRoute, "
-                 "matchThreshold, z.");
+                 Why(r, "moveToXY",
+                     "needs a compound of 4 to 8 items: edge, lane, x, y, angle, keepRoute, "
+                     "matchThreshold, z."));
     return;
   }
   if (!std::isfinite(x) || !std::isfinite(y) || (z && !std::isfinite(*z)) ||
@@ -415,7 +469,7 @@ bool CommandProcessor::WriteSubscriptionResult(const Subscription& s, Writer* ou
 
 void CommandProcessor::Subscribe(ClientSession& session, int command,
                                  std::span<const std::uint8_t> content, Writer* out) {
-  Reader r(content);
+  Reader r(content, ReadLimits{limits_.max_string_bytes, limits_.max_list_items});
   Subscription s;
   s.command = command;
   s.begin = r.Double();
@@ -427,6 +481,7 @@ void CommandProcessor::Subscribe(ClientSession& session, int command,
     s.range = r.Double();
   }
   const int n = r.UByte();
+  std::size_t stored_bytes = s.object_id.size();
   for (int i = 0; i < n && r.ok(); ++i) {
     const int var = r.UByte();
     std::vector<std::uint8_t> arg;
@@ -437,12 +492,20 @@ void CommandProcessor::Subscribe(ClientSession& session, int command,
         arg.assign(content.begin() + static_cast<std::ptrdiff_t>(start),
                    content.begin() + static_cast<std::ptrdiff_t>(r.position()));
     }
+    stored_bytes += arg.size();
     s.variables.push_back(var);
     s.args.push_back(std::move(arg));
   }
   if (!r.ok() || !r.at_end() || !std::isfinite(s.begin) || !std::isfinite(s.end)) {
     AppendStatus(*out, command, libsumo::RTYPE_ERR,
-                 "Subscription: malformed request (begin, end, id, variables).");
+                 Why(r, "Subscription", "malformed request (begin, end, id, variables)."));
+    return;
+  }
+  if (stored_bytes > limits_.max_string_bytes) {
+    AppendStatus(*out, command, libsumo::RTYPE_ERR,
+                 "Subscription: its id and parameter keys take " + std::to_string(stored_bytes) +
+                     " bytes, over the server's limit of " +
+                     std::to_string(limits_.max_string_bytes) + " bytes.");
     return;
   }
   if (context && r.ok() &&
@@ -467,10 +530,10 @@ void CommandProcessor::Subscribe(ClientSession& session, int command,
     AppendStatus(*out, command, libsumo::RTYPE_ERR, "Subscription has ended.");
     return;
   }
-  if (subs.size() >= kMaxSubscriptionsPerClient && std::none_of(subs.begin(), subs.end(), same)) {
+  if (subs.size() >= limits_.max_subscriptions && std::none_of(subs.begin(), subs.end(), same)) {
     AppendStatus(*out, command, libsumo::RTYPE_ERR,
                  "Subscription refused: a client may hold at most " +
-                     std::to_string(kMaxSubscriptionsPerClient) + " subscriptions.");
+                     std::to_string(limits_.max_subscriptions) + " subscriptions.");
     return;
   }
   // Evaluate once now (for a context: on the ego vehicle): this both validates the request and

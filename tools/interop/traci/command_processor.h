@@ -18,10 +18,28 @@
 
 namespace utm::traci {
 
-/// Most subscriptions (variable and context together) one client may hold; a further one is
-/// refused with an error. Bounds the per-step work of a client: a context subscription costs one
-/// neighbour query plus its variables per neighbour.
-inline constexpr std::size_t kMaxSubscriptionsPerClient = 256;
+/// Bounds on what one client may ask of the processor. Going past one is answered with an
+/// RTYPE_ERR status naming the limit; the connection stays usable. The defaults are far above
+/// what SUMO's clients send (Server sets these from ServerOptions).
+struct CommandLimits {
+  /// Most commands run from one message, >= 1; the next command gets RTYPE_ERR and the rest
+  /// of the message is skipped.
+  std::size_t max_commands_per_message = 65536;
+  /// Most subscriptions (variable and context together) one client may hold, >= 1. Bounds the
+  /// per-step work of a client: a context subscription costs one neighbour query plus its
+  /// variables per neighbour.
+  std::size_t max_subscriptions = 256;
+  /// Longest string in a request [bytes], >= 1 (ids, parameter keys and values, edge names);
+  /// also the most bytes one subscription stores (its object id plus its parameter keys).
+  std::size_t max_string_bytes = 4096;
+  /// Most items of a list or compound in a request, >= 1.
+  std::size_t max_list_items = 1024;
+  /// Most bytes of generic vehicle parameters (keys plus values, all vehicles) stored, >= 1.
+  std::size_t max_parameter_bytes = 16u << 20;
+  /// Largest answer to one message [bytes], >= 1: once the answer is this long, the next command
+  /// gets RTYPE_ERR and the rest of the message is skipped.
+  std::size_t max_answer_bytes = 64u << 20;
+};
 
 /// One subscription of a client: variables (vehicle 0xd4, simulation 0xdb) or the context of a
 /// vehicle (0x84: the variables of every vehicle within `range` of it, itself included).
@@ -46,6 +64,7 @@ struct ClientSession {
   /// it waits for (run after the step; no copy of the message's tail is made).
   std::vector<std::uint8_t> message;
   std::size_t resume_at = 0;
+  std::size_t commands_run = 0;  ///< commands of `message` run so far
   /// Called for setOrder(order); returns false and sets *error to refuse (e.g. order taken).
   /// When empty every order is accepted.
   std::function<bool(int order, std::string* error)> set_order;
@@ -63,12 +82,16 @@ class CommandProcessor {
     double target_time = 0.0;  ///< kStep only: simulation time [s] to reach
   };
 
-  /// backend must outlive the processor. version is the getVersion string.
-  CommandProcessor(Backend& backend, std::string version);
+  /// backend must outlive the processor. version is the getVersion string. Every limit >= 1.
+  CommandProcessor(Backend& backend, std::string version, CommandLimits limits = {});
 
   /// Executes the commands of one message body (without the int32 total length), appending
   /// status + result commands to *out. Stops at a simulationStep (kStep) or close (kClose).
-  /// Malformed commands are answered with RTYPE_ERR, unknown ones with RTYPE_NOTIMPLEMENTED.
+  /// Malformed commands are answered with RTYPE_ERR, unknown ones with RTYPE_NOTIMPLEMENTED,
+  /// and requests over a CommandLimits bound with RTYPE_ERR. The body is moved into the
+  /// session (no copy).
+  Outcome ProcessMessage(ClientSession& session, std::vector<std::uint8_t>&& body, Writer* out);
+  /// As above for a body the caller keeps (copied once into the session).
   Outcome ProcessMessage(ClientSession& session, std::span<const std::uint8_t> body, Writer* out);
 
   /// After the step the session waited for: appends the simulationStep response (status and
@@ -85,6 +108,7 @@ class CommandProcessor {
   bool Reached(double target) const;
 
   const VehicleParameters& parameters() const { return parameters_; }
+  const CommandLimits& limits() const { return limits_; }
 
  private:
   /// Runs session.message's commands from byte offset `from`.
@@ -103,10 +127,15 @@ class CommandProcessor {
                                 Writer& content);
   VarStatus WriteVariable(int domain_command, int var, const std::string& id, Reader& arg,
                           Writer& out, std::string* error);
+  /// Stores parameter `key` = `value` of vehicle `id` unless the stored total would pass
+  /// CommandLimits::max_parameter_bytes (then false).
+  bool StoreParameter(const std::string& id, const std::string& key, const std::string& value);
 
   Backend& backend_;
   std::string version_;
+  CommandLimits limits_;
   VehicleParameters parameters_;
+  std::size_t parameter_bytes_ = 0;  ///< keys plus values in parameters_
 };
 
 }  // namespace utm::traci

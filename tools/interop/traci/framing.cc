@@ -56,25 +56,52 @@ CommandCursor::Result CommandCursor::Next(CommandView* out) {
   return Result::kCommand;
 }
 
+namespace {
+
+/// Bytes of a too-long message needed to name its first command: the int32 length, then either
+/// `ubyte length, ubyte id` or `ubyte 0, int32 length, ubyte id`.
+constexpr std::size_t kTooLongHead = 10;
+
+}  // namespace
+
+void MessageAssembler::Feed(std::span<const std::uint8_t> data) {
+  const std::size_t skipped = std::min(skip_, data.size());
+  skip_ -= skipped;
+  buffer_.insert(buffer_.end(), data.begin() + static_cast<std::ptrdiff_t>(skipped), data.end());
+}
+
 bool MessageAssembler::first_complete() const {
+  if (skip_ > 0) return false;
   const std::size_t available = buffer_.size() - consumed_;
   if (available < 4) return false;
   Reader r{std::span<const std::uint8_t>(buffer_).subspan(consumed_, 4)};
   const std::int32_t length = r.Int();
-  if (length < 4 || static_cast<std::size_t>(length) > max_) return true;  // invalid: act now
+  if (length < 4) return true;  // invalid: act now
+  if (static_cast<std::size_t>(length) > max_) return available >= kTooLongHead;
   return available >= static_cast<std::size_t>(length);
 }
 
 MessageAssembler::Result MessageAssembler::Next(std::vector<std::uint8_t>* body) {
   const std::size_t available = buffer_.size() - consumed_;
-  if (available < 4) return Result::kNeedMore;
-  Reader r{std::span<const std::uint8_t>(buffer_).subspan(consumed_, 4)};
+  if (skip_ > 0 || available < 4) return Result::kNeedMore;
+  const std::span<const std::uint8_t> head =
+      std::span<const std::uint8_t>(buffer_).subspan(consumed_, std::min(available, kTooLongHead));
+  Reader r(head);
   const std::int32_t length = r.Int();
-  if (length < 4 || static_cast<std::size_t>(length) > max_) return Result::kBadLength;
-  if (available < static_cast<std::size_t>(length)) return Result::kNeedMore;
-  const auto begin = buffer_.begin() + static_cast<std::ptrdiff_t>(consumed_);
-  body->assign(begin + 4, begin + length);
-  consumed_ += static_cast<std::size_t>(length);
+  if (length < 4) return Result::kBadLength;
+  const auto size = static_cast<std::size_t>(length);
+  if (size > max_) {
+    if (available < kTooLongHead) return Result::kNeedMore;
+    too_long_ = {size, head[4] != 0 ? head[5] : head[9]};
+    const std::size_t have = std::min(available, size);
+    consumed_ += have;
+    skip_ = size - have;
+  } else {
+    if (available < size) return Result::kNeedMore;
+    const auto begin = buffer_.begin() + static_cast<std::ptrdiff_t>(consumed_);
+    body->assign(begin + 4, begin + length);
+    consumed_ += size;
+  }
   // Compact once the consumed prefix dominates, keeping Feed amortised O(n).
   if (consumed_ == buffer_.size()) {
     buffer_.clear();
@@ -83,7 +110,7 @@ MessageAssembler::Result MessageAssembler::Next(std::vector<std::uint8_t>* body)
     buffer_.erase(buffer_.begin(), buffer_.begin() + static_cast<std::ptrdiff_t>(consumed_));
     consumed_ = 0;
   }
-  return Result::kMessage;
+  return size > max_ ? Result::kTooLong : Result::kMessage;
 }
 
 }  // namespace utm::traci

@@ -66,21 +66,29 @@ class MessageAssembler {
   enum class Result {
     kNeedMore,   ///< no complete message buffered yet
     kMessage,    ///< *body holds one message body (without the int32 length)
-    kBadLength,  ///< the length field is < 4 or > max_message_bytes: stream cannot be resynced
+    kTooLong,    ///< the length field is > max_message_bytes: see too_long(); the message's
+                 ///< bytes are discarded as they arrive, and the stream goes on after it
+    kBadLength,  ///< the length field is < 4 (negative included): stream cannot be resynced
+  };
+  /// The message of the last kTooLong.
+  struct TooLong {
+    std::size_t length = 0;  ///< its length field [bytes]
+    int first_id = 0;        ///< the id of its first command (the id byte as sent)
   };
 
-  /// max_message_bytes: largest accepted total message length [bytes], >= 4.
+  /// max_message_bytes: largest accepted total message length [bytes], >= 10.
   explicit MessageAssembler(std::size_t max_message_bytes) : max_(max_message_bytes) {}
 
-  /// Appends received bytes.
-  void Feed(std::span<const std::uint8_t> data) {
-    buffer_.insert(buffer_.end(), data.begin(), data.end());
-  }
-  /// Extracts the next complete message, if any.
+  /// Appends received bytes (or discards them while a too-long message is skipped).
+  void Feed(std::span<const std::uint8_t> data);
+  /// Extracts the next complete message, if any. A too-long message is reported as soon as its
+  /// first command's id has arrived (10 bytes).
   Result Next(std::vector<std::uint8_t>* body);
-  /// True while part of a message is buffered (used for the read timeout).
-  bool partial() const { return buffer_.size() > consumed_; }
-  /// True when a whole message (or an invalid length field) is at the front of the buffer.
+  const TooLong& too_long() const { return too_long_; }
+  /// True while part of a message is buffered or being skipped (used for the read timeout).
+  bool partial() const { return buffer_.size() > consumed_ || skip_ > 0; }
+  /// True when Next() has something to report at once: a whole message, an invalid length
+  /// field or the head of a too-long message.
   bool first_complete() const;
   /// Bytes buffered and not yet extracted.
   std::size_t buffered() const { return buffer_.size() - consumed_; }
@@ -89,6 +97,8 @@ class MessageAssembler {
   std::size_t max_;
   std::vector<std::uint8_t> buffer_;
   std::size_t consumed_ = 0;
+  std::size_t skip_ = 0;  ///< bytes of a too-long message still to discard
+  TooLong too_long_;
 };
 
 }  // namespace utm::traci

@@ -2,6 +2,7 @@
 
 #include <arpa/inet.h>
 #include <fcntl.h>
+#include <libsumo/TraCIConstants.h>
 #include <netinet/in.h>
 #include <netinet/tcp.h>
 #include <poll.h>
@@ -11,7 +12,9 @@
 #include <algorithm>
 #include <cerrno>
 #include <climits>
+#include <cmath>
 #include <cstring>
+#include <limits>
 #include <optional>
 #include <stdexcept>
 #include <utility>
@@ -58,11 +61,49 @@ struct Client {
 /// True when the first buffered message is incomplete (a read is in progress).
 bool Incomplete(const MessageAssembler& a) { return a.partial() && !a.first_complete(); }
 
+CommandLimits LimitsOf(const ServerOptions& o) {
+  CommandLimits l;
+  l.max_commands_per_message = o.max_commands_per_message;
+  l.max_subscriptions = o.max_subscriptions_per_client;
+  l.max_string_bytes = o.max_string_bytes;
+  l.max_list_items = o.max_list_items;
+  l.max_parameter_bytes = o.max_parameter_bytes;
+  l.max_answer_bytes = o.max_send_buffer_bytes;
+  return l;
+}
+
+constexpr double kMaxTimeoutS = 86400.0;           // [s]
+constexpr std::size_t kMaxBufferBytes = 1u << 30;  // [bytes]
+constexpr int kMaxConnections = 4096;
+/// Read size per recv() [bytes].
+constexpr std::size_t kReadChunk = 65536;
+/// Messages run per ProcessReady() before the sockets get a turn (a client that pipelines many
+/// messages must not starve the others).
+constexpr int kMessagesPerRound = 1024;
+
+void CheckTimeout(const char* name, double value, bool zero_allowed) {
+  const bool ok =
+      std::isfinite(value) && value <= kMaxTimeoutS && (zero_allowed ? value >= 0 : value > 0);
+  if (!ok) {
+    throw std::invalid_argument(std::string("TraCI ") + name + " must be in " +
+                                (zero_allowed ? "[0, " : "(0, ") + "86400] s, got " +
+                                std::to_string(value));
+  }
+}
+
+void CheckSize(const char* name, std::size_t value, std::size_t lo, std::size_t hi) {
+  if (value < lo || value > hi) {
+    throw std::invalid_argument(std::string("TraCI ") + name + " must be in [" +
+                                std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
+                                std::to_string(value));
+  }
+}
+
 }  // namespace
 
 struct Server::Impl {
   Impl(Backend& b, ServerOptions o)
-      : backend(b), options(std::move(o)), processor(b, options.version) {}
+      : backend(b), options(std::move(o)), processor(b, options.version, LimitsOf(options)) {}
 
   Backend& backend;
   ServerOptions options;
@@ -79,10 +120,12 @@ struct Server::Impl {
   /// Steps left before TryStep returns to poll() (a long step-to-time must not starve sockets).
   static constexpr int kStepsPerRound = 256;
   bool more_steps = false;
+  bool more_messages = false;  ///< ProcessReady() stopped at kMessagesPerRound
   Clock::time_point accept_paused_until{};
 
   std::atomic<std::uint64_t> accepted{0}, closed_by_client{0}, dropped_bad_length{0},
-      dropped_timeout{0}, dropped_socket_error{0}, messages{0}, steps{0};
+      dropped_timeout{0}, dropped_socket_error{0}, dropped_send_buffer{0}, refused_connections{0},
+      refused_messages{0}, messages{0}, steps{0};
 
   void Drop(Client& c, std::atomic<std::uint64_t>& counter) {
     if (c.dead) return;
@@ -112,24 +155,44 @@ struct Server::Impl {
         c.dead = true;
         ++closed_by_client;
       }
+    } else if (c.out_pos > kReadChunk && c.out_pos * 2 > c.out.size()) {
+      // Answers queue behind a partly sent one: drop the sent prefix (amortised O(n)).
+      c.out.erase(c.out.begin(), c.out.begin() + static_cast<std::ptrdiff_t>(c.out_pos));
+      c.out_pos = 0;
     }
   }
 
+  /// Queues one answer (framed in place) and sends what the socket takes. A client whose
+  /// unread answers pass max_send_buffer_bytes is dropped.
   void Send(Client& c, const Writer& body) {
-    const std::vector<std::uint8_t> framed = FrameMessage(body.bytes());
-    c.out.insert(c.out.end(), framed.begin(), framed.end());
+    Writer length;
+    length.Int(static_cast<std::int32_t>(body.size() + 4));
+    c.out.insert(c.out.end(), length.bytes().begin(), length.bytes().end());
+    c.out.insert(c.out.end(), body.bytes().begin(), body.bytes().end());
     c.last_activity = Clock::now();
     Flush(c);
+    if (!c.dead && c.out.size() - c.out_pos > options.max_send_buffer_bytes) {
+      Drop(c, dropped_send_buffer);
+    }
+  }
+
+  /// Room left in a client's receive buffer [bytes].
+  std::size_t ReceiveRoom(const Client& c) const {
+    const std::size_t buffered = c.assembler.buffered();
+    return buffered >= options.max_receive_buffer_bytes
+               ? 0
+               : options.max_receive_buffer_bytes - buffered;
   }
 
   void Read(Client& c) {
-    std::uint8_t buf[65536];
+    std::uint8_t buf[kReadChunk];
     while (!c.dead) {
-      const ssize_t n = ::recv(c.fd, buf, sizeof buf, MSG_DONTWAIT);
+      const std::size_t room = std::min(ReceiveRoom(c), sizeof buf);
+      if (room == 0) break;  // full: TCP holds the client back until its messages have run
+      const ssize_t n = ::recv(c.fd, buf, room, MSG_DONTWAIT);
       if (n > 0) {
         c.assembler.Feed(std::span(buf, static_cast<std::size_t>(n)));
         c.last_activity = Clock::now();
-        if (c.assembler.buffered() > options.max_message_bytes + sizeof buf) break;
       } else if (n == 0) {
         // Orderly shutdown. Whatever the client still had queued is void: it cannot read answers.
         Drop(c, closed_by_client);
@@ -166,8 +229,10 @@ struct Server::Impl {
     return best;
   }
 
+  /// Whether client c's next message may run now. Unread answers do not hold it back: they
+  /// queue, up to max_send_buffer_bytes.
   bool Allowed(const Client& c, const Client* current, bool gate_open) const {
-    if (c.dead || c.closing || c.waiting || !c.out.empty()) return false;
+    if (c.dead || c.closing || c.waiting) return false;
     if (!c.participant || !c.ordered) return true;
     return gate_open && &c == current;
   }
@@ -212,12 +277,25 @@ struct Server::Impl {
     }
   }
 
-  void HandleMessage(Client& c, const std::vector<std::uint8_t>& body) {
+  void HandleMessage(Client& c, std::vector<std::uint8_t>&& body) {
     ++messages;
     c.last_activity = Clock::now();
     Writer out;
-    const CommandProcessor::Outcome outcome = processor.ProcessMessage(c.session, body, &out);
+    const CommandProcessor::Outcome outcome =
+        processor.ProcessMessage(c.session, std::move(body), &out);
     Apply(c, outcome, out);
+  }
+
+  /// Answers a message longer than max_message_bytes (its bytes are being discarded).
+  void RefuseMessage(Client& c) {
+    ++refused_messages;
+    const MessageAssembler::TooLong& m = c.assembler.too_long();
+    Writer out;
+    AppendStatus(out, m.first_id, libsumo::RTYPE_ERR,
+                 "The message of " + std::to_string(m.length) +
+                     " bytes is over the server's limit of " +
+                     std::to_string(options.max_message_bytes) + " bytes; it is skipped.");
+    Send(c, out);
   }
 
   bool AllParticipantsWaiting() const {
@@ -264,25 +342,38 @@ struct Server::Impl {
 
   void ProcessReady() {
     bool progress = true;
+    int budget = kMessagesPerRound;
+    more_messages = false;
     while (progress && !stop.load()) {
       progress = false;
       for (std::size_t i = 0; i < clients.size(); ++i) {
         Client& c = *clients[i];
         const bool gate = GateOpen();
         if (!Allowed(c, Current(), gate)) continue;
+        if (budget == 0) {
+          more_messages = true;  // resume after polling the sockets once
+          break;
+        }
         std::vector<std::uint8_t> body;
         const MessageAssembler::Result r = c.assembler.Next(&body);
         if (r == MessageAssembler::Result::kBadLength) {
           Drop(c, dropped_bad_length);
           progress = true;
+        } else if (r == MessageAssembler::Result::kTooLong) {
+          --budget;
+          RefuseMessage(c);
+          UpdatePartialTimer(c);
+          progress = true;
         } else if (r == MessageAssembler::Result::kMessage) {
-          HandleMessage(c, body);
+          --budget;
+          HandleMessage(c, std::move(body));
           UpdatePartialTimer(c);
           progress = true;
         }
       }
       RemoveDead();
       if (TryStep() && !more_steps) progress = true;
+      if (more_messages) return;
     }
   }
 
@@ -298,13 +389,17 @@ struct Server::Impl {
 
   void Accept() {
     while (true) {
-      if (static_cast<int>(clients.size()) >= options.max_clients) return;
       const int fd = ::accept4(listen_fd, nullptr, nullptr, SOCK_NONBLOCK | SOCK_CLOEXEC);
       if (fd < 0) {
         if (errno == EMFILE || errno == ENFILE || errno == ENOBUFS || errno == ENOMEM) {
           accept_paused_until = Clock::now() + std::chrono::milliseconds(100);
         }
         return;  // EAGAIN or a transient error: poll again
+      }
+      if (static_cast<int>(clients.size()) >= options.max_clients) {
+        ::close(fd);  // refused at once rather than left waiting in the backlog
+        ++refused_connections;
+        continue;
       }
       const int one = 1;
       ::setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
@@ -331,6 +426,7 @@ struct Server::Impl {
   void CheckTimeouts() {
     const auto now = Clock::now();
     const auto message_timeout = std::chrono::duration<double>(options.message_timeout_s);
+    const auto connection_idle = std::chrono::duration<double>(options.connection_idle_timeout_s);
     const bool someone_waits = std::any_of(clients.begin(), clients.end(), [](const auto& c) {
       return !c->dead && c->participant && c->waiting;
     });
@@ -343,17 +439,17 @@ struct Server::Impl {
                  (c.get() == current || !c->ordered) && !c->assembler.first_complete() &&
                  now - c->last_activity > std::chrono::duration<double>(options.idle_timeout_s)) {
         Drop(*c, dropped_timeout);
+      } else if (options.connection_idle_timeout_s > 0 && !c->participant &&
+                 now - c->last_activity > connection_idle) {
+        Drop(*c, dropped_timeout);
       }
     }
   }
 
-  bool AcceptEnabled() const {
-    return listen_fd >= 0 && static_cast<int>(clients.size()) < options.max_clients &&
-           Clock::now() >= accept_paused_until;
-  }
+  bool AcceptEnabled() const { return listen_fd >= 0 && Clock::now() >= accept_paused_until; }
 
   int PollTimeoutMs() const {
-    if (more_steps) return 0;
+    if (more_steps || more_messages) return 0;
     const auto now = Clock::now();
     std::optional<double> wait;  // [s]
     auto consider = [&](double s) { wait = wait ? std::min(*wait, s) : s; };
@@ -365,19 +461,20 @@ struct Server::Impl {
         consider(options.message_timeout_s -
                  std::chrono::duration<double>(now - c->partial_since).count());
       }
+      const double idle = std::chrono::duration<double>(now - c->last_activity).count();
       if (options.idle_timeout_s > 0 && c->participant && !c->waiting) {
-        consider(options.idle_timeout_s -
-                 std::chrono::duration<double>(now - c->last_activity).count());
+        consider(options.idle_timeout_s - idle);
+      }
+      if (options.connection_idle_timeout_s > 0 && !c->participant) {
+        consider(options.connection_idle_timeout_s - idle);
       }
     }
     if (!wait) return -1;
-    return *wait <= 0 ? 0 : static_cast<int>(*wait * 1000.0) + 1;
+    return *wait <= 0 ? 0 : static_cast<int>(std::min(*wait, kMaxTimeoutS) * 1000.0) + 1;
   }
 };
 
-Server::Server(Backend& backend, ServerOptions options)
-    : impl_(std::make_unique<Impl>(backend, std::move(options))) {
-  const ServerOptions& o = impl_->options;
+void ValidateServerOptions(const ServerOptions& o) {
   if (o.port < 0 || o.port > 65535) {
     throw std::invalid_argument("TraCI port must be in [0, 65535], got " + std::to_string(o.port));
   }
@@ -385,22 +482,30 @@ Server::Server(Backend& backend, ServerOptions options)
     throw std::invalid_argument("TraCI num_clients must be in [1, 64], got " +
                                 std::to_string(o.num_clients));
   }
-  if (!(o.message_timeout_s > 0)) {
-    throw std::invalid_argument("TraCI message_timeout_s must be > 0, got " +
-                                std::to_string(o.message_timeout_s));
-  }
-  if (!(o.idle_timeout_s >= 0)) {
-    throw std::invalid_argument("TraCI idle_timeout_s must be >= 0, got " +
-                                std::to_string(o.idle_timeout_s));
-  }
-  if (o.max_clients < o.num_clients) {
-    throw std::invalid_argument("TraCI max_clients must be >= num_clients, got " +
+  CheckTimeout("message_timeout_s", o.message_timeout_s, false);
+  CheckTimeout("idle_timeout_s", o.idle_timeout_s, true);
+  CheckTimeout("connection_idle_timeout_s", o.connection_idle_timeout_s, true);
+  if (o.max_clients < o.num_clients || o.max_clients > kMaxConnections) {
+    throw std::invalid_argument("TraCI max_clients must be in [num_clients, " +
+                                std::to_string(kMaxConnections) + "], got " +
                                 std::to_string(o.max_clients));
   }
-  if (o.max_message_bytes < 64) {
-    throw std::invalid_argument("TraCI max_message_bytes must be >= 64, got " +
-                                std::to_string(o.max_message_bytes));
-  }
+  CheckSize("max_message_bytes", o.max_message_bytes, 64, kMaxBufferBytes);
+  CheckSize("max_receive_buffer_bytes", o.max_receive_buffer_bytes, o.max_message_bytes,
+            kMaxBufferBytes);
+  CheckSize("max_send_buffer_bytes", o.max_send_buffer_bytes, 1024, kMaxBufferBytes);
+  const std::size_t any = std::numeric_limits<std::size_t>::max();
+  CheckSize("max_commands_per_message", o.max_commands_per_message, 1, any);
+  CheckSize("max_subscriptions_per_client", o.max_subscriptions_per_client, 1, any);
+  CheckSize("max_string_bytes", o.max_string_bytes, 1, o.max_message_bytes);
+  CheckSize("max_list_items", o.max_list_items, 1, any);
+  CheckSize("max_parameter_bytes", o.max_parameter_bytes, 1, any);
+}
+
+Server::Server(Backend& backend, ServerOptions options)
+    : impl_(std::make_unique<Impl>(backend, std::move(options))) {
+  const ServerOptions& o = impl_->options;
+  ValidateServerOptions(o);
   sockaddr_in addr{};
   addr.sin_family = AF_INET;
   addr.sin_port = htons(static_cast<std::uint16_t>(o.port));
@@ -421,7 +526,9 @@ Server::Server(Backend& backend, ServerOptions options)
     throw std::runtime_error(
         Errno("TraCI bind to " + o.bind_address + ":" + std::to_string(o.port)));
   }
-  if (::listen(fd, 64) != 0) throw std::runtime_error(Errno("listen"));
+  // A deep backlog: a burst of connections is accepted (or refused) at once instead of having
+  // its SYNs dropped and retried a second later.
+  if (::listen(fd, SOMAXCONN) != 0) throw std::runtime_error(Errno("listen"));
   socklen_t len = sizeof addr;
   if (::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len) != 0) {
     throw std::runtime_error(Errno("getsockname"));
@@ -453,6 +560,9 @@ ServerStats Server::stats() const {
           i.dropped_bad_length.load(),
           i.dropped_timeout.load(),
           i.dropped_socket_error.load(),
+          i.dropped_send_buffer.load(),
+          i.refused_connections.load(),
+          i.refused_messages.load(),
           i.messages.load(),
           i.steps.load()};
 }
@@ -469,7 +579,7 @@ void Server::Run() {
     const std::size_t first_client = fds.size();
     for (const auto& c : s.clients) {
       short events = POLLRDHUP;
-      if (c->assembler.buffered() <= s.options.max_message_bytes + 65536) events |= POLLIN;
+      if (s.ReceiveRoom(*c) > 0) events |= POLLIN;
       if (!c->out.empty()) events |= POLLOUT;
       fds.push_back({c->fd, events, 0});
     }

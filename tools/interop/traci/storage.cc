@@ -77,6 +77,14 @@ void Writer::PatchInt(std::size_t at, std::int32_t value) {
   bytes_.at(at + 3) = static_cast<std::uint8_t>(v);
 }
 
+bool Reader::WithinLimit(std::size_t size, std::size_t limit, const char* what, const char* unit) {
+  if (size <= limit) return true;
+  limit_error_ = std::string("a ") + what + " of " + std::to_string(size) + " " + unit +
+                 " is over the server's limit of " + std::to_string(limit) + " " + unit;
+  Fail();
+  return false;
+}
+
 bool Reader::Need(std::size_t n) {
   if (!ok_ || remaining() < n) {
     Fail();
@@ -111,7 +119,9 @@ double Reader::Double() {
 
 std::string Reader::String() {
   const std::int32_t length = Int();
-  if (!ok_ || length < 0 || !Need(static_cast<std::size_t>(length))) {
+  if (!ok_ || length < 0 ||
+      !WithinLimit(static_cast<std::size_t>(length), limits_.max_string_bytes, "string", "bytes") ||
+      !Need(static_cast<std::size_t>(length))) {
     Fail();
     return {};
   }
@@ -124,7 +134,9 @@ std::string Reader::String() {
 std::vector<std::string> Reader::StringList() {
   const std::int32_t count = Int();
   // Every string needs at least its 4-byte length, which bounds a sane count.
-  if (!ok_ || count < 0 || static_cast<std::size_t>(count) > remaining() / 4) {
+  if (!ok_ || count < 0 ||
+      !WithinLimit(static_cast<std::size_t>(count), limits_.max_list_items, "list", "items") ||
+      static_cast<std::size_t>(count) > remaining() / 4) {
     Fail();
     return {};
   }
@@ -152,7 +164,8 @@ int Reader::TypedUByte() { return ExpectType(libsumo::TYPE_UBYTE) ? UByte() : 0;
 std::int32_t Reader::Compound() {
   if (!ExpectType(libsumo::TYPE_COMPOUND)) return 0;
   const std::int32_t n = Int();
-  if (n < 0) {
+  if (n < 0 ||
+      !WithinLimit(static_cast<std::size_t>(n), limits_.max_list_items, "compound", "items")) {
     Fail();
     return 0;
   }

@@ -3,7 +3,9 @@
 // string lists, and the typed values that TraCI variables carry.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <string>
 #include <string_view>
@@ -51,20 +53,33 @@ class Writer {
   std::vector<std::uint8_t> bytes_;
 };
 
+/// Size limits a Reader enforces on what it decodes (a client's request); the defaults accept
+/// anything that fits the data.
+struct ReadLimits {
+  /// Longest string [bytes] String() and TypedString() accept.
+  std::size_t max_string_bytes = std::numeric_limits<std::size_t>::max();
+  /// Most items StringList() and Compound() accept.
+  std::size_t max_list_items = std::numeric_limits<std::size_t>::max();
+};
+
 /// Reads big-endian values from a byte span without ever reading past its end. A read that
-/// would overrun marks the reader failed (ok() == false), returns a zero value and leaves the
-/// position at the end; all later reads also fail. No exceptions are thrown.
+/// would overrun, or a string or list over its ReadLimits, marks the reader failed (ok() ==
+/// false), returns a zero value and leaves the position at the end; all later reads also fail.
+/// No exceptions are thrown.
 class Reader {
  public:
-  explicit Reader(std::span<const std::uint8_t> data) : data_(data) {}
+  explicit Reader(std::span<const std::uint8_t> data, ReadLimits limits = {})
+      : data_(data), limits_(limits) {}
 
   int UByte();
   int Byte();
   std::int32_t Int();
   double Double();
-  /// Reads int32 length + bytes. A negative length or one longer than the remaining data fails.
+  /// Reads int32 length + bytes. A negative length, one longer than the remaining data or one
+  /// over ReadLimits::max_string_bytes fails.
   std::string String();
-  /// Reads int32 count + strings; a negative count or one that cannot fit fails.
+  /// Reads int32 count + strings; a negative count, one that cannot fit or one over
+  /// ReadLimits::max_list_items fails.
   std::vector<std::string> StringList();
 
   /// Typed reads: the next byte must be the expected TraCI type id, else the reader fails.
@@ -73,7 +88,8 @@ class Reader {
   std::string TypedString();
   int TypedByte();
   int TypedUByte();
-  /// Reads TYPE_COMPOUND + int32 item count; returns the count (>= 0) or fails.
+  /// Reads TYPE_COMPOUND + int32 item count; returns the count (in [0, max_list_items]) or
+  /// fails.
   std::int32_t Compound();
 
   /// Skips n bytes (fails when fewer remain).
@@ -88,14 +104,21 @@ class Reader {
   std::size_t position() const { return pos_; }
   std::size_t remaining() const { return data_.size() - pos_; }
   bool at_end() const { return pos_ == data_.size(); }
+  /// When the reader failed on a ReadLimits bound: what was too large and the limit (e.g.
+  /// "a string of 5000 bytes is over the server's limit of 4096 bytes"); else empty.
+  const std::string& limit_error() const { return limit_error_; }
 
  private:
   bool Need(std::size_t n);
   bool ExpectType(int type);
+  /// Fails with limit_error() when `size` (of `what`, in `unit`) is over `limit`.
+  bool WithinLimit(std::size_t size, std::size_t limit, const char* what, const char* unit);
 
   std::span<const std::uint8_t> data_;
+  ReadLimits limits_;
   std::size_t pos_ = 0;
   bool ok_ = true;
+  std::string limit_error_;
 };
 
 }  // namespace utm::traci

@@ -4,6 +4,9 @@
 #include <libsumo/TraCIConstants.h>
 
 #include <random>
+#include <set>
+#include <string>
+#include <vector>
 
 #include "tests/tools/interop/traci/linear_backend.h"
 #include "tests/tools/interop/traci/raw_client.h"
@@ -16,7 +19,11 @@ using testing::GetVarContent;
 using testing::LinearBackend;
 using testing::MoveToXYContent;
 using testing::ReadStatus;
+using testing::SetParameterContent;
 using testing::SimStepContent;
+using testing::Status;
+using testing::StatusesOf;
+using testing::SubscribeContent;
 using Action = CommandProcessor::Action;
 
 class CommandProcessorTest : public ::testing::Test {
@@ -361,6 +368,169 @@ TEST_F(CommandProcessorTest, RandomContentForKnownCommandsIsAnsweredNeverCrashes
     EXPECT_TRUE(status->result == libsumo::RTYPE_OK || status->result == libsumo::RTYPE_ERR ||
                 status->result == libsumo::RTYPE_NOTIMPLEMENTED);
   }
+}
+
+bool Contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+/// A processor with small limits, so every one is reached by a few commands.
+class CommandLimitsTest : public ::testing::Test {
+ protected:
+  static CommandLimits Small() {
+    CommandLimits l;
+    l.max_commands_per_message = 3;
+    l.max_subscriptions = 2;
+    l.max_string_bytes = 32;
+    l.max_list_items = 6;
+    l.max_parameter_bytes = 40;
+    l.max_answer_bytes = 60;
+    return l;
+  }
+  CommandLimitsTest() : backend_(5, 0.5), processor_(backend_, "test", Small()) {
+    backend_.Step();  // d0 and d3 depart
+  }
+
+  /// Runs one message of `commands`; returns its answer (the message must not step).
+  Writer RunAll(const std::vector<std::pair<int, Writer>>& commands) {
+    Writer body;
+    for (const auto& [id, content] : commands) AppendCommand(body, id, content.bytes());
+    Writer out;
+    EXPECT_EQ(processor_.ProcessMessage(session_, body.bytes(), &out).action, Action::kReply);
+    return out;
+  }
+  Status RunOne(int id, const Writer& content) {
+    const std::vector<Status> s = StatusesOf(RunAll({{id, content}}).bytes(), {id});
+    return s.size() == 1 ? s[0] : Status{};
+  }
+
+  LinearBackend backend_;
+  CommandProcessor processor_;
+  ClientSession session_;
+};
+
+TEST_F(CommandLimitsTest, CommandsPastTheCapGetOneErrorAndTheRestIsSkipped) {
+  constexpr int kGetSim = libsumo::CMD_GET_SIM_VARIABLE;
+  const Writer time = GetVarContent(libsumo::VAR_TIME, "");
+  const std::vector<Status> s = StatusesOf(
+      RunAll({{kGetSim, time}, {kGetSim, time}, {kGetSim, time}, {kGetSim, time}, {kGetSim, time}})
+          .bytes(),
+      {kGetSim});
+  ASSERT_EQ(s.size(), 4u);
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(s[static_cast<std::size_t>(i)].result, libsumo::RTYPE_OK);
+  EXPECT_EQ(s[3].result, libsumo::RTYPE_ERR);
+  EXPECT_TRUE(Contains(s[3].description, "more than 3 commands")) << s[3].description;
+  // The next message starts a new count.
+  EXPECT_EQ(RunOne(kGetSim, time).result, libsumo::RTYPE_OK);
+}
+
+TEST_F(CommandLimitsTest, AnswerPastTheCapStopsTheMessage) {
+  CommandLimits l = Small();
+  l.max_commands_per_message = 100;
+  CommandProcessor processor(backend_, "test", l);
+  constexpr int kGetVeh = libsumo::CMD_GET_VEHICLE_VARIABLE;
+  Writer body;
+  for (int i = 0; i < 10; ++i) {
+    AppendCommand(body, kGetVeh, GetVarContent(libsumo::VAR_POSITION3D, "d0").bytes());
+  }
+  Writer out;
+  processor.ProcessMessage(session_, body.bytes(), &out);
+  const std::vector<Status> s = StatusesOf(out.bytes(), {kGetVeh});
+  // Each answer is 7 (status) + 34 (result) bytes: two fit under 60, the third is refused.
+  ASSERT_EQ(s.size(), 3u);
+  EXPECT_EQ(s[1].result, libsumo::RTYPE_OK);
+  EXPECT_EQ(s[2].result, libsumo::RTYPE_ERR);
+  EXPECT_TRUE(Contains(s[2].description, "reached 60 bytes")) << s[2].description;
+}
+
+TEST_F(CommandLimitsTest, OversizeStringsAndListsGetAnErrorStatus) {
+  const std::string at_limit(32, 'x');
+  const std::string over(33, 'x');
+  const Status fits =
+      RunOne(libsumo::CMD_GET_VEHICLE_VARIABLE, GetVarContent(libsumo::VAR_POSITION3D, at_limit));
+  EXPECT_EQ(fits.result, libsumo::RTYPE_ERR);
+  EXPECT_TRUE(Contains(fits.description, "is not known")) << fits.description;
+  const Status id =
+      RunOne(libsumo::CMD_GET_VEHICLE_VARIABLE, GetVarContent(libsumo::VAR_POSITION3D, over));
+  EXPECT_EQ(id.result, libsumo::RTYPE_ERR);
+  EXPECT_EQ(id.description,
+            "Get Vehicle Variable: a string of 33 bytes is over the server's limit of 32 bytes.");
+
+  const Status value =
+      RunOne(libsumo::CMD_SET_VEHICLE_VARIABLE, SetParameterContent("d0", "k", over));
+  EXPECT_EQ(value.result, libsumo::RTYPE_ERR);
+  EXPECT_EQ(value.description,
+            "setParameter: a string of 33 bytes is over the server's limit of 32 bytes.");
+  EXPECT_TRUE(processor_.parameters().empty());
+
+  Writer get_param = GetVarContent(libsumo::VAR_PARAMETER, "d0");
+  get_param.TypedString(over);
+  const Status key = RunOne(libsumo::CMD_GET_VEHICLE_VARIABLE, get_param);
+  EXPECT_EQ(key.result, libsumo::RTYPE_ERR);
+  EXPECT_TRUE(Contains(key.description, "a string of 33 bytes")) << key.description;
+
+  Writer move = MoveToXYContent("d0", 1, 2);  // 6 items: at the limit
+  EXPECT_EQ(RunOne(libsumo::CMD_SET_VEHICLE_VARIABLE, move).result, libsumo::RTYPE_OK);
+  Writer seven;
+  seven.UByte(libsumo::MOVE_TO_XY);
+  seven.String("d0");
+  seven.UByte(libsumo::TYPE_COMPOUND);
+  seven.Int(7);
+  const Status list = RunOne(libsumo::CMD_SET_VEHICLE_VARIABLE, seven);
+  EXPECT_EQ(list.result, libsumo::RTYPE_ERR);
+  EXPECT_EQ(list.description,
+            "moveToXY: a compound of 7 items is over the server's limit of 6 items.");
+
+  // A subscription stores its id and parameter keys: together at most max_string_bytes.
+  Writer sub = SubscribeContent("d0", {});
+  sub.mutable_bytes().pop_back();  // variable count, rewritten below
+  sub.UByte(2);
+  for (const char* k : {"key-number-one", "key-number-two"}) {
+    sub.UByte(libsumo::VAR_PARAMETER);
+    sub.TypedString(k);
+  }
+  const Status subscription = RunOne(libsumo::CMD_SUBSCRIBE_VEHICLE_VARIABLE, sub);
+  EXPECT_EQ(subscription.result, libsumo::RTYPE_ERR);
+  EXPECT_TRUE(Contains(subscription.description, "take 40 bytes")) << subscription.description;
+  EXPECT_TRUE(session_.subscriptions.empty());
+}
+
+TEST_F(CommandLimitsTest, StoredParametersAreCappedAndFreedWhenTheVehicleLeaves) {
+  constexpr int kSet = libsumo::CMD_SET_VEHICLE_VARIABLE;
+  backend_.Step();  // d1 departs
+  EXPECT_EQ(RunOne(kSet, SetParameterContent("d0", "k1", std::string(18, 'a'))).result,
+            libsumo::RTYPE_OK);  // 20 bytes
+  EXPECT_EQ(RunOne(kSet, SetParameterContent("d1", "k2", std::string(18, 'b'))).result,
+            libsumo::RTYPE_OK);  // 40 bytes: the limit
+  const Status full = RunOne(kSet, SetParameterContent("d3", "k3", "c"));
+  EXPECT_EQ(full.result, libsumo::RTYPE_ERR);
+  EXPECT_TRUE(Contains(full.description, "would pass 40 bytes")) << full.description;
+  EXPECT_EQ(processor_.parameters().count("d3"), 0u);
+  // Replacing a value counts the new one only.
+  EXPECT_EQ(RunOne(kSet, SetParameterContent("d0", "k1", "a")).result, libsumo::RTYPE_OK);
+  EXPECT_EQ(RunOne(kSet, SetParameterContent("d3", "k3", std::string(15, 'c'))).result,
+            libsumo::RTYPE_OK);  // 3 + 20 + 17 = 40
+  EXPECT_EQ(RunOne(kSet, SetParameterContent("d3", "k4", "")).result, libsumo::RTYPE_ERR);
+  while (backend_.Vehicle("d1")) backend_.Step();  // d1 arrives
+  processor_.AfterStep();
+  EXPECT_EQ(RunOne(kSet, SetParameterContent("d3", "k4", std::string(18, 'd'))).result,
+            libsumo::RTYPE_OK);
+}
+
+TEST_F(CommandLimitsTest, SubscriptionsPastTheCapGetAnError) {
+  constexpr int kVeh = libsumo::CMD_SUBSCRIBE_VEHICLE_VARIABLE;
+  constexpr int kSim = libsumo::CMD_SUBSCRIBE_SIM_VARIABLE;
+  EXPECT_EQ(RunOne(kVeh, SubscribeContent("d0", {libsumo::VAR_SPEED})).result, libsumo::RTYPE_OK);
+  EXPECT_EQ(RunOne(kVeh, SubscribeContent("d3", {libsumo::VAR_SPEED})).result, libsumo::RTYPE_OK);
+  const Status third = RunOne(kSim, SubscribeContent("", {libsumo::VAR_TIME}));
+  EXPECT_EQ(third.result, libsumo::RTYPE_ERR);
+  EXPECT_EQ(third.description, "Subscription refused: a client may hold at most 2 subscriptions.");
+  // Replacing one is not a new one; after an unsubscribe there is room again.
+  EXPECT_EQ(RunOne(kVeh, SubscribeContent("d0", {libsumo::VAR_POSITION3D})).result,
+            libsumo::RTYPE_OK);
+  EXPECT_EQ(RunOne(kVeh, SubscribeContent("d3", {})).result, libsumo::RTYPE_OK);
+  EXPECT_EQ(RunOne(kSim, SubscribeContent("", {libsumo::VAR_TIME})).result, libsumo::RTYPE_OK);
+  EXPECT_EQ(session_.subscriptions.size(), 2u);
 }
 
 }  // namespace

@@ -152,14 +152,50 @@ TEST(MessageAssemblerTest, SplitsSeveralMessagesFromOneFeed) {
   EXPECT_EQ(a.buffered(), 1u);
 }
 
-TEST(MessageAssemblerTest, RejectsLengthsOutOfRange) {
-  for (const Bytes& head :
-       {Bytes{0, 0, 0, 3}, Bytes{0xff, 0xff, 0xff, 0xff}, Bytes{0, 0, 4, 1}}) {  // 1025 > max
+TEST(MessageAssemblerTest, RejectsLengthsBelowFour) {
+  for (const Bytes& head : {Bytes{0, 0, 0, 3}, Bytes{0, 0, 0, 0}, Bytes{0xff, 0xff, 0xff, 0xff}}) {
     MessageAssembler a(1024);
     a.Feed(head);
     Bytes body;
     EXPECT_TRUE(a.first_complete());
     EXPECT_EQ(a.Next(&body), MessageAssembler::Result::kBadLength);
+  }
+}
+
+// A message over the limit is reported once its first command id is known, then skipped byte by
+// byte as it arrives (nothing buffered), and the stream goes on with the next message.
+TEST(MessageAssemblerTest, SkipsATooLongMessageAndGoesOn) {
+  for (const bool long_form : {false, true}) {
+    Writer body;
+    const Bytes big(long_form ? 600 : 200, 7);
+    AppendCommand(body, 0xa4, big);
+    Bytes stream = FrameMessage(body.bytes());
+    const std::size_t too_long = stream.size();
+    const Bytes next = FrameMessage(Bytes{2, 0});
+    stream.insert(stream.end(), next.begin(), next.end());
+    MessageAssembler a(100);
+    Bytes out;
+    int reported = 0;
+    int messages = 0;
+    for (std::size_t i = 0; i < stream.size(); ++i) {
+      a.Feed(std::span(stream).subspan(i, 1));
+      EXPECT_LE(a.buffered(), 10u);
+      const MessageAssembler::Result r = a.Next(&out);
+      if (r == MessageAssembler::Result::kTooLong) {
+        ++reported;
+        EXPECT_EQ(i, 9u);  // the 10th byte holds the id in both forms
+        EXPECT_EQ(a.too_long().length, too_long);
+        EXPECT_EQ(a.too_long().first_id, 0xa4);
+      } else if (r == MessageAssembler::Result::kMessage) {
+        ++messages;
+        EXPECT_EQ(out, (Bytes{2, 0}));
+      } else {
+        ASSERT_EQ(r, MessageAssembler::Result::kNeedMore);
+      }
+      EXPECT_EQ(a.partial(), i + 1 != too_long && i + 1 != stream.size()) << i;
+    }
+    EXPECT_EQ(reported, 1);
+    EXPECT_EQ(messages, 1);
   }
 }
 

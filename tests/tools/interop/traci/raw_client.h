@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cstdint>
 #include <optional>
+#include <set>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -25,9 +26,14 @@ namespace utm::traci::testing {
 
 class RawClient {
  public:
-  explicit RawClient(int port) {
+  /// receive_buffer_bytes > 0 sets SO_RCVBUF before connecting (a small TCP window, for tests
+  /// of clients that do not read).
+  explicit RawClient(int port, int receive_buffer_bytes = 0) {
     fd_ = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
     if (fd_ < 0) throw std::runtime_error("socket failed");
+    if (receive_buffer_bytes > 0) {
+      ::setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &receive_buffer_bytes, sizeof receive_buffer_bytes);
+    }
     sockaddr_in addr{};
     addr.sin_family = AF_INET;
     addr.sin_port = htons(static_cast<std::uint16_t>(port));
@@ -141,6 +147,25 @@ inline std::optional<Status> ReadStatus(Reader& r) {
   return s;
 }
 
+/// The statuses in an answer: its commands whose id is one of `requests` (result commands carry
+/// other ids: request + 0x10).
+inline std::vector<Status> StatusesOf(std::span<const std::uint8_t> answer,
+                                      const std::set<int>& requests) {
+  std::vector<Status> out;
+  CommandCursor cursor(answer);
+  CommandView cmd;
+  while (cursor.Next(&cmd) == CommandCursor::Result::kCommand) {
+    if (requests.count(cmd.id) == 0) continue;
+    Reader r(cmd.content);
+    Status s;
+    s.id = cmd.id;
+    s.result = r.UByte();
+    s.description = r.String();
+    out.push_back(s);
+  }
+  return out;
+}
+
 /// Content helpers for the commands the tests send.
 inline Writer SimStepContent(double t) {
   Writer w;
@@ -171,6 +196,28 @@ inline Writer MoveToXYContent(const std::string& id, double x, double y) {
   w.TypedDouble(libsumo::INVALID_DOUBLE_VALUE);
   w.UByte(libsumo::TYPE_BYTE);
   w.Byte(2);
+  return w;
+}
+
+inline Writer SetParameterContent(const std::string& id, const std::string& key,
+                                  const std::string& value) {
+  Writer w;
+  w.UByte(libsumo::VAR_PARAMETER);
+  w.String(id);
+  w.UByte(libsumo::TYPE_COMPOUND);
+  w.Int(2);
+  w.TypedString(key);
+  w.TypedString(value);
+  return w;
+}
+/// Variable subscription (vehicle or simulation domain) of `vars`, open-ended.
+inline Writer SubscribeContent(const std::string& id, const std::vector<int>& vars) {
+  Writer w;
+  w.Double(libsumo::INVALID_DOUBLE_VALUE);
+  w.Double(libsumo::INVALID_DOUBLE_VALUE);
+  w.String(id);
+  w.UByte(static_cast<int>(vars.size()));
+  for (const int v : vars) w.UByte(v);
   return w;
 }
 

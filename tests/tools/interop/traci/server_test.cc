@@ -5,7 +5,9 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <future>
+#include <limits>
 #include <memory>
 #include <random>
 #include <set>
@@ -25,8 +27,11 @@ using testing::MoveToXYContent;
 using testing::OrderContent;
 using testing::RawClient;
 using testing::ReadStatus;
+using testing::SetParameterContent;
 using testing::SimStepContent;
 using testing::Status;
+using testing::StatusesOf;
+using testing::SubscribeContent;
 using Bytes = std::vector<std::uint8_t>;
 
 /// Server over a LinearBackend, running in a background thread on an ephemeral port.
@@ -121,6 +126,63 @@ bool SendStep(RawClient& c) {
   return c.Send(body);
 }
 
+/// The lockstep client the hostile ones must not block: steps in a thread (2 s per answer at
+/// most) until stopped, checking that each step advances the time by 0.1 s.
+class GoodStepper {
+ public:
+  /// Connect it first, so it is the lockstep participant (num_clients = 1).
+  explicit GoodStepper(int port) : client_(port), thread_([this] { Loop(); }) {}
+  ~GoodStepper() { Stop(); }
+  GoodStepper(const GoodStepper&) = delete;
+  GoodStepper& operator=(const GoodStepper&) = delete;
+
+  /// Stops stepping; true when every step was answered in time with the expected time.
+  bool Stop() {
+    stop_ = true;
+    if (thread_.joinable()) thread_.join();
+    return ok_;
+  }
+  /// Waits until `n` more steps were made (false when stepping failed or took over 10 s).
+  bool MoreSteps(int n) {
+    const int target = steps_ + n;
+    const auto deadline = std::chrono::steady_clock::now() + 10s;
+    while (ok_ && steps_ < target && std::chrono::steady_clock::now() < deadline) {
+      std::this_thread::sleep_for(1ms);
+    }
+    return ok_ && steps_ >= target;
+  }
+  int steps() const { return steps_; }
+
+ private:
+  void Loop() {
+    while (!stop_) {
+      if (!Step(client_, 2000ms) || std::abs(TimeOf(client_) - 0.1 * (steps_ + 1)) > 1e-9) {
+        ok_ = false;
+        return;
+      }
+      ++steps_;
+      std::this_thread::sleep_for(1ms);
+    }
+  }
+
+  RawClient client_;
+  std::atomic<bool> stop_{false};
+  std::atomic<bool> ok_{true};
+  std::atomic<int> steps_{0};
+  std::thread thread_;
+};
+
+/// One message of `count` simulationStep(-1) commands (a time already reached: each is
+/// answered without stepping), 11 bytes per command.
+Writer PastSteps(int count) {
+  Writer one;
+  AppendCommand(one, libsumo::CMD_SIMSTEP, SimStepContent(-1.0).bytes());
+  Writer body;
+  body.mutable_bytes().reserve(one.size() * static_cast<std::size_t>(count));
+  for (int i = 0; i < count; ++i) body.Raw(one.bytes());
+  return body;
+}
+
 TEST(ServerTest, RejectsBadOptions) {
   LinearBackend backend(1, 0.1);
   ServerOptions o;
@@ -135,6 +197,28 @@ TEST(ServerTest, RejectsBadOptions) {
   o.num_clients = 1;
   o.message_timeout_s = 0;
   EXPECT_THROW(Server(backend, o), std::invalid_argument);
+  o.message_timeout_s = 5;
+  for (const double t : {-1.0, 1e300, std::numeric_limits<double>::quiet_NaN()}) {
+    o.idle_timeout_s = t;
+    EXPECT_THROW(Server(backend, o), std::invalid_argument) << t;
+    o.idle_timeout_s = 0;
+    o.connection_idle_timeout_s = t;
+    EXPECT_THROW(Server(backend, o), std::invalid_argument) << t;
+    o.connection_idle_timeout_s = 0;
+  }
+  o.max_receive_buffer_bytes = o.max_message_bytes - 1;  // could never hold a whole message
+  EXPECT_THROW(Server(backend, o), std::invalid_argument);
+  o.max_receive_buffer_bytes = o.max_message_bytes;
+  o.max_send_buffer_bytes = 10;
+  EXPECT_THROW(Server(backend, o), std::invalid_argument);
+  o.max_send_buffer_bytes = 1 << 20;
+  o.max_commands_per_message = 0;
+  EXPECT_THROW(Server(backend, o), std::invalid_argument);
+  o.max_commands_per_message = 1;
+  o.max_clients = 0;
+  EXPECT_THROW(Server(backend, o), std::invalid_argument);
+  o.max_clients = 1;
+  EXPECT_NO_THROW(Server(backend, o));
 }
 
 TEST(ServerTest, PortInUseIsARuntimeError) {
@@ -302,10 +386,11 @@ class Garbage {
     kBadCommandLength,  // framed message, inconsistent command length -> RTYPE_ERR
     kTruncatedTail,     // good command followed by a truncated one -> OK then RTYPE_ERR
     kRandomBytes,       // unframed noise, then close
-    kBadMessageLength,  // length field < 4 or > max: server drops the connection
+    kBadMessageLength,  // length field < 4: server drops the connection
     kTruncatedMessage,  // message shorter than its length field, then close
+    kTooLongMessage,    // length field > max: error status for its first command, then close
   };
-  static constexpr int kKinds = 7;
+  static constexpr int kKinds = 8;
 
   Kind NextKind() { return static_cast<Kind>(Uniform(0, kKinds - 1)); }
 
@@ -407,11 +492,17 @@ class Garbage {
 
   Bytes BadMessageLength() {
     Writer w;
-    const int choice = Uniform(0, 2);
-    w.Int(choice == 0   ? Uniform(0, 3)
-          : choice == 1 ? -Uniform(1, 1 << 30)
-                        : Uniform(2 << 20, 1 << 30));
+    w.Int(Uniform(0, 1) == 0 ? Uniform(0, 3) : -Uniform(1, 1 << 30));
     w.Raw(Random(Uniform(0, 50)));
+    return std::move(w.mutable_bytes());
+  }
+
+  /// The head of a message longer than 1 MiB (its first command's id is *id).
+  Bytes TooLongMessage(int* id) {
+    Writer w;
+    w.Int(Uniform(2 << 20, 1 << 30));
+    *id = Uniform(0, 255);
+    AppendCommand(w, *id, Random(Uniform(4, 300)));
     return std::move(w.mutable_bytes());
   }
 
@@ -434,33 +525,211 @@ class Garbage {
   std::mt19937 rng_;
 };
 
-// One message of 1.5 million simulationStep(-1) commands (15 MB; a time already reached, so each
-// is answered without stepping): every one is answered, in order, and the server keeps serving.
-// Answering used to recurse once per command and copy the message's tail each time.
-TEST(ServerRobustnessTest, AnswersOneMessageOfOneAndAHalfMillionPastSteps) {
-  Harness h;
+// One message of 1.5 million simulationStep(-1) commands (16.5 MB, under the 16 MiB default of
+// max_message_bytes), default options: the first max_commands_per_message (65,536) are answered
+// in order, the next one gets an error status and the rest are skipped; the server goes on
+// serving both clients. Answering used to recurse once per command and copy the message's tail
+// each time.
+TEST(ServerRobustnessTest, OneAndAHalfMillionPastStepsAreAnsweredUpToTheCommandCap) {
+  const ServerOptions o;
+  Harness h(o);
+  RawClient good(h.port());
+  ASSERT_TRUE(Step(good));
   RawClient c(h.port());
   constexpr int kCommands = 1'500'000;
-  const Writer content = SimStepContent(-1.0);
-  Writer body;
-  for (int i = 0; i < kCommands; ++i) AppendCommand(body, libsumo::CMD_SIMSTEP, content.bytes());
-  ASSERT_LT(body.size(), ServerOptions{}.max_message_bytes);
+  const Writer body = PastSteps(kCommands);
+  ASSERT_LT(body.size(), o.max_message_bytes);
   ASSERT_TRUE(c.Send(body));
   const auto reply = c.Receive(60000ms);
   ASSERT_TRUE(reply);
   Reader r(*reply);
-  int answered = 0;
-  while (!r.at_end()) {
+  const auto cap = static_cast<int>(o.max_commands_per_message);
+  for (int answered = 0; answered < cap; ++answered) {
     const auto s = ReadStatus(r);
     ASSERT_TRUE(s && s->id == libsumo::CMD_SIMSTEP && s->result == libsumo::RTYPE_OK)
         << "answer " << answered;
     ASSERT_EQ(r.Int(), 0);  // no subscriptions
-    ++answered;
   }
-  EXPECT_EQ(answered, kCommands);
-  EXPECT_EQ(h.server().stats().steps, 0u);
+  const auto refused = ReadStatus(r);
+  ASSERT_TRUE(refused);
+  EXPECT_EQ(refused->id, libsumo::CMD_SIMSTEP);
+  EXPECT_EQ(refused->result, libsumo::RTYPE_ERR);
+  EXPECT_EQ(refused->description,
+            "The message holds more than 65536 commands, the server's limit; the rest of it is "
+            "skipped.");
+  EXPECT_TRUE(r.at_end());
+  EXPECT_EQ(h.server().stats().steps, 1u);
+  // Both step together (c joined the lockstep with its first step command), then c leaves.
+  ASSERT_TRUE(SendStep(c));
+  ASSERT_TRUE(Step(good));
+  ASSERT_TRUE(c.Receive());
+  c.Close();
+  ASSERT_TRUE(Step(good));
+  EXPECT_NEAR(TimeOf(good), 0.3, 1e-12);
+}
+
+// The same message over max_message_bytes is refused with one error status as soon as its
+// head has arrived; its bytes are discarded as they come and the connection goes on.
+TEST(ServerRobustnessTest, AMessageOverTheSizeCapIsRefusedAndTheClientGoesOn) {
+  ServerOptions o;
+  o.max_message_bytes = o.max_receive_buffer_bytes = 1u << 20;
+  Harness h(o);
+  RawClient c(h.port());
+  const Writer body = PastSteps(1'500'000);
+  ASSERT_TRUE(c.Send(body));
+  const auto s = OnlyStatus(c.Receive());
+  ASSERT_TRUE(s);
+  EXPECT_EQ(s->id, libsumo::CMD_SIMSTEP);
+  EXPECT_EQ(s->result, libsumo::RTYPE_ERR);
+  EXPECT_EQ(s->description, "The message of " + std::to_string(body.size() + 4) +
+                                " bytes is over the server's limit of 1048576 bytes; it is "
+                                "skipped.");
   ASSERT_TRUE(Step(c));
   EXPECT_NEAR(TimeOf(c), 0.1, 1e-12);
+  EXPECT_EQ(h.server().stats().refused_messages, 1u);
+  EXPECT_EQ(h.server().stats().steps, 1u);
+}
+
+// 256 idle connections: beyond max_clients they are refused at once, the others are closed by
+// the idle timeout; the lockstep client steps all the while.
+TEST(ServerRobustnessTest, IdleClientsAreRefusedOrTimedOutWhileAGoodClientSteps) {
+  ServerOptions o;
+  o.max_clients = 16;
+  o.connection_idle_timeout_s = 0.2;
+  Harness h(o);
+  GoodStepper good(h.port());
+  ASSERT_TRUE(good.MoreSteps(1));
+  std::vector<std::unique_ptr<RawClient>> idle;
+  for (int i = 0; i < 256; ++i) idle.push_back(std::make_unique<RawClient>(h.port()));
+  for (auto& c : idle) EXPECT_TRUE(c->WaitClosed(3000ms));
+  EXPECT_TRUE(good.MoreSteps(5));
+  EXPECT_TRUE(good.Stop());
+  const ServerStats st = h.server().stats();
+  EXPECT_GE(st.refused_connections, 1u);
+  EXPECT_GE(st.dropped_timeout, 1u);
+  EXPECT_EQ(st.refused_connections + st.dropped_timeout, 256u);
+}
+
+// One client floods subscriptions (one per message, then 10,000 in one message, variable and
+// context): past max_subscriptions_per_client each gets an error status, the good client steps.
+TEST(ServerRobustnessTest, SubscriptionFloodGetsErrorStatusesPastTheCap) {
+  ServerOptions o;
+  o.max_subscriptions_per_client = 8;
+  Harness h(o);
+  GoodStepper good(h.port());
+  RawClient flood(h.port());
+  constexpr int kSim = libsumo::CMD_SUBSCRIBE_SIM_VARIABLE;
+  constexpr int kContext = libsumo::CMD_SUBSCRIBE_VEHICLE_CONTEXT;
+  int ok = 0;
+  int refused = 0;
+  auto count = [&](const std::vector<Status>& statuses) {
+    for (const Status& s : statuses) {
+      if (s.result == libsumo::RTYPE_OK) {
+        ++ok;
+      } else if (s.description ==
+                 "Subscription refused: a client may hold at most 8 subscriptions.") {
+        ++refused;
+      }
+    }
+  };
+  for (int i = 0; i < 100; ++i) {
+    const auto answer =
+        flood.Call(kSim, SubscribeContent("f" + std::to_string(i), {libsumo::VAR_TIME}));
+    ASSERT_TRUE(answer);
+    count(StatusesOf(*answer, {kSim}));
+  }
+  Writer body;
+  for (int i = 0; i < 10'000; ++i) {
+    if (i % 2 == 0) {
+      AppendCommand(body, kSim,
+                    SubscribeContent("g" + std::to_string(i), {libsumo::VAR_TIME}).bytes());
+    } else {
+      Writer context;
+      context.Double(libsumo::INVALID_DOUBLE_VALUE);
+      context.Double(libsumo::INVALID_DOUBLE_VALUE);
+      context.String("d0");
+      context.UByte(libsumo::CMD_GET_VEHICLE_VARIABLE);
+      context.Double(100.0);
+      context.UByte(1);
+      context.UByte(libsumo::VAR_POSITION3D);
+      AppendCommand(body, kContext, context.bytes());
+    }
+  }
+  ASSERT_TRUE(flood.Send(body));
+  const auto answer = flood.Receive();
+  ASSERT_TRUE(answer);
+  count(StatusesOf(*answer, {kSim, kContext}));
+  EXPECT_EQ(ok, 8);
+  EXPECT_EQ(refused, 92 + 10'000);
+  EXPECT_TRUE(good.MoreSteps(3));
+  EXPECT_TRUE(good.Stop());
+}
+
+// Strings and lists over their caps get an error status naming the cap; the connection stays.
+TEST(ServerRobustnessTest, OversizeStringsAndListsAreAnsweredWithAnErrorStatus) {
+  ServerOptions o;
+  o.max_string_bytes = 64;
+  o.max_list_items = 16;
+  Harness h(o);
+  RawClient c(h.port());
+  ASSERT_TRUE(Step(c));
+  auto status = [&](int id, const Writer& content) {
+    return OnlyStatus(c.Call(id, content)).value_or(Status{});
+  };
+  const Status id = status(libsumo::CMD_GET_VEHICLE_VARIABLE,
+                           GetVarContent(libsumo::VAR_POSITION3D, std::string(1 << 20, 'd')));
+  EXPECT_EQ(id.result, libsumo::RTYPE_ERR);
+  EXPECT_EQ(id.description,
+            "Get Vehicle Variable: a string of 1048576 bytes is over the server's limit of 64 "
+            "bytes.");
+  const Status value = status(libsumo::CMD_SET_VEHICLE_VARIABLE,
+                              SetParameterContent("d0", "note", std::string(65, 'v')));
+  EXPECT_EQ(value.result, libsumo::RTYPE_ERR);
+  EXPECT_EQ(value.description,
+            "setParameter: a string of 65 bytes is over the server's limit of 64 bytes.");
+  Writer list;
+  list.UByte(libsumo::MOVE_TO_XY);
+  list.String("d0");
+  list.UByte(libsumo::TYPE_COMPOUND);
+  list.Int(1 << 30);
+  const Status compound = status(libsumo::CMD_SET_VEHICLE_VARIABLE, list);
+  EXPECT_EQ(compound.result, libsumo::RTYPE_ERR);
+  EXPECT_EQ(compound.description,
+            "moveToXY: a compound of 1073741824 items is over the server's limit of 16 items.");
+  EXPECT_EQ(status(libsumo::CMD_SET_VEHICLE_VARIABLE,
+                   SetParameterContent("d0", "note", std::string(64, 'v')))
+                .result,
+            libsumo::RTYPE_OK);
+  ASSERT_TRUE(Step(c));
+  EXPECT_NEAR(TimeOf(c), 0.2, 1e-12);
+}
+
+// A client that sends requests and never reads the answers: once its unread answers pass
+// max_send_buffer_bytes it is dropped; the lockstep client steps all the while.
+TEST(ServerRobustnessTest, AClientThatNeverReadsIsDroppedPastItsSendBuffer) {
+  ServerOptions o;
+  o.max_send_buffer_bytes = 64u << 10;
+  Harness h(o, 200);  // 200 drones: an id list answer is about 1.7 kB
+  GoodStepper good(h.port());
+  ASSERT_TRUE(good.MoreSteps(3));  // all 200 drones have departed
+  RawClient sink(h.port(), 4096);
+  Writer body;
+  for (int i = 0; i < 30; ++i) {
+    AppendCommand(body, libsumo::CMD_GET_VEHICLE_VARIABLE,
+                  GetVarContent(libsumo::TRACI_ID_LIST, "").bytes());
+  }
+  int sent = 0;
+  while (sent < 10'000 && sink.Send(body)) ++sent;  // fails once the server has dropped it
+  EXPECT_LT(sent, 10'000);
+  const auto deadline = std::chrono::steady_clock::now() + 5s;
+  while (h.server().stats().dropped_send_buffer == 0 &&
+         std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(5ms);
+  }
+  EXPECT_EQ(h.server().stats().dropped_send_buffer, 1u);
+  EXPECT_TRUE(good.MoreSteps(3));
+  EXPECT_TRUE(good.Stop());
+  std::printf("never-reading client: dropped after %d messages of 30 id-list requests\n", sent);
 }
 
 TEST(ServerRobustnessTest, SurvivesThousandMalformedMessagesWhileServingAGoodClient) {
@@ -506,6 +775,7 @@ TEST(ServerRobustnessTest, SurvivesThousandMalformedMessagesWhileServingAGoodCli
   std::unique_ptr<RawClient> bad;
   int answered = 0;
   int dropped = 0;
+  int too_long = 0;
   int reconnects = 0;
   for (int i = 0; i < 1000; ++i) {
     if (!bad || i % 97 == 0) {
@@ -572,6 +842,17 @@ TEST(ServerRobustnessTest, SurvivesThousandMalformedMessagesWhileServingAGoodCli
         ASSERT_TRUE(bad->SendRaw(g.TruncatedMessage()));
         bad.reset();
         break;
+      case Garbage::Kind::kTooLongMessage: {
+        ASSERT_TRUE(bad->SendRaw(g.TooLongMessage(&id)));
+        const auto s = OnlyStatus(bad->Receive(2000ms));
+        ASSERT_TRUE(s) << "message " << i;
+        EXPECT_EQ(s->id, id);
+        EXPECT_EQ(s->result, libsumo::RTYPE_ERR);
+        bad.reset();  // rather than sending the rest
+        ++answered;
+        ++too_long;
+        break;
+      }
     }
   }
   // The last reused connection still works normally.
@@ -586,6 +867,7 @@ TEST(ServerRobustnessTest, SurvivesThousandMalformedMessagesWhileServingAGoodCli
   const ServerStats stats = h.server().stats();
   EXPECT_GE(stats.dropped_timeout, 5u);
   EXPECT_GE(stats.dropped_bad_length, static_cast<std::uint64_t>(dropped));  // noise may add
+  EXPECT_GE(stats.refused_messages, static_cast<std::uint64_t>(too_long));
   EXPECT_GT(answered, 500);
   EXPECT_GT(reconnects, 100);
   std::printf(

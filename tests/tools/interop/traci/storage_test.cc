@@ -125,6 +125,44 @@ TEST(ReaderTest, RejectsNegativeAndOversizedStringLengths) {
   }
 }
 
+// Strings and lists up to the limits are read; one item more fails and says which limit.
+TEST(ReaderTest, EnforcesStringAndListLimits) {
+  const ReadLimits limits{8, 3};
+  Writer w;
+  w.String("12345678");
+  w.StringList({"a", "b", "c"});
+  w.UByte(libsumo::TYPE_COMPOUND);
+  w.Int(3);
+  Reader ok(w.bytes(), limits);
+  EXPECT_EQ(ok.String(), "12345678");
+  EXPECT_EQ(ok.StringList().size(), 3u);
+  EXPECT_EQ(ok.Compound(), 3);
+  EXPECT_TRUE(ok.ok() && ok.at_end());
+  EXPECT_TRUE(ok.limit_error().empty());
+
+  Writer s;
+  s.TypedString("123456789");
+  Reader long_string(s.bytes(), limits);
+  EXPECT_EQ(long_string.TypedString(), "");
+  EXPECT_FALSE(long_string.ok());
+  EXPECT_EQ(long_string.limit_error(), "a string of 9 bytes is over the server's limit of 8 bytes");
+
+  Writer l;
+  l.StringList({"a", "b", "c", "d"});
+  Reader long_list(l.bytes(), limits);
+  EXPECT_TRUE(long_list.StringList().empty());
+  EXPECT_EQ(long_list.limit_error(), "a list of 4 items is over the server's limit of 3 items");
+
+  Writer c;
+  c.UByte(libsumo::TYPE_COMPOUND);
+  c.Int(1000000);
+  Reader big_compound(c.bytes(), limits);
+  EXPECT_EQ(big_compound.Compound(), 0);
+  EXPECT_FALSE(big_compound.ok());
+  EXPECT_EQ(big_compound.limit_error(),
+            "a compound of 1000000 items is over the server's limit of 3 items");
+}
+
 TEST(ReaderTest, TypedReadsRejectWrongTypeIds) {
   Writer w;
   w.TypedDouble(1.0);
