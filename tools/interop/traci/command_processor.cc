@@ -101,11 +101,15 @@ CommandProcessor::Outcome CommandProcessor::ProcessMessage(ClientSession& sessio
   return ProcessMessage(session, std::vector<std::uint8_t>(body.begin(), body.end()), out);
 }
 
+std::size_t CommandProcessor::AnswerBudget(const Writer& out) const {
+  return out.size() >= limits_.max_answer_bytes ? 0 : limits_.max_answer_bytes - out.size();
+}
+
 CommandProcessor::Outcome CommandProcessor::ResumeAfterStep(ClientSession& session, Writer* out) {
-  AppendStatus(*out, libsumo::CMD_SIMSTEP, libsumo::RTYPE_OK, "");
-  const std::size_t count_at = out->size();
-  out->Int(0);
+  Writer results;
   std::int32_t count = 0;
+  std::string overflow;  // why results were left out
+  const std::size_t budget = AnswerBudget(*out);
   const double now = backend_.Time();
   auto& subs = session.subscriptions;
   for (auto it = subs.begin(); it != subs.end();) {
@@ -117,15 +121,25 @@ CommandProcessor::Outcome CommandProcessor::ResumeAfterStep(ClientSession& sessi
       ++it;  // not yet active
       continue;
     }
-    std::string error;
-    if (!WriteSubscriptionResult(*it, out, &error)) {
+    const std::size_t left = budget - std::min(budget, results.size());
+    const ResultWrite written = WriteSubscriptionResult(*it, &results, left);
+    if (written == ResultWrite::kGone) {
       it = subs.erase(it);  // the vehicle left the simulation, as SUMO drops the subscription
       continue;
+    }
+    if (written == ResultWrite::kTooLarge) {
+      overflow = "Subscription results passed " + std::to_string(limits_.max_answer_bytes) +
+                 " bytes, the server's limit; the results from '" + it->object_id +
+                 "' on are left out of this step.";
+      break;
     }
     ++count;
     ++it;
   }
-  out->PatchInt(count_at, count);
+  AppendStatus(*out, libsumo::CMD_SIMSTEP,
+               overflow.empty() ? libsumo::RTYPE_OK : libsumo::RTYPE_ERR, overflow);
+  out->Int(count);
+  out->Raw(results.bytes());
   return RunCommands(session, session.resume_at, out);
 }
 
@@ -135,7 +149,9 @@ void CommandProcessor::AfterStep() {
       ++it;
       continue;
     }
-    for (const auto& [key, value] : it->second) parameter_bytes_ -= key.size() + value.size();
+    for (const auto& [key, value] : it->second) {
+      parameter_bytes_ -= key.size() + value.size() + kParameterEntryBytes;
+    }
     it = parameters_.erase(it);
   }
 }
@@ -144,8 +160,9 @@ bool CommandProcessor::StoreParameter(const std::string& id, const std::string& 
                                       const std::string& value) {
   auto& stored = parameters_[id];
   const auto it = stored.find(key);
-  const std::size_t old_bytes = it == stored.end() ? 0 : key.size() + it->second.size();
-  const std::size_t new_bytes = key.size() + value.size();
+  const std::size_t old_bytes =
+      it == stored.end() ? 0 : key.size() + it->second.size() + kParameterEntryBytes;
+  const std::size_t new_bytes = key.size() + value.size() + kParameterEntryBytes;
   if (parameter_bytes_ - old_bytes + new_bytes > limits_.max_parameter_bytes) {
     if (stored.empty()) parameters_.erase(id);
     return false;
@@ -437,13 +454,11 @@ void CommandProcessor::WriteSubscribedVariables(const Subscription& s, int domai
   }
 }
 
-bool CommandProcessor::WriteSubscriptionResult(const Subscription& s, Writer* out,
-                                               std::string* error) {
+CommandProcessor::ResultWrite CommandProcessor::WriteSubscriptionResult(const Subscription& s,
+                                                                        Writer* out,
+                                                                        std::size_t budget) {
   const bool vehicle = s.command != libsumo::CMD_SUBSCRIBE_SIM_VARIABLE;
-  if (vehicle && !backend_.Vehicle(s.object_id)) {
-    *error = "Vehicle '" + s.object_id + "' is not known.";
-    return false;
-  }
+  if (vehicle && !backend_.Vehicle(s.object_id)) return ResultWrite::kGone;
   Writer content;
   content.String(s.object_id);
   if (s.command == libsumo::CMD_SUBSCRIBE_VEHICLE_CONTEXT) {
@@ -453,6 +468,7 @@ bool CommandProcessor::WriteSubscriptionResult(const Subscription& s, Writer* ou
     content.UByte(static_cast<int>(s.variables.size()));
     content.Int(static_cast<std::int32_t>(near.size()));
     for (const std::string& id : near) {
+      if (content.size() > budget) return ResultWrite::kTooLarge;
       content.String(id);
       WriteSubscribedVariables(s, s.context_domain, id, content);
     }
@@ -460,11 +476,12 @@ bool CommandProcessor::WriteSubscriptionResult(const Subscription& s, Writer* ou
     content.UByte(static_cast<int>(s.variables.size()));
     WriteSubscribedVariables(s, s.command, s.object_id, content);
   }
+  if (content.size() + 6 > budget) return ResultWrite::kTooLarge;
   out->UByte(0);
   out->Int(static_cast<std::int32_t>(content.size() + 6));
   out->UByte(ResponseId(s.command));
   out->Raw(content.bytes());
-  return true;
+  return ResultWrite::kWritten;
 }
 
 void CommandProcessor::Subscribe(ClientSession& session, int command,
@@ -554,8 +571,12 @@ void CommandProcessor::Subscribe(ClientSession& session, int command,
     }
   }
   Writer result;
-  std::string error;
-  WriteSubscriptionResult(s, &result, &error);
+  if (WriteSubscriptionResult(s, &result, AnswerBudget(*out)) == ResultWrite::kTooLarge) {
+    AppendStatus(*out, command, libsumo::RTYPE_ERR,
+                 "Subscription refused: its result passes " +
+                     std::to_string(limits_.max_answer_bytes) + " bytes, the server's limit.");
+    return;
+  }
   std::erase_if(subs, same);
   subs.push_back(std::move(s));
   AppendStatus(*out, command, libsumo::RTYPE_OK, "");

@@ -34,12 +34,19 @@ struct CommandLimits {
   std::size_t max_string_bytes = 4096;
   /// Most items of a list or compound in a request, >= 1.
   std::size_t max_list_items = 1024;
-  /// Most bytes of generic vehicle parameters (keys plus values, all vehicles) stored, >= 1.
+  /// Most bytes of generic vehicle parameters stored (all vehicles), >= 1: each counts its key,
+  /// its value and kParameterEntryBytes.
   std::size_t max_parameter_bytes = 16u << 20;
   /// Largest answer to one message [bytes], >= 1: once the answer is this long, the next command
-  /// gets RTYPE_ERR and the rest of the message is skipped.
+  /// gets RTYPE_ERR and the rest of the message is skipped. Subscription results that would pass
+  /// it are left out of a step answer, whose status is then RTYPE_ERR saying so, and a
+  /// subscription whose first result would pass it is refused.
   std::size_t max_answer_bytes = 64u << 20;
 };
+
+/// What one stored vehicle parameter counts against CommandLimits::max_parameter_bytes besides
+/// its key and value [bytes] (the map's bookkeeping), so many empty parameters are bounded too.
+inline constexpr std::size_t kParameterEntryBytes = 64;
 
 /// One subscription of a client: variables (vehicle 0xd4, simulation 0xdb) or the context of a
 /// vehicle (0x84: the variables of every vehicle within `range` of it, itself included).
@@ -120,8 +127,13 @@ class CommandProcessor {
   void MoveToXY(const std::string& id, Reader& r, Writer* out);
   void Subscribe(ClientSession& session, int command, std::span<const std::uint8_t> content,
                  Writer* out);
-  /// Appends one subscription response; returns false when the object is gone.
-  bool WriteSubscriptionResult(const Subscription& s, Writer* out, std::string* error);
+  enum class ResultWrite { kWritten, kGone, kTooLarge };
+  /// Appends one subscription response unless its object is gone (kGone) or the response would
+  /// take more than `budget` bytes (kTooLarge, checked per context object); nothing is
+  /// appended then.
+  ResultWrite WriteSubscriptionResult(const Subscription& s, Writer* out, std::size_t budget);
+  /// Bytes the answer in `out` may still grow by under CommandLimits::max_answer_bytes.
+  std::size_t AnswerBudget(const Writer& out) const;
   /// Appends the variables of `s` for object `id` (var, status, value per variable).
   void WriteSubscribedVariables(const Subscription& s, int domain_command, const std::string& id,
                                 Writer& content);

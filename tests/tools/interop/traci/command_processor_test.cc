@@ -495,26 +495,91 @@ TEST_F(CommandLimitsTest, OversizeStringsAndListsGetAnErrorStatus) {
   EXPECT_TRUE(session_.subscriptions.empty());
 }
 
+// Each stored parameter counts key + value + kParameterEntryBytes (64).
 TEST_F(CommandLimitsTest, StoredParametersAreCappedAndFreedWhenTheVehicleLeaves) {
   constexpr int kSet = libsumo::CMD_SET_VEHICLE_VARIABLE;
+  CommandLimits l = Small();
+  l.max_parameter_bytes = 2 * (kParameterEntryBytes + 20);
+  CommandProcessor processor(backend_, "test", l);
+  auto set = [&](const std::string& id, const std::string& key, const std::string& value) {
+    Writer body;
+    AppendCommand(body, kSet, SetParameterContent(id, key, value).bytes());
+    Writer out;
+    processor.ProcessMessage(session_, body.bytes(), &out);
+    const std::vector<Status> s = StatusesOf(out.bytes(), {kSet});
+    return s.size() == 1 ? s[0] : Status{};
+  };
   backend_.Step();  // d1 departs
-  EXPECT_EQ(RunOne(kSet, SetParameterContent("d0", "k1", std::string(18, 'a'))).result,
-            libsumo::RTYPE_OK);  // 20 bytes
-  EXPECT_EQ(RunOne(kSet, SetParameterContent("d1", "k2", std::string(18, 'b'))).result,
-            libsumo::RTYPE_OK);  // 40 bytes: the limit
-  const Status full = RunOne(kSet, SetParameterContent("d3", "k3", "c"));
+  EXPECT_EQ(set("d0", "k1", std::string(18, 'a')).result, libsumo::RTYPE_OK);
+  EXPECT_EQ(set("d1", "k2", std::string(18, 'b')).result, libsumo::RTYPE_OK);  // at the limit
+  const Status full = set("d3", "k3", "");
   EXPECT_EQ(full.result, libsumo::RTYPE_ERR);
-  EXPECT_TRUE(Contains(full.description, "would pass 40 bytes")) << full.description;
-  EXPECT_EQ(processor_.parameters().count("d3"), 0u);
+  EXPECT_TRUE(Contains(full.description, "would pass 168 bytes")) << full.description;
+  EXPECT_EQ(processor.parameters().count("d3"), 0u);
   // Replacing a value counts the new one only.
-  EXPECT_EQ(RunOne(kSet, SetParameterContent("d0", "k1", "a")).result, libsumo::RTYPE_OK);
-  EXPECT_EQ(RunOne(kSet, SetParameterContent("d3", "k3", std::string(15, 'c'))).result,
-            libsumo::RTYPE_OK);  // 3 + 20 + 17 = 40
-  EXPECT_EQ(RunOne(kSet, SetParameterContent("d3", "k4", "")).result, libsumo::RTYPE_ERR);
-  while (backend_.Vehicle("d1")) backend_.Step();  // d1 arrives
-  processor_.AfterStep();
-  EXPECT_EQ(RunOne(kSet, SetParameterContent("d3", "k4", std::string(18, 'd'))).result,
-            libsumo::RTYPE_OK);
+  EXPECT_EQ(set("d0", "k1", "a").result, libsumo::RTYPE_OK);
+  EXPECT_EQ(set("d0", "k1", std::string(18, 'c')).result, libsumo::RTYPE_OK);
+  EXPECT_EQ(set("d0", "k1", std::string(19, 'c')).result, libsumo::RTYPE_ERR);
+  while (backend_.Vehicle("d1")) backend_.Step();  // d1 arrives: its parameter is freed
+  processor.AfterStep();
+  EXPECT_EQ(set("d3", "k4", std::string(18, 'd')).result, libsumo::RTYPE_OK);
+}
+
+// Subscription results are bounded by max_answer_bytes: results that would pass it are left out
+// of the step answer, whose status then says so, and a subscription whose first result would
+// pass it is refused.
+TEST_F(CommandLimitsTest, SubscriptionResultsPastTheAnswerCapAreLeftOutWithAnError) {
+  CommandLimits l = Small();
+  l.max_commands_per_message = 100;
+  l.max_subscriptions = 10;
+  l.max_answer_bytes = 150;
+  CommandProcessor processor(backend_, "test", l);  // d0 and d3 fly
+  auto context = [](const std::string& ego) {
+    Writer w;
+    w.Double(libsumo::INVALID_DOUBLE_VALUE);
+    w.Double(libsumo::INVALID_DOUBLE_VALUE);
+    w.String(ego);
+    w.UByte(libsumo::CMD_GET_VEHICLE_VARIABLE);
+    w.Double(1e6);  // every drone
+    w.UByte(1);
+    w.UByte(libsumo::VAR_POSITION3D);
+    return w;
+  };
+  constexpr int kContext = libsumo::CMD_SUBSCRIBE_VEHICLE_CONTEXT;
+  constexpr int kSim = libsumo::CMD_SUBSCRIBE_SIM_VARIABLE;
+  auto run = [&](int id, const Writer& content) {
+    Writer body;
+    AppendCommand(body, id, content.bytes());
+    Writer out;
+    processor.ProcessMessage(session_, body.bytes(), &out);
+    const std::vector<Status> s = StatusesOf(out.bytes(), {id});
+    return s.size() == 1 ? s[0] : Status{};
+  };
+  EXPECT_EQ(run(kSim, SubscribeContent("", {libsumo::VAR_TIME})).result, libsumo::RTYPE_OK);
+  EXPECT_EQ(run(kContext, context("d0")).result, libsumo::RTYPE_OK);  // 2 drones: 84 bytes
+  backend_.Step();
+  backend_.Step();  // all five fly: the context result takes 189 bytes
+  Writer step;
+  AppendCommand(step, libsumo::CMD_SIMSTEP, SimStepContent(0).bytes());
+  Writer out;
+  ASSERT_EQ(processor.ProcessMessage(session_, step.bytes(), &out).action, Action::kStep);
+  backend_.Step();
+  processor.ResumeAfterStep(session_, &out);
+  Reader r(out.bytes());
+  const auto s = ReadStatus(r);
+  ASSERT_TRUE(s);
+  EXPECT_EQ(s->result, libsumo::RTYPE_ERR);
+  EXPECT_EQ(s->description,
+            "Subscription results passed 150 bytes, the server's limit; the results from 'd0' "
+            "on are left out of this step.");
+  EXPECT_EQ(r.Int(), 1);                         // the simulation subscription's result only
+  EXPECT_EQ(session_.subscriptions.size(), 2u);  // both kept
+
+  const Status refused = run(kContext, context("d3"));
+  EXPECT_EQ(refused.result, libsumo::RTYPE_ERR);
+  EXPECT_EQ(refused.description,
+            "Subscription refused: its result passes 150 bytes, the server's limit.");
+  EXPECT_EQ(session_.subscriptions.size(), 2u);
 }
 
 TEST_F(CommandLimitsTest, SubscriptionsPastTheCapGetAnError) {
