@@ -41,7 +41,7 @@ struct CommandLimits {
   /// gets RTYPE_ERR and the rest of the message is skipped. Subscription results that would pass
   /// it are left out of a step answer, whose status is then RTYPE_ERR saying so, and a
   /// subscription whose first result would pass it is refused.
-  std::size_t max_answer_bytes = 64u << 20;
+  std::size_t max_answer_bytes = 16u << 20;
 };
 
 /// What one stored vehicle parameter counts against CommandLimits::max_parameter_bytes besides

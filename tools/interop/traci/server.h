@@ -40,15 +40,15 @@ struct ServerOptions {
   /// Largest accepted message [bytes], in [64, 2^30]. A longer one is answered with one
   /// RTYPE_ERR status (with the id of its first command) and its bytes are discarded as they
   /// arrive; a length field < 4 drops the connection (the stream cannot be resynchronised).
-  std::size_t max_message_bytes = 16u << 20;
+  std::size_t max_message_bytes = 4u << 20;
   /// Most bytes buffered from one client that it has sent and the server has not yet run
   /// [bytes], in [max_message_bytes, 2^30]; while it is full the server reads nothing more
   /// from that client (TCP then holds the sender back).
-  std::size_t max_receive_buffer_bytes = 16u << 20;
+  std::size_t max_receive_buffer_bytes = 4u << 20;
   /// Most answer bytes queued for one client that it has not read [bytes], in [1024, 2^30]; a
   /// client past it is dropped. Also the largest answer to one message (an answer this long
   /// gets RTYPE_ERR for its next command and the rest of that message is skipped).
-  std::size_t max_send_buffer_bytes = 32u << 20;
+  std::size_t max_send_buffer_bytes = 16u << 20;
   /// Most commands run from one message, >= 1 (CommandLimits::max_commands_per_message).
   std::size_t max_commands_per_message = CommandLimits{}.max_commands_per_message;
   /// Most subscriptions per client, variable and context together, >= 1.

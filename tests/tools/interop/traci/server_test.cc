@@ -525,13 +525,14 @@ class Garbage {
   std::mt19937 rng_;
 };
 
-// One message of 1.5 million simulationStep(-1) commands (16.5 MB, under the 16 MiB default of
-// max_message_bytes), default options: the first max_commands_per_message (65,536) are answered
-// in order, the next one gets an error status and the rest are skipped; the server goes on
-// serving both clients. Answering used to recurse once per command and copy the message's tail
-// each time.
+// One message of 1.5 million simulationStep(-1) commands (16.5 MB) with max_message_bytes
+// raised to take it: the first max_commands_per_message (65,536, the default) are answered in
+// order, the next one gets an error status and the rest are skipped; the server goes on serving
+// both clients. Answering used to recurse once per command and copy the message's tail each
+// time.
 TEST(ServerRobustnessTest, OneAndAHalfMillionPastStepsAreAnsweredUpToTheCommandCap) {
-  const ServerOptions o;
+  ServerOptions o;
+  o.max_message_bytes = o.max_receive_buffer_bytes = 17u << 20;
   Harness h(o);
   RawClient good(h.port());
   ASSERT_TRUE(Step(good));
@@ -568,11 +569,11 @@ TEST(ServerRobustnessTest, OneAndAHalfMillionPastStepsAreAnsweredUpToTheCommandC
   EXPECT_NEAR(TimeOf(good), 0.3, 1e-12);
 }
 
-// The same message over max_message_bytes is refused with one error status as soon as its
-// head has arrived; its bytes are discarded as they come and the connection goes on.
+// With the default options the same message is over max_message_bytes (4 MiB): it is refused
+// with one error status as soon as its head has arrived, its bytes are discarded as they come
+// and the connection goes on.
 TEST(ServerRobustnessTest, AMessageOverTheSizeCapIsRefusedAndTheClientGoesOn) {
-  ServerOptions o;
-  o.max_message_bytes = o.max_receive_buffer_bytes = 1u << 20;
+  const ServerOptions o;
   Harness h(o);
   RawClient c(h.port());
   const Writer body = PastSteps(1'500'000);
@@ -582,7 +583,7 @@ TEST(ServerRobustnessTest, AMessageOverTheSizeCapIsRefusedAndTheClientGoesOn) {
   EXPECT_EQ(s->id, libsumo::CMD_SIMSTEP);
   EXPECT_EQ(s->result, libsumo::RTYPE_ERR);
   EXPECT_EQ(s->description, "The message of " + std::to_string(body.size() + 4) +
-                                " bytes is over the server's limit of 1048576 bytes; it is "
+                                " bytes is over the server's limit of 4194304 bytes; it is "
                                 "skipped.");
   ASSERT_TRUE(Step(c));
   EXPECT_NEAR(TimeOf(c), 0.1, 1e-12);
