@@ -433,16 +433,18 @@ struct Server::Impl {
     const Client* current = Current();  // the client the lockstep waits for, if any
     for (auto& c : clients) {
       if (c->dead) continue;
-      if (c->timing_partial && now - c->partial_since > message_timeout) {
-        Drop(*c, dropped_timeout);
-      } else if (options.idle_timeout_s > 0 && someone_waits && c->participant && !c->waiting &&
-                 (c.get() == current || !c->ordered) && !c->assembler.first_complete() &&
-                 now - c->last_activity > std::chrono::duration<double>(options.idle_timeout_s)) {
-        Drop(*c, dropped_timeout);
-      } else if (options.connection_idle_timeout_s > 0 && !c->participant &&
-                 now - c->last_activity > connection_idle) {
-        Drop(*c, dropped_timeout);
-      }
+      const auto idle = now - c->last_activity;
+      // A started message not completed in time.
+      const bool partial = c->timing_partial && now - c->partial_since > message_timeout;
+      // A stepping client the lockstep waits for, silent too long.
+      const bool stalls = options.idle_timeout_s > 0 && someone_waits && c->participant &&
+                          !c->waiting && (c.get() == current || !c->ordered) &&
+                          !c->assembler.first_complete() &&
+                          idle > std::chrono::duration<double>(options.idle_timeout_s);
+      // A connection outside the lockstep without traffic too long.
+      const bool unused =
+          options.connection_idle_timeout_s > 0 && !c->participant && idle > connection_idle;
+      if (partial || stalls || unused) Drop(*c, dropped_timeout);
     }
   }
 

@@ -13,6 +13,7 @@
 #include <set>
 #include <stdexcept>
 #include <thread>
+#include <utility>
 
 #include "tests/tools/interop/traci/linear_backend.h"
 #include "tests/tools/interop/traci/raw_client.h"
@@ -38,7 +39,7 @@ using Bytes = std::vector<std::uint8_t>;
 class Harness {
  public:
   explicit Harness(ServerOptions options = {}, int drones = 5)
-      : backend_(drones, 0.1), server_(backend_, WithEphemeralPort(options)) {
+      : backend_(drones, 0.1), server_(backend_, WithEphemeralPort(std::move(options))) {
     done_ = std::async(std::launch::async, [this] { server_.Run(); });
   }
   ~Harness() {
@@ -601,6 +602,7 @@ TEST(ServerRobustnessTest, IdleClientsAreRefusedOrTimedOutWhileAGoodClientSteps)
   GoodStepper good(h.port());
   ASSERT_TRUE(good.MoreSteps(1));
   std::vector<std::unique_ptr<RawClient>> idle;
+  idle.reserve(256);
   for (int i = 0; i < 256; ++i) idle.push_back(std::make_unique<RawClient>(h.port()));
   for (auto& c : idle) EXPECT_TRUE(c->WaitClosed(3000ms));
   EXPECT_TRUE(good.MoreSteps(5));
