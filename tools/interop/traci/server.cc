@@ -80,6 +80,8 @@ constexpr std::size_t kReadChunk = 65536;
 /// Messages run per ProcessReady() before the sockets get a turn (a client that pipelines many
 /// messages must not starve the others).
 constexpr int kMessagesPerRound = 1024;
+/// Connections accepted (or refused) per poll() round.
+constexpr int kAcceptsPerRound = 256;
 
 void CheckTimeout(const char* name, double value, bool zero_allowed) {
   const bool ok =
@@ -388,7 +390,8 @@ struct Server::Impl {
   }
 
   void Accept() {
-    while (true) {
+    // Bounded per round: a flood of connections must not keep the loop from the clients.
+    for (int round = 0; round < kAcceptsPerRound; ++round) {
       const int fd = ::accept4(listen_fd, nullptr, nullptr, SOCK_NONBLOCK | SOCK_CLOEXEC);
       if (fd < 0) {
         if (errno == EMFILE || errno == ENFILE || errno == ENOBUFS || errno == ENOMEM) {
