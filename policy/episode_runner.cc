@@ -9,7 +9,7 @@ namespace utm::policy {
 EpisodeSummary runEpisode(const World& world, std::span<Controller* const> controllers,
                           std::uint64_t seed, const StepCallback& on_step) {
   SimState state = resetState(world, seed);
-  Rng controller_rng(deriveSeed(seed, 0xC0));
+  Rng controller_rng(controllerSeed(seed));
   std::vector<int> actions(world.size(), 0);
   if (on_step) on_step(state);
   while (state.outcome == EpisodeStatus::kRunning) {
@@ -19,6 +19,12 @@ EpisodeSummary runEpisode(const World& world, std::span<Controller* const> contr
     step(world, state, actions);
     if (on_step) on_step(state);
   }
+  return summarizeEpisode(world, state);
+}
+
+std::uint64_t controllerSeed(std::uint64_t seed) { return deriveSeed(seed, 0xC0); }
+
+EpisodeSummary summarizeEpisode(const World& world, const SimState& state) {
   EpisodeSummary out;
   out.outcome = state.outcome;
   out.collision = state.collision;

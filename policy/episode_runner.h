@@ -34,4 +34,11 @@ using StepCallback = std::function<void(const SimState&)>;
 EpisodeSummary runEpisode(const World& world, std::span<Controller* const> controllers,
                           std::uint64_t seed, const StepCallback& on_step = {});
 
+/// Seed of the controllers' own random stream in the episode of `seed` (what runEpisode uses,
+/// for callers that step an episode themselves).
+std::uint64_t controllerSeed(std::uint64_t seed);
+
+/// The summary of the episode in `state` so far (runEpisode's result once it has ended).
+EpisodeSummary summarizeEpisode(const World& world, const SimState& state);
+
 }  // namespace utm::policy

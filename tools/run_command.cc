@@ -18,6 +18,7 @@
 #include "tools/fcd_explainer.h"
 #include "tools/loaded_scenario.h"
 #include "tools/progress.h"
+#include "tools/run_summary.h"
 #include "utm/fcd_writer.h"
 
 namespace utm::tools {
@@ -33,36 +34,6 @@ struct RunOptions {
   bool json = false;
   bool fcd_explain = false;
 };
-
-/// JSON number, or null for infinities (no drone of that kind was present).
-nlohmann::ordered_json distanceOrNull(double d) {
-  return std::isfinite(d) ? nlohmann::ordered_json(d) : nlohmann::ordered_json(nullptr);
-}
-
-nlohmann::ordered_json summaryJson(const World& world, std::uint64_t seed,
-                                   const policy::EpisodeStats& st) {
-  nlohmann::ordered_json j;
-  j["scenario"] = world.name;
-  j["seed"] = seed;
-  j["episodes"] = st.episodes;
-  j["goals"] = st.goals;
-  j["collisions"] = st.collisions;
-  j["timeouts"] = st.timeouts;
-  j["goal_rate"] = st.goalRate();
-  j["collision_rate"] = st.collisionRate();
-  j["timeout_rate"] = st.timeoutRate();
-  j["collisions_adversary"] = st.adversary_collisions;
-  j["collisions_friend"] = st.friend_collisions;
-  j["collisions_obstacle"] = st.obstacle_collisions;
-  j["evasion_rate"] = st.evasionRate();
-  j["min_separation_m"] = distanceOrNull(st.minSeparation());
-  j["min_separation_adversary_m"] = distanceOrNull(st.min_sep_adversary);
-  j["min_separation_friend_m"] = distanceOrNull(st.min_sep_friend);
-  j["mean_steps"] = st.meanSteps();
-  j["geofence_violations"] = st.geofence_hits;
-  j["adversary_passes"] = st.passes;
-  return j;
-}
 
 void printSummary(const World& world, std::uint64_t seed, const policy::EpisodeStats& st) {
   auto line = [&](const char* what, int n) {
@@ -161,7 +132,7 @@ int runScenario(const RunOptions& opt) {
   }
   if (fcd) fcd->close();
 
-  const nlohmann::ordered_json summary = summaryJson(world, seed, stats);
+  const nlohmann::ordered_json summary = runSummaryJson(world, seed, stats);
   if (!json_path.empty()) {
     std::ofstream out(json_path);
     out << summary.dump(2) << "\n";
