@@ -39,6 +39,32 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
 
+# Python module utmsim (tools/python, docs/python.md): on where pybind11, the Python 3 headers
+# and NumPy are found; off under the sanitizers (an ASan extension only loads with LD_PRELOAD).
+# Debian's interpreter is preferred: its python3-numpy / python3-pytest serve it.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python 3 interpreter of utmsim")
+endif()
+set(utm_python_default OFF)
+if(NOT UTM_SANITIZE)
+  find_package(Python3 COMPONENTS Interpreter Development.Module NumPy)
+  find_package(pybind11 CONFIG QUIET)
+  if(Python3_FOUND AND Python3_NumPy_FOUND AND pybind11_FOUND)
+    set(utm_python_default ON)
+  endif()
+endif()
+option(UTM_BUILD_PYTHON "Build the Python module utmsim (needs pybind11, Python 3 dev, NumPy)"
+       ${utm_python_default})
+if(UTM_BUILD_PYTHON)
+  if(UTM_SANITIZE)
+    message(FATAL_ERROR "UTM_BUILD_PYTHON does not work with UTM_SANITIZE")
+  endif()
+  find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module NumPy)
+  find_package(pybind11 CONFIG REQUIRED)
+  # The libraries are linked into the extension module, a shared object.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
+
 # Library helper: every .cc in the folder is a source of the library.
 function(utm_library name dir)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc

@@ -57,3 +57,8 @@ if(TARGET utm)
            COMMAND utm regress ${PROJECT_SOURCE_DIR}/scenarios/regression)
   set_tests_properties(regression_suite PROPERTIES TIMEOUT 120)
 endif()
+
+# pytest suite of the Python module (tests/python).
+if(UTM_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()

@@ -13,6 +13,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   sumo sumo-tools
   python3-matplotlib
+  pybind11-dev python3-dev python3-numpy python3-pytest
 )
 
 missing=()

@@ -1,0 +1,55 @@
+#include "tools/python/checkpoint_policy.h"
+
+#include <stdexcept>
+
+#include "utm/intruder_observation.h"
+
+namespace utm::python {
+
+CheckpointPolicy::CheckpointPolicy(const std::string& path)
+    : checkpoint_(policy::loadCheckpoint(path)) {
+  if (checkpoint_.isSetNetwork()) {
+    if (!checkpoint_.set_policy) {
+      throw std::invalid_argument(path + ": the checkpoint holds no set-network policy");
+    }
+    set_ = std::make_unique<policy::FleetActor>(*checkpoint_.set_policy, checkpoint_.normalizer);
+  } else {
+    mlp_ = std::make_unique<policy::Actor>(checkpoint_.policy, checkpoint_.normalizer);
+  }
+}
+
+int CheckpointPolicy::act(std::span<const float> obs) {
+  if (obs.size() != static_cast<std::size_t>(obsDim())) {
+    throw std::invalid_argument("observation of " + std::to_string(obs.size()) +
+                                " values for a policy of " + std::to_string(obsDim()) + " inputs");
+  }
+  if (mlp_) return mlp_->greedy(obs);
+  int action = 0;
+  actBatch(obs, 1, {&action, 1});
+  return action;
+}
+
+void CheckpointPolicy::actBatch(std::span<const float> obs, int n, std::span<int> actions) {
+  const int d = obsDim();
+  if (n < 0 || obs.size() != static_cast<std::size_t>(n) * d ||
+      actions.size() != static_cast<std::size_t>(n)) {
+    throw std::invalid_argument("observations of " + std::to_string(obs.size()) + " values for " +
+                                std::to_string(n) + " rows of " + std::to_string(d) + " inputs");
+  }
+  if (n == 0) return;
+  // Row-major n x d is column-major d x n: one column per drone, as the actors take them.
+  const Eigen::Map<const Eigen::MatrixXf> cols(obs.data(), d, n);
+  if (mlp_) {
+    mlp_->greedyBatch(cols, actions);
+    return;
+  }
+  const int k = set_->maxIntruders();
+  mask_.resize(k, n);
+  for (int c = 0; c < n; ++c) {
+    intruderMaskOf(obs.subspan(static_cast<std::size_t>(c) * d, static_cast<std::size_t>(d)),
+                   {mask_.col(c).data(), static_cast<std::size_t>(k)});
+  }
+  set_->greedyBatch(cols, mask_, actions);
+}
+
+}  // namespace utm::python

@@ -1,0 +1,42 @@
+// A trained policy for Python callers (utmsim.Policy, docs/python.md): greedy actions of a
+// checkpoint from raw observations, one at a time or batched. MLP checkpoints (the Hero and
+// Adversary policies) read the observation of their layout (utmsim.Env gives the Hero's);
+// set-network checkpoints (policy/hero_fleet.ckpt) read the multi-intruder observation
+// (utmsim.FleetEnv), their slot mask derived from the features (utm::intruderMaskOf).
+#pragma once
+
+#include <memory>
+#include <span>
+#include <string>
+
+#include "policy/actor.h"
+#include "policy/checkpoint.h"
+#include "policy/fleet_actor.h"
+
+namespace utm::python {
+
+class CheckpointPolicy {
+ public:
+  /// Loads checkpoint `path`; throws as policy::loadCheckpoint.
+  explicit CheckpointPolicy(const std::string& path);
+
+  int obsDim() const { return checkpoint_.obsDim(); }
+  int numActions() const { return checkpoint_.actDim(); }
+  const policy::Checkpoint& checkpoint() const { return checkpoint_; }
+
+  /// Greedy action of one observation (size obsDim()): for MLP checkpoints policy::Actor::greedy,
+  /// the decision `utm run` takes for a policy-flown drone (without a checkpoint's evasion
+  /// shield, which needs the simulation state). Throws std::invalid_argument on a wrong size.
+  int act(std::span<const float> obs);
+  /// Greedy actions of `n` observations, row-major n x obsDim() (one batched forward pass;
+  /// its logits agree with act()'s to float rounding). actions.size() == n.
+  void actBatch(std::span<const float> obs, int n, std::span<int> actions);
+
+ private:
+  policy::Checkpoint checkpoint_;
+  std::unique_ptr<policy::Actor> mlp_;
+  std::unique_ptr<policy::FleetActor> set_;
+  Eigen::MatrixXf mask_;
+};
+
+}  // namespace utm::python
