@@ -73,6 +73,8 @@ def test_random_rollout_of_1000_steps_stays_valid(source_dir):
     episodes, outcomes = 0, set()
     for _ in range(1000):
         assert obs.shape == space.shape and obs.dtype == np.float32 and np.all(np.isfinite(obs))
+        # Inside the schema's bounds but for the GPS noise on the own position (sigma 5 cm).
+        assert np.all(obs >= space.low - 0.5) and np.all(obs <= space.high + 0.5)
         action = env.action_space.sample()
         assert env.action_space.contains(action)
         obs, reward, terminated, truncated, info = env.step(action)
