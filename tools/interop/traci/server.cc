@@ -41,6 +41,7 @@ struct Client {
   std::vector<std::uint8_t> out;  ///< bytes not yet sent
   std::size_t out_pos = 0;
   bool participant = false;  ///< part of the lockstep schedule
+  bool late = false;         ///< connected after the first num_clients (SUMO would refuse it)
   bool ordered = false;      ///< scheduled by (order, seq); unordered clients are served freely
   bool has_order = false;
   int order = 0;
@@ -408,6 +409,7 @@ struct Server::Impl {
       ::setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
       auto c = std::make_unique<Client>(fd, next_seq++, options.max_message_bytes);
       ++accepted;
+      c->late = initial_complete;
       if (!initial_complete) {
         c->participant = true;
         c->ordered = options.num_clients == 1;
@@ -426,6 +428,14 @@ struct Server::Impl {
     }
   }
 
+  /// How long [s] client c may keep the lockstep waiting in silence (0 = forever): the idle
+  /// timeout, or for a late client that joined the lockstep (one SUMO would have refused) the
+  /// connection idle timeout when the idle timeout is off.
+  double StallTimeout(const Client& c) const {
+    if (options.idle_timeout_s > 0) return options.idle_timeout_s;
+    return c.late ? options.connection_idle_timeout_s : 0.0;
+  }
+
   void CheckTimeouts() {
     const auto now = Clock::now();
     const auto message_timeout = std::chrono::duration<double>(options.message_timeout_s);
@@ -440,10 +450,10 @@ struct Server::Impl {
       // A started message not completed in time.
       const bool partial = c->timing_partial && now - c->partial_since > message_timeout;
       // A stepping client the lockstep waits for, silent too long.
-      const bool stalls = options.idle_timeout_s > 0 && someone_waits && c->participant &&
-                          !c->waiting && (c.get() == current || !c->ordered) &&
-                          !c->assembler.first_complete() &&
-                          idle > std::chrono::duration<double>(options.idle_timeout_s);
+      const double stall_timeout = StallTimeout(*c);
+      const bool stalls = stall_timeout > 0 && someone_waits && c->participant && !c->waiting &&
+                          (c.get() == current || !c->ordered) && !c->assembler.first_complete() &&
+                          idle > std::chrono::duration<double>(stall_timeout);
       // A connection outside the lockstep without traffic too long.
       const bool unused =
           options.connection_idle_timeout_s > 0 && !c->participant && idle > connection_idle;
@@ -467,8 +477,8 @@ struct Server::Impl {
                  std::chrono::duration<double>(now - c->partial_since).count());
       }
       const double idle = std::chrono::duration<double>(now - c->last_activity).count();
-      if (options.idle_timeout_s > 0 && c->participant && !c->waiting) {
-        consider(options.idle_timeout_s - idle);
+      if (StallTimeout(*c) > 0 && c->participant && !c->waiting) {
+        consider(StallTimeout(*c) - idle);
       }
       if (options.connection_idle_timeout_s > 0 && !c->participant) {
         consider(options.connection_idle_timeout_s - idle);

@@ -35,7 +35,9 @@ struct ServerOptions {
   /// [s] is dropped so the others continue. 0 waits forever, as SUMO does. In [0, 86400].
   double idle_timeout_s = 0.0;
   /// When > 0: a connection outside the lockstep (a late client that has not stepped) that
-  /// neither sends nor is sent anything for this long [s] is closed. 0 = never. In [0, 86400].
+  /// neither sends nor is sent anything for this long [s] is closed; a late client that joined
+  /// the lockstep is dropped when it keeps the others waiting this long in silence (unless
+  /// idle_timeout_s, which then applies, is set). 0 = never. In [0, 86400].
   double connection_idle_timeout_s = 300.0;
   /// Largest accepted message [bytes], in [64, 2^30]. A longer one is answered with one
   /// RTYPE_ERR status (with the id of its first command) and its bytes are discarded as they

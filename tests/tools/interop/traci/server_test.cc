@@ -613,6 +613,23 @@ TEST(ServerRobustnessTest, IdleClientsAreRefusedOrTimedOutWhileAGoodClientSteps)
   EXPECT_EQ(st.refused_connections + st.dropped_timeout, 256u);
 }
 
+// A late client (SUMO would refuse it) that joins the lockstep with one step and falls silent
+// is dropped after the connection idle timeout, even with idle_timeout_s off (the SUMO default
+// for the first num_clients); the good client then steps on.
+TEST(ServerRobustnessTest, ALateClientThatJoinsTheLockstepAndFallsSilentIsDropped) {
+  ServerOptions o;
+  o.connection_idle_timeout_s = 0.2;
+  Harness h(o);
+  GoodStepper good(h.port());
+  ASSERT_TRUE(good.MoreSteps(1));
+  RawClient late(h.port());
+  ASSERT_TRUE(Step(late));  // joins; from now on every step waits for it
+  EXPECT_TRUE(late.WaitClosed(3000ms));
+  EXPECT_TRUE(good.MoreSteps(5));
+  EXPECT_TRUE(good.Stop());
+  EXPECT_EQ(h.server().stats().dropped_timeout, 1u);
+}
+
 // One client floods subscriptions (one per message, then 10,000 in one message, variable and
 // context): past max_subscriptions_per_client each gets an error status, the good client steps.
 TEST(ServerRobustnessTest, SubscriptionFloodGetsErrorStatusesPastTheCap) {
