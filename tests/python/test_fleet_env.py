@@ -1,5 +1,8 @@
 """utmsim.FleetEnv: a corridor fleet with PettingZoo's Parallel API (tools/python/fleet_env.h)."""
 
+import csv
+import subprocess
+
 import numpy as np
 import pytest
 
@@ -93,3 +96,24 @@ def test_policy_batches_agree_with_single_decisions(source_dir):
     batch = policy.act(env.last_observations)
     assert batch.shape == (len(env.agents),)
     assert [policy.act(o) for o in obs.values()] == batch.tolist()
+
+
+def test_fleet_policy_rollout_reproduces_utm_sweep(source_dir, utm_binary, tmp_path):
+    path = source_dir / CORRIDOR
+    subprocess.run([utm_binary, "sweep", str(path), "--densities", "30", "--seeds", "1",
+                    "--controller", "fleet", "--interceptor", "pursuit", "--no-plots", "--out",
+                    str(tmp_path)], check=True, capture_output=True, cwd=source_dir)
+    with open(tmp_path / "sweep_runs.csv") as f:
+        (cpp,) = list(csv.DictReader(f))
+    env = utmsim.FleetEnv(path)  # seed index 0 at the file's own demand (30 flights)
+    policy = utmsim.Policy(source_dir / "policy/hero_fleet.ckpt")
+    obs, _ = env.reset()
+    while env.agents:
+        # The drones in the air, in slot order: the batch FleetController::decide forms.
+        obs, *_ = env.step(policy.act({a: obs[a] for a in env.agents}))
+    m = env.metrics()
+    for key in ("steps", "collisions", "nmac_events", "loss_events", "conflicts",
+                "goals_reached", "flights_ended", "geofence_violations"):
+        assert m[key] == int(cpp[key]), key
+    for key in ("los_pair_time_s", "max_severity", "mean_path_efficiency", "mean_delay_s"):
+        assert m[key] == pytest.approx(float(cpp[key]), rel=1e-8, abs=1e-9), key
