@@ -19,4 +19,4 @@ def utm_binary():
     path = os.environ.get("UTM_BINARY")
     if not path or not os.path.exists(path):
         pytest.skip("UTM_BINARY does not name the built utm program")
-    return path
+    return os.path.abspath(path)

@@ -194,10 +194,12 @@ class FleetEnv:
     metadata = {"name": "utmsim_fleet_v0", "render_modes": [], "is_parallelizable": True}
     render_mode = None
 
-    def __init__(self, path, seed=None, max_intruders=8, interceptor_policy=None, _core_env=None):
-        if _core_env is None:
-            _core_env = _core.FleetEnv(str(path), seed, max_intruders, _path(interceptor_policy))
-        self._core = _core_env
+    def __init__(self, path, seed=None, max_intruders=8, interceptor_policy=None):
+        self._attach(_core.FleetEnv(str(path), seed, max_intruders, _path(interceptor_policy)),
+                     seed)
+
+    def _attach(self, core, seed):
+        self._core = core
         self._action_space = Discrete(NUM_ACTIONS)
         self._fresh = False
         self._start(seed)
@@ -208,9 +210,10 @@ class FleetEnv:
                   max_intruders=8, interceptor_policy=None):
         """The synthetic fleet of ``utm bench-fleet``: ``drones`` drones at constant density,
         cooperative formation pairs cruising straight routes plus interceptors."""
-        core = _core.FleetEnv.synthetic(drones, density_per_km2, interceptor_share, seed,
-                                        max_intruders, _path(interceptor_policy))
-        return cls(None, seed, _core_env=core)
+        env = cls.__new__(cls)
+        env._attach(_core.FleetEnv.synthetic(drones, density_per_km2, interceptor_share, seed,
+                                             max_intruders, _path(interceptor_policy)), seed)
+        return env
 
     def _start(self, seed):
         if not self._fresh or seed is not None:
@@ -253,6 +256,7 @@ class FleetEnv:
         return obs, {a: {} for a in obs}
 
     def step(self, actions):
+        self._fresh = False
         live = self._live
         act = np.zeros(len(self.possible_agents), dtype=np.int32)
         if isinstance(actions, dict):
