@@ -738,18 +738,21 @@ TEST(ServerRobustnessTest, AClientThatNeverReadsIsDroppedPastItsSendBuffer) {
     AppendCommand(body, libsumo::CMD_GET_VEHICLE_VARIABLE,
                   GetVarContent(libsumo::TRACI_ID_LIST, "").bytes());
   }
+  // Send until the server drops it (a send then fails) or reports the drop; requests that
+  // were buffered before the drop do not count.
   int sent = 0;
-  while (sent < 10'000 && sink.Send(body)) ++sent;  // fails once the server has dropped it
-  EXPECT_LT(sent, 10'000);
+  while (h.server().stats().dropped_send_buffer == 0 && sent < 100'000 && sink.Send(body)) ++sent;
   const auto deadline = std::chrono::steady_clock::now() + 5s;
   while (h.server().stats().dropped_send_buffer == 0 &&
          std::chrono::steady_clock::now() < deadline) {
     std::this_thread::sleep_for(5ms);
   }
   EXPECT_EQ(h.server().stats().dropped_send_buffer, 1u);
+  EXPECT_TRUE(sink.WaitClosed(5000ms));
   EXPECT_TRUE(good.MoreSteps(3));
   EXPECT_TRUE(good.Stop());
-  std::printf("never-reading client: dropped after %d messages of 30 id-list requests\n", sent);
+  std::printf("never-reading client: %d messages of 30 id-list requests sent before its drop\n",
+              sent);
 }
 
 TEST(ServerRobustnessTest, SurvivesThousandMalformedMessagesWhileServingAGoodClient) {
