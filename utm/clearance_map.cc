@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <limits>
@@ -12,14 +14,10 @@
 namespace utm {
 namespace {
 
-// OctoMap keys are 16 bit with the origin at key 32768: coordinates must lie in
-// [-32768, 32767] voxels.
-constexpr double kKeyHalfRange = 32768.0;
 // Snapping tolerance (in voxels) so that faces lying on the grid are voxelised exactly.
 constexpr double kSnap = 1e-9;
-// Largest number of voxels inserted into the tree (and so the largest distance grid, 1 byte
-// per voxel of the obstacles' bounding box): beyond this, building takes minutes and GBs.
-constexpr double kMaxVoxels = 1 << 28;
+// Largest OctoMap binary file read [bytes] (256 MiB).
+constexpr std::uintmax_t kMaxBtFileBytes = std::uintmax_t{256} << 20;
 
 octomap::point3d toPoint(const Vec3& v) {
   return octomap::point3d(static_cast<float>(v.x()), static_cast<float>(v.y()),
@@ -39,44 +37,116 @@ void voxelRange(double lo, double hi, double res, long& first, long& last) {
   last = static_cast<long>(std::ceil(hi / res - kSnap)) - 1;
 }
 
+// Voxel index box of `b` clipped to the airspace grown by one voxel (as inserted); false when
+// empty.
+bool clippedRange(const Aabb& b, const Aabb& airspace, double res, long lo[3], long hi[3]) {
+  for (int i = 0; i < 3; ++i) {
+    long a0 = 0, a1 = 0;
+    voxelRange(b.lo[i], b.hi[i], res, lo[i], hi[i]);
+    voxelRange(airspace.lo[i], airspace.hi[i], res, a0, a1);
+    lo[i] = std::max(lo[i], a0 - 1);
+    hi[i] = std::min(hi[i], a1 + 1);
+    if (lo[i] > hi[i]) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+ClearanceMapEstimate ClearanceMap::estimate(const Aabb& airspace,
+                                            const std::vector<Obstacle>& obstacles,
+                                            double resolution_m) {
+  ClearanceMapEstimate e;
+  long box_lo[3] = {0, 0, 0}, box_hi[3] = {-1, -1, -1};
+  bool any = false;
+  for (std::size_t k = 0; k < obstacles.size(); ++k) {
+    long lo[3], hi[3];
+    if (!clippedRange(obstacles[k].bounds(), airspace, resolution_m, lo, hi)) continue;
+    e.voxels += static_cast<double>(hi[0] - lo[0] + 1) * (hi[1] - lo[1] + 1) * (hi[2] - lo[2] + 1);
+    for (int i = 0; i < 3; ++i) {
+      box_lo[i] = any ? std::min(box_lo[i], lo[i]) : lo[i];
+      box_hi[i] = any ? std::max(box_hi[i], hi[i]) : hi[i];
+    }
+    any = true;
+    e.grid_cells = static_cast<double>(box_hi[0] - box_lo[0] + 1) * (box_hi[1] - box_lo[1] + 1) *
+                   (box_hi[2] - box_lo[2] + 1);
+    e.bytes = ClearanceMapEstimate::kBytesPerVoxel * e.voxels + e.grid_cells;
+    if (e.first_over < 0 && (e.bytes > ClearanceMapEstimate::kMaxBytes ||
+                             e.grid_cells > ClearanceMapEstimate::kMaxGridCells)) {
+      e.first_over = static_cast<int>(k);
+    }
+  }
+  return e;
+}
+
+namespace {
+
+std::string mib(double bytes) { return std::to_string(std::llround(bytes / (1 << 20))) + " MiB"; }
+
+std::string overBudget(const ClearanceMapEstimate& e, double res) {
+  return "the clearance map would hold " + std::to_string(std::llround(e.voxels)) +
+         " voxels at resolution " + std::to_string(res) + " m (about " + mib(e.bytes) +
+         ", distance grid " + std::to_string(std::llround(e.grid_cells)) + " voxels; limits " +
+         mib(ClearanceMapEstimate::kMaxBytes) + " and " +
+         std::to_string(std::llround(ClearanceMapEstimate::kMaxGridCells)) +
+         " grid voxels); use a coarser resolution";
+}
+
 }  // namespace
 
 ClearanceMap::ClearanceMap(const Aabb& airspace, const std::vector<Obstacle>& obstacles,
                            double resolution_m, const std::string& octomap_bt_file)
     : airspace_(airspace), resolution_(resolution_m) {
+  using Cause = ClearanceMapError::Cause;
   if (!std::isfinite(resolution_m) || resolution_m <= 0.0) {
-    throw std::invalid_argument("ClearanceMap: resolution must be > 0 m, got " +
-                                std::to_string(resolution_m));
+    throw ClearanceMapError(
+        Cause::kResolution, -1,
+        "ClearanceMap: resolution must be > 0 m, got " + std::to_string(resolution_m));
   }
   if (!airspace.lo.allFinite() || !airspace.hi.allFinite() ||
       !(airspace.lo.array() < airspace.hi.array()).all()) {
-    throw std::invalid_argument("ClearanceMap: airspace must have lo < hi on every axis, got lo " +
+    throw ClearanceMapError(Cause::kAirspace, -1,
+                            "ClearanceMap: airspace must have lo < hi on every axis, got lo " +
                                 vecText(airspace.lo) + " hi " + vecText(airspace.hi));
   }
-  const double key_limit = (kKeyHalfRange - 2.0) * resolution_m;
+  const double key_limit = ClearanceMapEstimate::kKeyRangeVoxels * resolution_m;
   if ((airspace.lo.array().abs() >= key_limit).any() ||
       (airspace.hi.array().abs() >= key_limit).any()) {
-    throw std::invalid_argument("ClearanceMap: airspace lo " + vecText(airspace.lo) + " hi " +
+    throw ClearanceMapError(Cause::kAirspace, -1,
+                            "ClearanceMap: airspace lo " + vecText(airspace.lo) + " hi " +
                                 vecText(airspace.hi) + " exceeds the OctoMap key range +-" +
                                 std::to_string(key_limit) + " m at resolution " +
                                 std::to_string(resolution_m) + " m");
   }
-  tree_ = std::make_unique<octomap::OcTree>(resolution_m);
-  voxel_budget_ = kMaxVoxels;
-  for (const Obstacle& ob : obstacles) {
-    const Aabb b = ob.bounds();
+  for (std::size_t k = 0; k < obstacles.size(); ++k) {
+    const Aabb b = obstacles[k].bounds();
     if (!b.lo.allFinite() || !b.hi.allFinite()) {
-      throw std::invalid_argument("ClearanceMap: obstacle '" + ob.id +
+      throw ClearanceMapError(Cause::kObstacle, static_cast<int>(k),
+                              "ClearanceMap: obstacle '" + obstacles[k].id +
                                   "' has non-finite coordinates: bounds lo " + vecText(b.lo) +
                                   " hi " + vecText(b.hi));
     }
+  }
+  const ClearanceMapEstimate e = estimate(airspace, obstacles, resolution_m);
+  if (e.first_over >= 0) {
+    throw ClearanceMapError(
+        Cause::kObstacle, e.first_over,
+        "ClearanceMap: obstacle '" + obstacles[e.first_over].id + "': " +
+            overBudget(estimate(airspace,
+                                std::vector<Obstacle>(obstacles.begin(),
+                                                      obstacles.begin() + e.first_over + 1),
+                                resolution_m),
+                       resolution_m));
+  }
+  tree_ = std::make_unique<octomap::OcTree>(resolution_m);
+  for (const Obstacle& ob : obstacles) {
     if (ob.shape == Obstacle::Shape::kBox) {
-      insertBox(ob.box, ob.id);
+      insertBox(ob.box);
     } else {
       insertCylinder(ob);
     }
   }
-  if (!octomap_bt_file.empty()) mergeBtFile(octomap_bt_file);
+  if (!octomap_bt_file.empty()) mergeBtFile(octomap_bt_file, obstacles);
   if (has_occupied_) {
     tree_->updateInnerOccupancy();
     tree_->prune();
@@ -112,12 +182,14 @@ void ClearanceMap::buildDistanceGrid() {
     grid_box_.hi[i] = hi[i] * res;
   }
   const double cells = static_cast<double>(grid_n_[0]) * grid_n_[1] * grid_n_[2];
-  if (cells > kMaxVoxels) {
-    throw std::invalid_argument(
+  // Only a .bt file can get here (estimate() bounds the declared obstacles' grid).
+  if (cells > ClearanceMapEstimate::kMaxGridCells) {
+    throw ClearanceMapError(
+        ClearanceMapError::Cause::kOctomapFile, -1,
         "ClearanceMap: the obstacles' bounding box " + vecText(grid_box_.lo) + " - " +
-        vecText(grid_box_.hi) + " needs a distance grid of " + std::to_string(cells) +
-        " voxels (limit " + std::to_string(kMaxVoxels) + ") at resolution " + std::to_string(res) +
-        " m; use a coarser resolution");
+            vecText(grid_box_.hi) + " needs a distance grid of " + std::to_string(cells) +
+            " voxels (limit " + std::to_string(std::llround(ClearanceMapEstimate::kMaxGridCells)) +
+            ") at resolution " + std::to_string(res) + " m; use a coarser resolution");
   }
   grid_.assign(static_cast<std::size_t>(cells), 255);
   for (auto it = tree_->begin_leafs(), end = tree_->end_leafs(); it != end; ++it) {
@@ -161,32 +233,12 @@ void ClearanceMap::buildDistanceGrid() {
   pass(-1);
 }
 
-void ClearanceMap::chargeVoxels(double count, const std::string& what) {
-  voxel_budget_ -= count;
-  if (voxel_budget_ < 0.0) {
-    throw std::invalid_argument("ClearanceMap: obstacle '" + what +
-                                "' brings the voxel count over " + std::to_string(kMaxVoxels) +
-                                " at resolution " + std::to_string(resolution_) +
-                                " m; use a coarser resolution");
-  }
-}
-
-void ClearanceMap::insertBox(const Aabb& box, const std::string& what) {
+void ClearanceMap::insertBox(const Aabb& box) {
   const double res = resolution_;
-  long x0, x1, y0, y1, z0, z1;
-  voxelRange(box.lo.x(), box.hi.x(), res, x0, x1);
-  voxelRange(box.lo.y(), box.hi.y(), res, y0, y1);
-  voxelRange(box.lo.z(), box.hi.z(), res, z0, z1);
-  // Clip to the airspace grown by one voxel: rays never leave the airspace.
-  long ax0, ax1, ay0, ay1, az0, az1;
-  voxelRange(airspace_.lo.x(), airspace_.hi.x(), res, ax0, ax1);
-  voxelRange(airspace_.lo.y(), airspace_.hi.y(), res, ay0, ay1);
-  voxelRange(airspace_.lo.z(), airspace_.hi.z(), res, az0, az1);
-  x0 = std::max(x0, ax0 - 1), x1 = std::min(x1, ax1 + 1);
-  y0 = std::max(y0, ay0 - 1), y1 = std::min(y1, ay1 + 1);
-  z0 = std::max(z0, az0 - 1), z1 = std::min(z1, az1 + 1);
-  if (x0 > x1 || y0 > y1 || z0 > z1) return;
-  chargeVoxels(static_cast<double>(x1 - x0 + 1) * (y1 - y0 + 1) * (z1 - z0 + 1), what);
+  // Clipped to the airspace grown by one voxel: rays never leave the airspace.
+  long lo[3], hi[3];
+  if (!clippedRange(box, airspace_, res, lo, hi)) return;
+  const long x0 = lo[0], x1 = hi[0], y0 = lo[1], y1 = hi[1], z0 = lo[2], z1 = hi[2];
   const float occ = tree_->getClampingThresMaxLog();
   for (long ix = x0; ix <= x1; ++ix) {
     for (long iy = y0; iy <= y1; ++iy) {
@@ -201,22 +253,10 @@ void ClearanceMap::insertBox(const Aabb& box, const std::string& what) {
 }
 
 void ClearanceMap::insertCylinder(const Obstacle& cyl) {
-  const std::string& what = cyl.id;
   const double res = resolution_;
-  const Aabb b = cyl.bounds();
-  long x0, x1, y0, y1, z0, z1;
-  voxelRange(b.lo.x(), b.hi.x(), res, x0, x1);
-  voxelRange(b.lo.y(), b.hi.y(), res, y0, y1);
-  voxelRange(b.lo.z(), b.hi.z(), res, z0, z1);
-  long ax0, ax1, ay0, ay1, az0, az1;
-  voxelRange(airspace_.lo.x(), airspace_.hi.x(), res, ax0, ax1);
-  voxelRange(airspace_.lo.y(), airspace_.hi.y(), res, ay0, ay1);
-  voxelRange(airspace_.lo.z(), airspace_.hi.z(), res, az0, az1);
-  x0 = std::max(x0, ax0 - 1), x1 = std::min(x1, ax1 + 1);
-  y0 = std::max(y0, ay0 - 1), y1 = std::min(y1, ay1 + 1);
-  z0 = std::max(z0, az0 - 1), z1 = std::min(z1, az1 + 1);
-  if (x0 > x1 || y0 > y1 || z0 > z1) return;
-  chargeVoxels(static_cast<double>(x1 - x0 + 1) * (y1 - y0 + 1) * (z1 - z0 + 1), what);
+  long lo[3], hi[3];
+  if (!clippedRange(cyl.bounds(), airspace_, res, lo, hi)) return;
+  const long x0 = lo[0], x1 = hi[0], y0 = lo[1], y1 = hi[1], z0 = lo[2], z1 = hi[2];
   const double r2 = cyl.radius * cyl.radius;
   const float occ = tree_->getClampingThresMaxLog();
   for (long ix = x0; ix <= x1; ++ix) {
@@ -236,14 +276,28 @@ void ClearanceMap::insertCylinder(const Obstacle& cyl) {
   }
 }
 
-void ClearanceMap::mergeBtFile(const std::string& path) {
+void ClearanceMap::mergeBtFile(const std::string& path, const std::vector<Obstacle>& obstacles) {
+  using Cause = ClearanceMapError::Cause;
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    throw ClearanceMapError(Cause::kOctomapFile, -1,
+                            "ClearanceMap: OctoMap file '" + path + "' is not a regular file");
+  }
+  const std::uintmax_t file_bytes = std::filesystem::file_size(path, ec);
+  if (ec || file_bytes > kMaxBtFileBytes) {
+    throw ClearanceMapError(Cause::kOctomapFile, -1,
+                            "ClearanceMap: OctoMap file '" + path + "' is larger than " +
+                                std::to_string(kMaxBtFileBytes) + " bytes");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
-    throw std::invalid_argument("ClearanceMap: cannot open OctoMap file '" + path + "'");
+    throw ClearanceMapError(Cause::kOctomapFile, -1,
+                            "ClearanceMap: cannot open OctoMap file '" + path + "'");
   }
   auto bad = [&path](const std::string& why) {
-    return std::invalid_argument("ClearanceMap: invalid OctoMap binary (.bt) file '" + path +
-                                 "': " + why);
+    return ClearanceMapError(
+        Cause::kOctomapFile, -1,
+        "ClearanceMap: invalid OctoMap binary (.bt) file '" + path + "': " + why);
   };
   // The header is parsed here rather than by OcTree::readBinary, which only prints errors to
   // stderr and does not detect truncated or corrupt data.
@@ -314,16 +368,30 @@ void ClearanceMap::mergeBtFile(const std::string& path) {
     throw bad("header says " + std::to_string(size) + " nodes, data has " + std::to_string(nodes));
   }
   if (size == 0) return;
+  if (static_cast<double>(size) * ClearanceMapEstimate::kBytesPerVoxel >
+      ClearanceMapEstimate::kMaxBytes) {
+    throw bad(std::to_string(size) + " nodes would take more than " +
+              mib(ClearanceMapEstimate::kMaxBytes) + " to read");
+  }
   octomap::OcTree src(res);
   std::istringstream data_stream(bytes);
   src.readBinaryData(data_stream);
+  // Every occupied leaf becomes a box; all of them are charged to the estimate, together with
+  // the declared obstacles, before any is inserted.
+  std::vector<Obstacle> all = obstacles;
   for (auto it = src.begin_leafs(), end = src.end_leafs(); it != end; ++it) {
     if (!src.isNodeOccupied(*it)) continue;
     const octomap::point3d c = it.getCoordinate();
     const double h = 0.5 * it.getSize();
     const Vec3 centre(c.x(), c.y(), c.z());
-    insertBox(Aabb{centre - Vec3::Constant(h), centre + Vec3::Constant(h)}, path);
+    Obstacle leaf;
+    leaf.shape = Obstacle::Shape::kBox;
+    leaf.box = Aabb{centre - Vec3::Constant(h), centre + Vec3::Constant(h)};
+    all.push_back(leaf);
   }
+  const ClearanceMapEstimate e = estimate(airspace_, all, resolution_);
+  if (e.first_over >= 0) throw bad(overBudget(e, resolution_));
+  for (std::size_t k = obstacles.size(); k < all.size(); ++k) insertBox(all[k].box);
 }
 
 double ClearanceMap::obstacleDistance(const Vec3& p, const Vec3& d, double range) const noexcept {

@@ -9,12 +9,53 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "utm/geometry.h"
 
 namespace utm {
+
+/// Why a ClearanceMap could not be built: which input is at fault, so that a scenario loader can
+/// point at the field (the resolution, the airspace, one obstacle, or the .bt file).
+class ClearanceMapError : public std::invalid_argument {
+ public:
+  enum class Cause { kResolution, kAirspace, kObstacle, kOctomapFile };
+  /// `obstacle`: index into the constructor's obstacles for kObstacle, -1 otherwise.
+  ClearanceMapError(Cause cause, int obstacle, const std::string& what)
+      : std::invalid_argument(what), cause_(cause), obstacle_(obstacle) {}
+  Cause cause() const { return cause_; }
+  /// Index of the offending obstacle (kObstacle), -1 otherwise.
+  int obstacle() const { return obstacle_; }
+
+ private:
+  Cause cause_;
+  int obstacle_;
+};
+
+/// Size of a ClearanceMap of declared obstacles, computed before anything is allocated
+/// (ClearanceMap::estimate). The constructor refuses a map whose estimate exceeds the limits.
+struct ClearanceMapEstimate {
+  /// Largest estimated memory of one map [bytes] (1 GiB): OcTree leaves plus distance grid.
+  static constexpr double kMaxBytes = 1024.0 * 1024.0 * 1024.0;
+  /// Largest distance grid [voxels] (2^27): its distance transform costs ~30 operations per
+  /// voxel, so this also bounds the build time (seconds).
+  static constexpr double kMaxGridCells = 134217728.0;
+  /// Estimated OcTree memory per inserted voxel [bytes] (48 measured for dense boxes with
+  /// OctoMap 1.9 on 64-bit Linux, rounded up for sparser shapes).
+  static constexpr double kBytesPerVoxel = 64.0;
+  /// OctoMap's 16-bit keys: the airspace must lie within +-kKeyRangeVoxels * resolution of the
+  /// origin (strictly).
+  static constexpr double kKeyRangeVoxels = 32766.0;
+
+  double voxels = 0.0;      ///< occupied voxels the obstacles insert (box bounds for cylinders)
+  double grid_cells = 0.0;  ///< voxels of the bounding box of those voxels (distance grid)
+  double bytes = 0.0;       ///< kBytesPerVoxel * voxels + grid_cells [bytes]
+  /// Index of the first obstacle after which the running estimate exceeds kMaxBytes or
+  /// kMaxGridCells; -1 when the map fits.
+  int first_over = -1;
+};
 
 /// Immutable occupancy map of the obstacles plus the airspace box.
 ///
@@ -51,11 +92,20 @@ class ClearanceMap {
   /// @param resolution_m  voxel edge [m], > 0 (typical 0.1 .. 1).
   /// @param octomap_bt_file  optional OctoMap binary (.bt) file whose occupied leaves are merged
   ///                   (resampled onto this map's grid, any source resolution); "" for none.
-  /// @throws std::invalid_argument naming the value or the file on resolution <= 0 / not finite,
-  ///         an invalid airspace, an obstacle with non-finite coordinates, more than 2^28
-  ///         obstacle voxels (use a coarser resolution), or an unreadable / invalid .bt file.
+  /// @throws ClearanceMapError (a std::invalid_argument) naming the value or the file, with its
+  ///         cause: resolution <= 0 / not finite (kResolution), an invalid airspace or one
+  ///         outside the key range (kAirspace), an obstacle with non-finite coordinates or after
+  ///         which the estimate() exceeds its limits (kObstacle, checked for all obstacles before
+  ///         anything is allocated), an unreadable / invalid .bt file or one whose leaves take
+  ///         the map over the limits (kOctomapFile).
   ClearanceMap(const Aabb& airspace, const std::vector<Obstacle>& obstacles, double resolution_m,
                const std::string& octomap_bt_file = "");
+
+  /// The size of the map of `obstacles` (no .bt file) at `resolution_m` [m] > 0 in `airspace`
+  /// (lo < hi), without building it: voxels clipped to the airspace grown by one voxel, as the
+  /// constructor inserts them. Cost: O(obstacles).
+  static ClearanceMapEstimate estimate(const Aabb& airspace, const std::vector<Obstacle>& obstacles,
+                                       double resolution_m);
 
   /// Distance [m] from p along unit_dir to the nearest occupied voxel face or the airspace
   /// boundary, whichever is nearer, capped at max_range_m. The boundary distance is exact
@@ -96,10 +146,9 @@ class ClearanceMap {
   bool hasObstacles() const { return has_occupied_; }
 
  private:
-  void chargeVoxels(double count, const std::string& what);
-  void insertBox(const Aabb& box, const std::string& what);
+  void insertBox(const Aabb& box);
   void insertCylinder(const Obstacle& cyl);
-  void mergeBtFile(const std::string& path);
+  void mergeBtFile(const std::string& path, const std::vector<Obstacle>& obstacles);
   void buildDistanceGrid();
   double obstacleDistance(const Vec3& p, const Vec3& d, double range) const noexcept;
   std::size_t cell(long x, long y, long z) const {
@@ -110,7 +159,6 @@ class ClearanceMap {
   double resolution_;
   std::unique_ptr<octomap::OcTree> tree_;
   bool has_occupied_ = false;
-  double voxel_budget_ = 0.0;  // voxels that may still be inserted (set by the constructor)
   // Distance grid over the occupied voxels' bounding box: voxel (i, j, k) of the grid is the
   // map voxel grid_lo_ + (i, j, k), spanning [index * res, (index + 1) * res] per axis.
   long grid_lo_[3] = {0, 0, 0};

@@ -233,7 +233,8 @@ TEST(ClearanceMapTest, RejectsNonFiniteAndOversizedObstacles) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("block"), std::string::npos) << e.what();
   }
-  // Two small obstacles at opposite corners: few voxels, but a 1.6e10-voxel bounding box.
+  // Two small obstacles at opposite corners: few voxels, but a 1.6e10-voxel distance grid (the
+  // second obstacle takes the estimate over the limits).
   try {
     ClearanceMap(huge,
                  {box("a", Vec3(-1999, -1999, 0), Vec3(-1998, -1998, 1)),
@@ -241,7 +242,9 @@ TEST(ClearanceMapTest, RejectsNonFiniteAndOversizedObstacles) {
                  kRes);
     FAIL() << "no throw";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("bounding box"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("obstacle 'b': the clearance map would hold 128 voxels"),
+              std::string::npos)
+        << e.what();
   }
 }
 
@@ -412,6 +415,35 @@ TEST(ClearanceMapTest, ConcurrentQueriesMatchSerial) {
   }
   for (auto& th : threads) th.join();
   for (int m : mismatches) EXPECT_EQ(m, 0);
+}
+
+TEST(ClearanceMapLimits, EstimateBlamesTheObstacleBeforeAllocating) {
+  Obstacle kiosk, hall;
+  kiosk.id = "kiosk";
+  kiosk.box = Aabb{Vec3(5, 5, 0), Vec3(6, 6, 1)};
+  hall.id = "hall";
+  hall.box = Aabb{Vec3(8, 8, 0), Vec3(18, 18, 19)};
+  const Aabb air = templateAirspace();
+  const ClearanceMapEstimate small = ClearanceMap::estimate(air, {kiosk}, 0.02);
+  EXPECT_EQ(small.first_over, -1);
+  EXPECT_DOUBLE_EQ(small.voxels, 50.0 * 50 * 50);  // 1 m at 2 cm per axis
+  const ClearanceMapEstimate big = ClearanceMap::estimate(air, {kiosk, hall}, 0.02);
+  EXPECT_EQ(big.first_over, 1);
+  EXPECT_GT(big.bytes, ClearanceMapEstimate::kMaxBytes);
+  try {
+    ClearanceMap(air, {kiosk, hall}, 0.02);  // 2.4e8 voxels: refused at once, no bad_alloc
+    ADD_FAILURE() << "no ClearanceMapError";
+  } catch (const ClearanceMapError& e) {
+    EXPECT_EQ(e.cause(), ClearanceMapError::Cause::kObstacle);
+    EXPECT_EQ(e.obstacle(), 1);
+    EXPECT_NE(std::string(e.what()).find("'hall'"), std::string::npos) << e.what();
+  }
+  try {
+    ClearanceMap(air, {}, 0.25, "/dev/null");
+    ADD_FAILURE() << "no ClearanceMapError";
+  } catch (const ClearanceMapError& e) {
+    EXPECT_EQ(e.cause(), ClearanceMapError::Cause::kOctomapFile);
+  }
 }
 
 }  // namespace
