@@ -7,9 +7,11 @@
 #include <map>
 #include <numbers>
 #include <optional>
+#include <string>
 #include <tuple>
 
 #include "scenarios/build_helpers.h"
+#include "scenarios/input_limits.h"
 #include "scenarios/obstacles.h"
 #include "scenarios/scenario_error.h"
 #include "scenarios/text_diagnostics.h"
@@ -155,8 +157,16 @@ Fleet buildUnlocated(const CorridorScenario& c, std::uint64_t seed, const Corrid
   w.rules.mode = AdversaryMode::kSingleAttack;
   w.sim.collision_scope = utm::CollisionScope::kAllPairs;
   w.seed = seed;
-  w.clearance = std::make_shared<const ClearanceMap>(w.airspace, w.obstacles,
-                                                     c.planning().octree_resolution_m());
+  try {
+    w.clearance = std::make_shared<const ClearanceMap>(w.airspace, w.obstacles,
+                                                       c.planning().octree_resolution_m());
+  } catch (const ClearanceMapError& e) {
+    const std::string field =
+        e.cause() == ClearanceMapError::Cause::kObstacle ? fmt::format("obstacle[{}]", e.obstacle())
+        : e.cause() == ClearanceMapError::Cause::kAirspace ? (c.has_tube() ? "tube" : "volume")
+                                                           : "planning.octree_resolution_m";
+    throw ScenarioError(display_name, 0, 0, field, field + ": " + e.what());
+  }
   const Separation& sep = c.separation();
   fleet.conflict.collision_radius_m = sep.collision_radius_m();
   fleet.conflict.nmac_radius_m = sep.nmac_radius_m();
@@ -167,7 +177,7 @@ Fleet buildUnlocated(const CorridorScenario& c, std::uint64_t seed, const Corrid
   try {
     fleet.conflict.Validate();
   } catch (const std::invalid_argument& e) {
-    throw ScenarioError(display_name, 0, 0, "separation", e.what());
+    throw ScenarioError(display_name, 0, 0, "separation", std::string("separation: ") + e.what());
   }
   const TrafficMix& mix = c.mix();
   fleet.pursuit_lead_s = mix.pursuit_lead_s();
@@ -216,9 +226,10 @@ Fleet buildUnlocated(const CorridorScenario& c, std::uint64_t seed, const Corrid
     RouteResult r = planNominalRoute(req);
     if (r.status != RouteResult::Status::kOk) {
       throw ScenarioError(
-          display_name, 0, 0, "vertiport",
-          fmt::format("no route from vertiport '{}' to '{}' at {} m: {}", c.vertiport(o).id(),
-                      c.vertiport(dst).id(), req.cruise_altitude_m, r.message));
+          display_name, 0, 0, fmt::format("vertiport[{}]", o),
+          fmt::format("vertiport[{}]: no route from vertiport '{}' to '{}' at {} m: {}", o,
+                      c.vertiport(o).id(), c.vertiport(dst).id(), req.cruise_altitude_m,
+                      r.message));
     }
     return cruise_cache.emplace(key, std::move(r.waypoints)).first->second;
   };
@@ -257,11 +268,12 @@ Fleet buildUnlocated(const CorridorScenario& c, std::uint64_t seed, const Corrid
       a.route =
           tubeRoute(*tube, a.start, a.goal, alt, w.obstacles, c.planning().clearance_margin_m());
       if (!routeClear(a.start, a.route, w.obstacles, margin)) {
-        throw ScenarioError(display_name, 0, 0, "tube",
-                            fmt::format("no route for flight '{}' inside the tube: it passes "
+        throw ScenarioError(display_name, 0, 0, fmt::format("vertiport[{}]", o),
+                            fmt::format("vertiport[{}]: no route for flight '{}' inside the tube: "
+                                        "it passes "
                                         "within {} m of a building between its pad and the "
                                         "centreline",
-                                        a.id, margin));
+                                        o, a.id, margin));
       }
     };
     if (tube) {
@@ -285,8 +297,9 @@ Fleet buildUnlocated(const CorridorScenario& c, std::uint64_t seed, const Corrid
       req.seed = deriveSeed(seed, stream);
       RouteResult r = planNominalRoute(req);
       if (r.status != RouteResult::Status::kOk) {
-        throw ScenarioError(display_name, 0, 0, "vertiport",
-                            fmt::format("no route for flight '{}': {}", a.id, r.message));
+        throw ScenarioError(
+            display_name, 0, 0, fmt::format("vertiport[{}]", o),
+            fmt::format("vertiport[{}]: no route for flight '{}': {}", o, a.id, r.message));
       }
       a.route = std::move(r.waypoints);
     };
@@ -393,6 +406,21 @@ Fleet buildUnlocated(const CorridorScenario& c, std::uint64_t seed, const Corrid
   }
   w.hero = w.friend_ = w.adversary = -1;
   const double tail = d.has_tail_s() ? d.tail_s() : 2.0 * longest / speed;
+  // Bounded before converting: the run's steps and its drones x steps (input_limits.h).
+  const double run_steps = last_depart + std::round(tail / w.sim.dt);
+  const double fleet_steps = run_steps * static_cast<double>(w.agents.size());
+  if (run_steps > kMaxSteps || fleet_steps > kMaxFleetSteps) {
+    const std::string field = d.has_tail_s() ? "demand.tail_s" : "demand";
+    throw ScenarioError(
+        display_name, 0, 0, field,
+        fmt::format("{}: the run would take {} steps ({} the last departure, tail {} s{}) with {} "
+                    "drones, {} drone-steps; the limits are {} steps and {} drone-steps "
+                    "(input_limits.h)",
+                    field, formatNumber(run_steps), last_depart, formatNumber(tail),
+                    d.has_tail_s() ? "" : ": the default, 2 x the longest nominal flight time",
+                    w.agents.size(), formatNumber(fleet_steps), kMaxSteps,
+                    formatNumber(kMaxFleetSteps)));
+  }
   fleet.max_steps = std::max(1, last_depart + steps(tail));
   w.sim.max_steps = fleet.max_steps;
   fleet.validate();

@@ -1,12 +1,17 @@
 #include "scenarios/corridor_loader.h"
 
+#include <fmt/format.h>
+
+#include <cmath>
 #include <map>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "scenarios/build_helpers.h"
 #include "scenarios/file_kind.h"
+#include "scenarios/input_limits.h"
 #include "scenarios/obstacles.h"
 #include "scenarios/simulation_checks.h"
 #include "scenarios/text_diagnostics.h"
@@ -26,7 +31,14 @@ class Checker {
 
   // Runs every check; throws the earliest finding as a ScenarioError.
   void run() {
-    d_.checkFinite(c_, root());
+    // Counts first (the later checks loop over the entries), then every number and string.
+    d_.atMostEntries(c_, root(), "obstacle", kMaxObstacles, "input_limits.h");
+    d_.atMostEntries(c_, root(), "vertiport", kMaxVertiports, "input_limits.h");
+    d_.atMostEntries(c_.tube(), root()("tube"), "centreline", kMaxCentrelinePoints,
+                     "input_limits.h");
+    d_.atMost(c_, root(), "altitude_layers", kMaxAltitudeLayers, "input_limits.h");
+    d_.throwFirst();
+    d_.checkScalars(c_, root());
     d_.throwFirst();  // later checks compare numbers, so non-finite values stop here
     checkVolume();
     checkObstacles();
@@ -36,6 +48,8 @@ class Checker {
     checkMix();
     checkSeparation();
     checkSimulation();
+    checkDuration();
+    if (airspace_) checkClearanceMap(d_, c_.planning(), root(), *airspace_, shape_at_, indexed_);
     d_.throwFirst();
   }
 
@@ -68,6 +82,8 @@ class Checker {
       }
       box_ = utm::Aabb{lo, hi};
       has_box_ = true;
+      airspace_ = box_;
+      shape_at_ = at;
       lo_z = lo.z();
       hi_z = hi.z();
       what = "the volume";
@@ -119,6 +135,8 @@ class Checker {
     // The ceiling needs the band's top (checkVolume reports it when missing or out of range).
     if (c_.has_altitude_max_m() && c_.altitude_max_m() > 0.0) {
       tube_.emplace(toTube(c_));
+      airspace_ = tube_->bounds();
+      shape_at_ = at;
     }
     return true;
   }
@@ -170,6 +188,7 @@ class Checker {
         continue;
       }
       obstacles_.push_back(toObstacle(o));
+      indexed_.emplace_back(i, obstacles_.back());
     }
   }
 
@@ -229,10 +248,18 @@ class Checker {
         d_.fail(at("concurrent")("flights"), std::to_string(d.concurrent().flights()),
                 "must be >= 1");
       }
+      d_.atMost(d.concurrent(), at("concurrent"), "flights", kMaxFlights, "input_limits.h");
       d_.nonNegative(d.concurrent(), at("concurrent"), "departure_window_s");
     } else if (d.has_flow()) {
       d_.positive(d.flow(), at("flow"), "flights_per_hour");
       d_.positive(d.flow(), at("flow"), "duration_s");
+      const double expected = d.flow().flights_per_hour() * d.flow().duration_s() / 3600.0;
+      if (expected > kMaxFlights) {
+        d_.fail(at("flow")("flights_per_hour"), formatNumber(d.flow().flights_per_hour()),
+                "with flow.duration_s = " + formatNumber(d.flow().duration_s()) + " s that is " +
+                    fmt::format("{:.0f}", std::round(expected)) + " flights, more than " +
+                    std::to_string(kMaxFlights) + " (input_limits.h)");
+      }
     } else {
       d_.complain(at, "missing (demand { concurrent {...} } or demand { flow {...} })");
     }
@@ -297,6 +324,27 @@ class Checker {
     d_.nonNegative(s, at, "lookahead_s");
   }
 
+  // The departure span and the tail, in steps, must each stay within kMaxSteps (the builder adds
+  // them; it checks the default tail and the drones x steps product once routes are known).
+  void checkDuration() {
+    const double dt = c_.simulation().dt_s();
+    if (!(dt >= kMinDt)) return;  // checkMotion reports it
+    const FieldPath at = root()("demand");
+    const Demand& d = c_.demand();
+    auto bound = [&](const google::protobuf::Message& m, const FieldPath& p, const char* name) {
+      const double v = m.GetReflection()->GetDouble(m, p(name).field());
+      if (v / dt > kMaxSteps) {
+        d_.fail(p(name), formatNumber(v),
+                fmt::format("that is {:.0f}", std::ceil(v / dt)) +
+                    " steps of simulation.dt_s = " + formatNumber(dt) + " s, more than " +
+                    std::to_string(kMaxSteps) + " (input_limits.h)");
+      }
+    };
+    if (d.has_concurrent()) bound(d.concurrent(), at("concurrent"), "departure_window_s");
+    if (d.has_flow()) bound(d.flow(), at("flow"), "duration_s");
+    if (d.has_tail_s()) bound(d, at, "tail_s");
+  }
+
   void checkSimulation() {
     const FieldPath at = root()("simulation");
     const Simulation& s = c_.simulation();
@@ -307,10 +355,7 @@ class Checker {
     }
     const FieldPath sens = root()("sensors");
     checkSensors(d_, c_.sensors(), sens);
-    const FieldPath pl = root()("planning");
-    d_.positive(c_.planning(), pl, "clearance_margin_m");
-    d_.atLeast(c_.planning(), pl, "max_evaluations", 1);
-    d_.positive(c_.planning(), pl, "octree_resolution_m");
+    checkPlanningSection(d_, c_.planning(), root()("planning"));
   }
 
   const CorridorScenario& c_;
@@ -319,6 +364,9 @@ class Checker {
   bool has_box_ = false;
   std::optional<utm::PolylineTube> tube_;  // set once the tube's fields are valid
   std::vector<utm::Obstacle> obstacles_;
+  std::vector<std::pair<int, utm::Obstacle>> indexed_;  // obstacles_ with their file index
+  std::optional<utm::Aabb> airspace_;  // the volume or the tube's bounding box, once valid
+  FieldPath shape_at_ = root();        // `volume` or `tube`
 };
 
 }  // namespace

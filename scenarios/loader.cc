@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "scenarios/file_kind.h"
+#include "scenarios/input_limits.h"
 #include "scenarios/obstacles.h"
 #include "scenarios/simulation_checks.h"
 #include "scenarios/text_diagnostics.h"
@@ -37,7 +38,13 @@ class Validator {
 
   // Runs every check; throws the earliest finding as a ScenarioError.
   void run() {
-    d_.checkFinite(s_, root());
+    // Counts first (the later checks loop over the entries), then every number and string.
+    d_.atMostEntries(s_, root(), "agent", kMaxAgents, "input_limits.h");
+    d_.atMostEntries(s_, root(), "obstacle", kMaxObstacles, "input_limits.h");
+    d_.atMostEntries(s_.encounters(), root()("encounters"), "adversary_mode", kMaxEncounterModes,
+                     "input_limits.h");
+    d_.throwFirst();
+    d_.checkScalars(s_, root());
     d_.throwFirst();  // later checks compare numbers, so non-finite values stop here
     checkAirspace();
     checkSimulation();
@@ -51,6 +58,7 @@ class Validator {
     checkEncounters();
     checkOctomapFile();
     checkOutputs();
+    checkClearanceMap();
     d_.throwFirst();
   }
 
@@ -62,10 +70,6 @@ class Validator {
                                     const char* kind) {
     if (value.empty()) {
       d_.fail(p, quoteText(value), std::string("empty ") + kind + " path");
-      return std::nullopt;
-    }
-    if (value.find('\0') != std::string::npos) {
-      d_.fail(p, quoteText(value), std::string(kind) + " path contains a NUL byte");
       return std::nullopt;
     }
     const fs::path resolved = resolve(value);
@@ -137,6 +141,14 @@ class Validator {
     const Simulation& sim = s_.simulation();
     checkMotion(d_, sim, at);
     d_.atLeast(sim, at, "max_steps", 1);
+    d_.atMost(sim, at, "max_steps", kMaxSteps, "input_limits.h");
+    const double agent_steps = static_cast<double>(sim.max_steps()) * s_.agent_size();
+    if (sim.max_steps() <= kMaxSteps && agent_steps > kMaxAgentSteps) {
+      d_.fail(at("max_steps"), std::to_string(sim.max_steps()),
+              fmt::format("{} agents x {} steps = {:.0f} drone-steps per episode, more than {:.0f} "
+                          "(each is one FCD line; input_limits.h)",
+                          s_.agent_size(), sim.max_steps(), agent_steps, kMaxAgentSteps));
+    }
     d_.nonNegative(sim, at, "separation_shaping_m");
     if (sim.collision_scope() == Simulation::COLLISION_SCOPE_UNSPECIFIED) {
       d_.fail(at("collision_scope"), "COLLISION_SCOPE_UNSPECIFIED",
@@ -160,9 +172,7 @@ class Validator {
   void checkPlanning() {
     const FieldPath at = root()("planning");
     const Planning& planning = s_.planning();
-    d_.positive(planning, at, "clearance_margin_m");
-    d_.atLeast(planning, at, "max_evaluations", 1);
-    d_.positive(planning, at, "octree_resolution_m");
+    checkPlanningSection(d_, planning, at);
   }
 
   void checkObstacles() {
@@ -355,6 +365,7 @@ class Validator {
       d_.fail(at("mode"), "MODE_UNSPECIFIED", "must be UNLIMITED, SINGLE_ATTACK or PERSISTENT");
     }
     d_.atLeast(rules, at, "max_passes", 1);
+    d_.atMost(rules, at, "max_passes", kMaxAdversaryPasses, "input_limits.h");
     d_.positive(rules, at, "pass_radius_m");
     d_.checkDouble(
         rules, at, "reposition_fraction", [](double v) { return v > 0.0 && v < 1.0; },
@@ -480,14 +491,14 @@ class Validator {
                            2.0 * (e.has_cruise_altitude_m() && alt.has_max() ? alt.max() : 15.0);
     const double move = s_.simulation().move_delta_m();
     if (move > 0.0) {
-      const int needed = static_cast<int>(std::ceil(1.5 * longest / move));
+      const double needed = std::ceil(1.5 * longest / move);
       if (s_.simulation().max_steps() < needed) {
         d_.fail(root()("simulation")("max_steps"),
                 std::to_string(s_.simulation().max_steps()) +
                     (s_.simulation().has_max_steps() ? "" : " (default)"),
                 fmt::format("too few for the longest generated mission ({} m of route): needs "
                             ">= {} (1.5 x its length in moves)",
-                            formatNumber(longest), needed));
+                            formatNumber(longest), formatNumber(needed)));
       }
     }
   }
@@ -511,18 +522,17 @@ class Validator {
       d_.fail(at("summary_json"), quoteText(""),
               "empty output path (omit the field for no summary)");
     }
-    for (const char* name : {"fcd_output", "summary_json"}) {
-      const FieldPath p = at(name);
-      const std::string& value = out.GetReflection()->GetStringReference(out, p.field(), nullptr);
-      if (value.find('\0') != std::string::npos) {
-        d_.fail(p, quoteText(value), "output path contains a NUL byte");
-      }
-    }
     if (!out.fcd_output().empty() && fs::path(out.fcd_output()).lexically_normal() ==
                                          fs::path(out.summary_json()).lexically_normal()) {
       d_.fail(at("summary_json"), quoteText(out.summary_json()),
               "same file as outputs.fcd_output (one would overwrite the other)");
     }
+  }
+
+  void checkClearanceMap() {
+    if (!airspace_) return;
+    scenario::checkClearanceMap(d_, s_.planning(), root(), *airspace_, root()("airspace"),
+                                obstacles_);
   }
 
   Scenario& s_;

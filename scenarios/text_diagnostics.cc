@@ -16,6 +16,8 @@
 #include <tuple>
 #include <utility>
 
+#include "scenarios/input_limits.h"
+
 namespace utm::scenario {
 namespace {
 
@@ -150,6 +152,9 @@ std::string readTextFile(const fs::path& file) {
   if (fs::is_directory(st)) {
     throw ScenarioError(name, 0, 0, "", "cannot read file: it is a directory");
   }
+  if (fs::is_character_file(st) || fs::is_block_file(st)) {
+    throw ScenarioError(name, 0, 0, "", "cannot read file: it is a device");
+  }
   std::ifstream in(file, std::ios::binary);
   if (!in) {
     const int err = errno;
@@ -210,12 +215,14 @@ std::string quoteText(std::string_view text) {
   return out;
 }
 
-bool isCleanUtf8(std::string_view s) {
+namespace {
+
+bool utf8(std::string_view s, bool allow_controls) {
   std::size_t i = 0;
   while (i < s.size()) {
     const auto c = static_cast<unsigned char>(s[i]);
     if (c < 0x80) {
-      if (c < 0x20 || c == 0x7f) return false;
+      if (!allow_controls && (c < 0x20 || c == 0x7f)) return false;
       ++i;
       continue;
     }
@@ -245,6 +252,12 @@ bool isCleanUtf8(std::string_view s) {
   }
   return true;
 }
+
+}  // namespace
+
+bool isValidUtf8(std::string_view s) { return utf8(s, /*allow_controls=*/true); }
+
+bool isCleanUtf8(std::string_view s) { return utf8(s, /*allow_controls=*/false); }
 
 // --- FieldPath ----------------------------------------------------------------------------------
 
@@ -365,7 +378,7 @@ std::string Diagnostics::defaultMark(const pb::Message& m, const pb::FieldDescri
   return m.GetReflection()->HasField(m, f) ? "" : " (default)";
 }
 
-void Diagnostics::checkFinite(const pb::Message& m, const FieldPath& at) {
+void Diagnostics::checkScalars(const pb::Message& m, const FieldPath& at) {
   const pb::Reflection* r = m.GetReflection();
   std::vector<const pb::FieldDescriptor*> fields;
   r->ListFields(m, &fields);
@@ -376,9 +389,22 @@ void Diagnostics::checkFinite(const pb::Message& m, const FieldPath& at) {
       double v = 0.0;
       switch (f->cpp_type()) {
         case pb::FieldDescriptor::CPPTYPE_MESSAGE:
-          checkFinite(f->is_repeated() ? r->GetRepeatedMessage(m, f, i) : r->GetMessage(m, f),
-                      at.child(f, index));
+          checkScalars(f->is_repeated() ? r->GetRepeatedMessage(m, f, i) : r->GetMessage(m, f),
+                       at.child(f, index));
           continue;
+        case pb::FieldDescriptor::CPPTYPE_STRING: {
+          std::string scratch;
+          const std::string& text = f->is_repeated()
+                                        ? r->GetRepeatedStringReference(m, f, i, &scratch)
+                                        : r->GetStringReference(m, f, &scratch);
+          if (f->name() == "description") {
+            if (!isValidUtf8(text)) fail(at.child(f, index), quoteText(text), "not valid UTF-8");
+          } else if (!isCleanUtf8(text)) {
+            fail(at.child(f, index), quoteText(text),
+                 "must be valid UTF-8 without control characters");
+          }
+          continue;
+        }
         case pb::FieldDescriptor::CPPTYPE_DOUBLE:
           v = f->is_repeated() ? r->GetRepeatedDouble(m, f, i) : r->GetDouble(m, f);
           break;
@@ -388,7 +414,14 @@ void Diagnostics::checkFinite(const pb::Message& m, const FieldPath& at) {
         default:
           continue;
       }
-      if (!std::isfinite(v)) fail(at.child(f, index), formatNumber(v), "not a finite number");
+      if (!std::isfinite(v)) {
+        fail(at.child(f, index), formatNumber(v), "not a finite number");
+      } else if (std::abs(v) > kMaxMagnitude) {
+        fail(at.child(f, index), formatNumber(v),
+             "magnitude above " + formatNumber(kMaxMagnitude) +
+                 " (every number of a scenario file lies within +-" + formatNumber(kMaxMagnitude) +
+                 ")");
+      }
     }
   }
 }
@@ -410,6 +443,32 @@ void Diagnostics::atLeast(const pb::Message& m, const FieldPath& at, std::string
   if (v < min) {
     fail(p, std::to_string(v) + defaultMark(m, p.field()), "must be >= " + std::to_string(min));
   }
+}
+
+void Diagnostics::atMost(const pb::Message& m, const FieldPath& at, std::string_view name, int max,
+                         const std::string& why) {
+  const FieldPath p = at(name);
+  const int v = m.GetReflection()->GetInt32(m, p.field());
+  if (v > max) {
+    fail(p, std::to_string(v) + defaultMark(m, p.field()),
+         "must be <= " + std::to_string(max) + " (" + why + ")");
+  }
+}
+
+void Diagnostics::within(const pb::Message& m, const FieldPath& at, std::string_view name,
+                         double lo, double hi, const std::string& why) {
+  checkDouble(
+      m, at, name, [&](double v) { return v >= lo && v <= hi; },
+      "must be in [" + formatNumber(lo) + ", " + formatNumber(hi) + "] (" + why + ")");
+}
+
+void Diagnostics::atMostEntries(const pb::Message& m, const FieldPath& at, std::string_view name,
+                                int max, const std::string& why) {
+  const FieldPath list = at(name);
+  const int n = m.GetReflection()->FieldSize(m, list.field());
+  if (n <= max) return;
+  complain(at(name, max), "beyond the limit of " + std::to_string(max) + " entries (the file has " +
+                              std::to_string(n) + "; " + why + ")");
 }
 
 bool Diagnostics::checkId(const pb::Message& m, const FieldPath& at, const char* what,

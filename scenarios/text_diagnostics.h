@@ -30,7 +30,8 @@ namespace utm::scenario {
 inline constexpr std::uintmax_t kMaxTextFileBytes = 64u << 20;
 
 /// Reads `file` whole. Throws ScenarioError (unlocated: `FILE: error: ...`) when it does not
-/// exist, is a directory, cannot be opened or read, or is larger than kMaxTextFileBytes.
+/// exist, is a directory or a device (`/dev/zero`; pipes are read), cannot be opened or read, or
+/// is larger than kMaxTextFileBytes (read in chunks, so a pipe stops there).
 std::string readTextFile(const std::filesystem::path& file);
 
 /// Throws ScenarioError (unlocated) when `text` is larger than kMaxTextFileBytes.
@@ -52,6 +53,9 @@ std::string formatBox(const utm::Aabb& b);
 /// `text` in double quotes, quotes and backslashes escaped, non-printable bytes as \xHH, cut
 /// after 80 bytes with "..." (messages stay one short line even for a huge value).
 std::string quoteText(std::string_view text);
+/// True when `s` is well-formed UTF-8 (no overlong forms, surrogates or code points above
+/// U+10FFFF); control characters are allowed.
+bool isValidUtf8(std::string_view s);
 /// True when `s` is well-formed UTF-8 without ASCII control characters.
 bool isCleanUtf8(std::string_view s);
 
@@ -126,9 +130,12 @@ class Diagnostics {
   /// ScenarioError; returns when there is none.
   void throwFirst() const;
 
-  /// Records every float/double anywhere in `m` (at path `at`) that is NaN or infinite
-  /// (`PATH = inf: not a finite number`).
-  void checkFinite(const google::protobuf::Message& m, const FieldPath& at);
+  /// Checks every scalar anywhere in `m` (at path `at`), whatever the schema:
+  ///   * a float/double that is NaN or infinite (`PATH = inf: not a finite number`) or whose
+  ///     magnitude exceeds kMaxMagnitude (input_limits.h);
+  ///   * a string that is not clean UTF-8 (isCleanUtf8: ids, names, paths), or for a field
+  ///     named `description` not valid UTF-8 (isValidUtf8; tabs and newlines allowed).
+  void checkScalars(const google::protobuf::Message& m, const FieldPath& at);
   /// Double field `name` of `m` (at path `at`) must be > 0; an unset field is checked at its
   /// schema default and the value marked "(default)".
   void positive(const google::protobuf::Message& m, const FieldPath& at, std::string_view name);
@@ -137,6 +144,16 @@ class Diagnostics {
   /// Int32 field `name` must be >= `min` (as positive()).
   void atLeast(const google::protobuf::Message& m, const FieldPath& at, std::string_view name,
                int min);
+  /// Int32 field `name` must be <= `max` (as positive()); `why` ends the message.
+  void atMost(const google::protobuf::Message& m, const FieldPath& at, std::string_view name,
+              int max, const std::string& why);
+  /// Double field `name` must lie in [lo, hi] (as positive()); `why` ends the message.
+  void within(const google::protobuf::Message& m, const FieldPath& at, std::string_view name,
+              double lo, double hi, const std::string& why);
+  /// Repeated field `name` of `m` has at most `max` elements; otherwise `NAME[MAX]: beyond the
+  /// limit of MAX entries (the file has N; WHY)` at the first element beyond the bound.
+  void atMostEntries(const google::protobuf::Message& m, const FieldPath& at, std::string_view name,
+                     int max, const std::string& why);
   /// Double field `name` must satisfy `ok`; otherwise `PATH = VALUE: WHAT` (as positive()).
   template <class Pred>
   void checkDouble(const google::protobuf::Message& m, const FieldPath& at, std::string_view name,

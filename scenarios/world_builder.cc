@@ -2,7 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <memory>
 #include <stdexcept>
+#include <vector>
 
 #include "scenarios/build_helpers.h"
 #include "scenarios/obstacles.h"
@@ -25,6 +27,48 @@ utm::Role toRole(scenario::Role role) {
 }
 
 namespace {
+
+// The field of a scenario that a clearance-map failure is about.
+std::string clearanceField(const ClearanceMapError& e, const char* airspace) {
+  switch (e.cause()) {
+    case ClearanceMapError::Cause::kResolution:
+      return "planning.octree_resolution_m";
+    case ClearanceMapError::Cause::kAirspace:
+      return airspace;
+    case ClearanceMapError::Cause::kObstacle:
+      return fmt::format("obstacle[{}]", e.obstacle());
+    case ClearanceMapError::Cause::kOctomapFile:
+      break;
+  }
+  return "octomap_file";
+}
+
+// A start or goal inside an occupied leaf of the OctoMap file (declared obstacles are checked
+// exactly by the loader; the map's voxels of them are conservative, so only the .bt leaves
+// count here: `bt_only` is the map of the file alone, built on first use).
+void checkOutsideOctomap(const Scenario& s, const World& w, const std::string& display_name) {
+  if (s.octomap_file().empty() || !w.clearance->hasObstacles()) return;
+  std::unique_ptr<const ClearanceMap> bt_only;
+  for (int i = 0; i < s.agent_size(); ++i) {
+    const Agent& a = s.agent(i);
+    for (const char* which : {"start", "goal"}) {
+      const bool start = which[0] == 's';
+      if (!(start ? a.has_start() : a.has_goal())) continue;
+      const utm::Vec3 p = toVec3(start ? a.start() : a.goal());
+      if (!w.clearance->occupied(p)) continue;
+      if (!bt_only) {
+        bt_only = std::make_unique<const ClearanceMap>(w.airspace, std::vector<utm::Obstacle>{},
+                                                       s.planning().octree_resolution_m(),
+                                                       s.octomap_file());
+      }
+      if (!bt_only->occupied(p)) continue;
+      const std::string path = fmt::format("agent[{}].{}", i, which);
+      throw ScenarioError(display_name, 0, 0, path,
+                          fmt::format("{} = {}: inside an occupied voxel of octomap_file {}", path,
+                                      formatPoint(p), quoteText(s.octomap_file())));
+    }
+  }
+}
 
 World buildUnlocated(const Scenario& s, const std::string& display_name) {
   World w;
@@ -50,8 +94,10 @@ World buildUnlocated(const Scenario& s, const std::string& display_name) {
   try {
     w.clearance = std::make_shared<const ClearanceMap>(
         w.airspace, w.obstacles, s.planning().octree_resolution_m(), s.octomap_file());
-  } catch (const std::invalid_argument& e) {
-    throw ScenarioError(display_name, 0, 0, "octomap_file", e.what());
+    checkOutsideOctomap(s, w, display_name);
+  } catch (const ClearanceMapError& e) {
+    const std::string field = clearanceField(e, "airspace");
+    throw ScenarioError(display_name, 0, 0, field, field + ": " + e.what());
   }
   w.octomap_obstacles = !s.octomap_file().empty();
 
@@ -77,13 +123,14 @@ World buildUnlocated(const Scenario& s, const std::string& display_name) {
       try {
         route = planNominalRoute(req);
       } catch (const std::invalid_argument& e) {
-        throw ScenarioError(display_name, 0, 0, fmt::format("agent[{}]", i),
-                            fmt::format("agent '{}': cannot plan a route: {}", spec.id, e.what()));
+        throw ScenarioError(
+            display_name, 0, 0, fmt::format("agent[{}]", i),
+            fmt::format("agent[{}] '{}': cannot plan a route: {}", i, spec.id, e.what()));
       }
       if (route.status != RouteResult::Status::kOk) {
         throw ScenarioError(
             display_name, 0, 0, fmt::format("agent[{}]", i),
-            fmt::format("agent '{}': no nominal route: {}", spec.id, route.message));
+            fmt::format("agent[{}] '{}': no nominal route: {}", i, spec.id, route.message));
       }
       spec.route = std::move(route.waypoints);
       spec.nominal_length = polylineLength(spec.start, spec.route);

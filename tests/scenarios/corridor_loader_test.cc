@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <string>
 
+#include "scenarios/corridor_builder.h"
 #include "tests/scenarios/bad_files.h"
 
 namespace utm::scenario {
@@ -140,15 +141,42 @@ const BadCase kBadCases[] = {
     {"volume_and_tube_missing", 1, 1, "volume", "volume: missing (the corridor needs volume"},
     {"hero_pairs_scope", 14, 3, "simulation.collision_scope",
      "simulation.collision_scope = HERO_PAIRS: corridor fleets test every pair (ALL_PAIRS)"},
+    // Resource bounds (input_limits.h), every number and every string of the schema.
+    {"altitude_layers_huge", 8, 1, "altitude_layers",
+     "altitude_layers = 1000000000: must be <= 100"},
+    {"departure_window_too_many_steps", 8, 34, "demand.concurrent.departure_window_s",
+     "demand.concurrent.departure_window_s = 9e+05: that is 9000000 steps"},
+    {"dt_inf", 9, 14, "simulation.dt_s", "simulation.dt_s = inf: not a finite number"},
+    {"dt_subnormal", 9, 14, "simulation.dt_s", "simulation.dt_s = 5e-324: must be in [0.01, 10]"},
+    {"flights_too_many", 8, 23, "demand.concurrent.flights",
+     "demand.concurrent.flights = 200000: must be <= 100000"},
+    {"flow_too_many", 8, 17, "demand.flow.flights_per_hour",
+     "demand.flow.flights_per_hour = 1e+06: with flow.duration_s = 1e+06 s that is 277777778 "
+     "flights"},
+    {"max_evaluations_huge", 8, 12, "planning.max_evaluations",
+     "planning.max_evaluations = 2147483647: must be <= 1000000"},
+    {"name_invalid_utf8", 2, 1, "name", "name = \"bad \\xff\": must be valid UTF-8"},
+    {"tail_huge", 8, 36, "demand.tail_s", "demand.tail_s = 3e+08: magnitude above 1e+06"},
+    {"tail_too_many_steps", 8, 36, "demand.tail_s", "demand.tail_s = 5e+05: that is 5000000 steps"},
+    {"tube_too_many_points", 204, 3, "tube.centreline[200]",
+     "tube.centreline[200]: beyond the limit of 200 entries (the file has 201"},
+    {"vertiport_id_invalid_utf8", 8, 13, "vertiport[2].id",
+     "vertiport[2].id = \"C\\xc3\": must be valid UTF-8"},
+    {"volume_key_range", 8, 12, "planning.octree_resolution_m",
+     "planning.octree_resolution_m = 0.01: the airspace [(0, 0, 0), (400, 100, 60)] exceeds"},
+    {"voxel_budget", 9, 1, "obstacle[0]", "obstacle[0]: the clearance map would hold "},
 };
 
 const fs::path kBadDir = fs::path(UTM_TEST_DATA) / "scenarios" / "bad_corridor";
 
 class BadCorridorTest : public ::testing::TestWithParam<BadCase> {};
 
+// Loaded and built with the file's seed (the builder finds route and run-length errors).
 TEST_P(BadCorridorTest, ReportsLocatedError) {
-  testing::expectLocatedError(kBadDir, GetParam(),
-                              [](const fs::path& file) { loadCorridor(file); });
+  testing::expectLocatedError(kBadDir, GetParam(), [](const fs::path& file) {
+    const CorridorScenario c = loadCorridor(file);
+    buildCorridorFleet(c, c.seed(), {}, file.string());
+  });
 }
 
 INSTANTIATE_TEST_SUITE_P(Files, BadCorridorTest, ::testing::ValuesIn(kBadCases),

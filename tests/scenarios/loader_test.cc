@@ -13,6 +13,7 @@
 
 #include "scenarios/obstacles.h"
 #include "scenarios/text_diagnostics.h"
+#include "scenarios/world_builder.h"
 #include "tests/scenarios/bad_files.h"
 
 namespace utm::scenario {
@@ -209,13 +210,58 @@ const BadCase kBadCases[] = {
      "outputs.summary_json = \"./out/run.xml\": same file as outputs.fcd_output"},
     {"outputs_empty_path", 13, 3, "outputs.fcd_output",
      "outputs.fcd_output = \"\": empty output path"},
+    // Resource bounds (input_limits.h) and every number of the schema.
+    {"dt_subnormal", 12, 14, "simulation.dt_s", "simulation.dt_s = 1e-310: must be in [0.01, 10]"},
+    {"dt_too_large", 12, 14, "simulation.dt_s", "simulation.dt_s = 20: must be in [0.01, 10]"},
+    {"move_delta_tiny", 12, 14, "simulation.move_delta_m",
+     "simulation.move_delta_m = 1e-06: must be >= 0.001"},
+    {"octree_resolution_huge", 12, 12, "planning.octree_resolution_m",
+     "planning.octree_resolution_m = 1e+308: magnitude above 1e+06"},
+    {"octree_resolution_coarse", 12, 12, "planning.octree_resolution_m",
+     "planning.octree_resolution_m = 50: must be in [0.01, 10]"},
+    {"max_steps_huge", 12, 14, "simulation.max_steps",
+     "simulation.max_steps = 2147483647: must be <= 1000000"},
+    {"max_evaluations_huge", 12, 12, "planning.max_evaluations",
+     "planning.max_evaluations = 2147483647: must be <= 1000000"},
+    {"max_passes_huge", 12, 13, "adversary.max_passes",
+     "adversary.max_passes = 1000000000: must be <= 1000"},
+    {"coordinate_huge", 12, 43, "agent[1].start.x",
+     "agent[1].start.x = 1e+07: magnitude above 1e+06"},
+    {"jitter_huge", 12, 17, "randomization.start_jitter_m",
+     "randomization.start_jitter_m = 1e+300: magnitude above 1e+06"},
+    {"agents_too_many", 1011, 1, "agent[1000]",
+     "agent[1000]: beyond the limit of 1000 entries (the file has 1001"},
+    {"agent_steps_too_many", 14, 14, "simulation.max_steps",
+     "simulation.max_steps = 1000000: 3 agents x 1000000 steps = 3000000 drone-steps per episode, "
+     "more than 1000000"},
+    {"airspace_key_range", 12, 12, "planning.octree_resolution_m",
+     "planning.octree_resolution_m = 0.01: the airspace [(-10, -10, 0), (400, 30, 20)] exceeds "
+     "the clearance map's range +-327.66 m"},
+    {"voxel_budget", 13, 1, "obstacle[0]", "obstacle[0]: the clearance map would hold "},
+    {"voxel_budget_second", 14, 1, "obstacle[1]", "obstacle[1]: the clearance map would hold "},
+    // Text: every string of the schema.
+    {"name_invalid_utf8", 2, 1, "name",
+     "name = \"corridor \\xff\\xfe\": must be valid UTF-8 without control characters"},
+    {"description_invalid_utf8", 2, 1, "description",
+     "description = \"broken \\xc3\": not valid UTF-8"},
+    {"output_path_invalid_utf8", 12, 11, "outputs.fcd_output",
+     "outputs.fcd_output = \"out/\\xe9t\\xe9.xml\": must be valid UTF-8"},
+    {"octomap_path_invalid_utf8", 12, 1, "octomap_file",
+     "octomap_file = \"maps/\\xff.bt\": must be valid UTF-8"},
+    // Found while building the World, located at their field.
+    {"hero_inside_octomap", 10, 3, "agent[0].start",
+     "agent[0].start = (0, 0, 0): inside an occupied voxel of octomap_file"},
+    {"octomap_invalid", 12, 1, "octomap_file",
+     "octomap_file: ClearanceMap: invalid OctoMap binary (.bt) file"},
 };
 
 class BadScenarioTest : public ::testing::TestWithParam<BadCase> {};
 
+// Loaded and built (World building finds route, clearance-map and OctoMap errors).
 TEST_P(BadScenarioTest, ReportsLocatedError) {
-  testing::expectLocatedError(kData / "bad", GetParam(),
-                              [](const fs::path& file) { loadScenario(file); });
+  testing::expectLocatedError(kData / "bad", GetParam(), [](const fs::path& file) {
+    buildWorld(loadScenario(file), file.string());
+  });
 }
 
 INSTANTIATE_TEST_SUITE_P(Files, BadScenarioTest, ::testing::ValuesIn(kBadCases),
@@ -470,10 +516,10 @@ TEST(LoaderErrors, ClassesWithoutAFile) {
       {"outputs { summary_json: \"\" }\n", 11, 11, "outputs.summary_json",
        "outputs.summary_json = \"\": empty output path"},
       {"octomap_file: \"fixtures/placeholder_map.bt\\000.txt\"\n", 11, 1, "octomap_file",
-       "octomap_file = \"fixtures/placeholder_map.bt\\x00.txt\": octomap file path contains a "
-       "NUL byte"},
+       "octomap_file = \"fixtures/placeholder_map.bt\\x00.txt\": must be valid UTF-8 without "
+       "control characters"},
       {"outputs { fcd_output: \"a\\000b\" }\n", 11, 11, "outputs.fcd_output",
-       "outputs.fcd_output = \"a\\x00b\": output path contains a NUL byte"},
+       "outputs.fcd_output = \"a\\x00b\": must be valid UTF-8 without control characters"},
   };
   for (const Case& c : cases) {
     const ScenarioError e = expectError(

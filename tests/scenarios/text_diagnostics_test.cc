@@ -161,10 +161,25 @@ TEST_F(DiagnosticsTest, UnsetValuesAreCheckedAtTheirDefaultAndMarked) {
 TEST_F(DiagnosticsTest, NonFiniteNumbersAnywhereAreReported) {
   parse("agent { id: \"a\" }\nagent { id: \"b\" start { x: 1 y: inf z: 0 } }\n");
   Diagnostics d(tree_, "d.pbtxt");
-  d.checkFinite(s_, scenarioRoot());
+  d.checkScalars(s_, scenarioRoot());
   ASSERT_EQ(d.count(), 1u);
   const ScenarioError e = expectError([&] { d.throwFirst(); });
   EXPECT_STREQ(e.what(), "d.pbtxt:2:30: error: agent[1].start.y = inf: not a finite number");
+}
+
+TEST_F(DiagnosticsTest, HugeNumbersAndBrokenTextAnywhereAreReported) {
+  parse(
+      "name: \"a\\xff\"\ndescription: \"tab\\tok\"\nagent { start { x: -2e6 } }\n"
+      "outputs { fcd_output: \"f\\001\" }\n");
+  Diagnostics d(tree_, "d.pbtxt");
+  d.checkScalars(s_, scenarioRoot());
+  EXPECT_EQ(d.count(), 3u);  // the name, the coordinate and the path; the tab is fine
+  const ScenarioError e = expectError([&] { d.throwFirst(); });
+  EXPECT_STREQ(e.what(),
+               "d.pbtxt:1:1: error: name = \"a\\xff\": must be valid UTF-8 without control "
+               "characters");
+  EXPECT_FALSE(isValidUtf8("\xc3"));
+  EXPECT_TRUE(isValidUtf8("tab\there"));
 }
 
 TEST_F(DiagnosticsTest, IdsMustBeSetCleanAndUnique) {
