@@ -550,12 +550,31 @@ void saveCheckpoint(const std::string& path, const Checkpoint& ckpt) {
 }
 
 Checkpoint loadCheckpoint(const std::string& path) {
+  // Sizes are checked before reading: a device or a huge file fails at once.
+  std::error_code ec;
+  const std::filesystem::file_status st = std::filesystem::status(path, ec);
+  if (std::filesystem::exists(st) && !std::filesystem::is_regular_file(st)) {
+    throw std::runtime_error(path + ": cannot read checkpoint: not a regular file");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(path + ": cannot open checkpoint: " + errnoText());
-  std::ostringstream ss;
-  ss << in.rdbuf();
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (!ec && size > kMaxCheckpointBytes) {
+    throw std::runtime_error(path + ": cannot read checkpoint: " + std::to_string(size) +
+                             " bytes, more than the limit of " +
+                             std::to_string(kMaxCheckpointBytes));
+  }
+  std::string bytes;
+  char buf[1 << 16];
+  while (in.read(buf, sizeof(buf)) || in.gcount() > 0) {
+    bytes.append(buf, static_cast<std::size_t>(in.gcount()));
+    if (bytes.size() > kMaxCheckpointBytes) {
+      throw std::runtime_error(path + ": cannot read checkpoint: more than " +
+                               std::to_string(kMaxCheckpointBytes) + " bytes");
+    }
+  }
   if (in.bad()) throw std::runtime_error(path + ": read error");
-  return parseCheckpoint(ss.str(), path);
+  return parseCheckpoint(bytes, path);
 }
 
 }  // namespace utm::policy

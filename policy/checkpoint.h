@@ -99,9 +99,13 @@ Checkpoint parseCheckpoint(const std::string& bytes, const std::string& origin =
 /// Writes atomically to `path` (temp file in the same directory + fsync + rename). Throws
 /// std::runtime_error on I/O failure (the previous file, if any, is left untouched).
 void saveCheckpoint(const std::string& path, const Checkpoint& ckpt);
-/// Reads and validates `path`. Throws std::runtime_error (missing/unreadable, not a
-/// checkpoint, truncated, checksum mismatch) or std::invalid_argument (shapes, non-finite
-/// values), each message starting with the path.
+/// Largest checkpoint file loadCheckpoint reads [bytes] (256 MiB; shipped ones are ~1 MB).
+inline constexpr std::uintmax_t kMaxCheckpointBytes = std::uintmax_t{256} << 20;
+
+/// Reads and validates `path`. Throws std::runtime_error (missing/unreadable, not a regular
+/// file, larger than kMaxCheckpointBytes — both checked before reading —, not a checkpoint,
+/// truncated, checksum mismatch) or std::invalid_argument (shapes, non-finite values), each
+/// message starting with the path.
 Checkpoint loadCheckpoint(const std::string& path);
 
 /// FNV-1a 64-bit hash of `bytes`.
