@@ -14,6 +14,8 @@
 #include "policy/episode_runner.h"
 #include "policy/episode_stats.h"
 #include "policy/policy_controller.h"
+#include "scenarios/scenario_error.h"
+#include "scenarios/text_diagnostics.h"
 #include "tools/commands.h"
 #include "tools/fcd_explainer.h"
 #include "tools/loaded_scenario.h"
@@ -24,6 +26,11 @@
 namespace utm::tools {
 
 namespace {
+
+// Largest FCD output `utm run` writes [bytes] (1 GiB), estimated before simulating at
+// kFcdBytesPerLine per drone and step (a vehicle line is ~140 bytes; the bound is an upper one).
+constexpr double kMaxFcdBytes = 1024.0 * 1024.0 * 1024.0;
+constexpr double kFcdBytesPerLine = 200.0;
 
 struct RunOptions {
   std::string file;
@@ -80,6 +87,23 @@ int runScenario(const RunOptions& opt) {
     std::cerr << "--episodes must be >= 1 (got " << opt.episodes << ")\n";
     return kExitBadInput;
   }
+  const std::string fcd_path = !opt.fcd_output.empty() ? opt.fcd_output : s.outputs().fcd_output();
+  // The FCD output is bounded before anything is written: episodes x steps x drones lines.
+  const double fcd_bytes = kFcdBytesPerLine * opt.episodes * world.sim.max_steps * world.size();
+  if (!fcd_path.empty() && fcd_bytes > kMaxFcdBytes) {
+    const scenario::ScenarioError e = scenario::locateBuildError(
+        scenario::ScenarioError(
+            opt.file, 0, 0, "simulation.max_steps",
+            fmt::format("simulation.max_steps = {}: {} episode(s) x {} steps x {} drones could "
+                        "write about {} MiB of FCD, more than the limit of {} MiB (fewer "
+                        "--episodes or steps, or no FCD output)",
+                        world.sim.max_steps, opt.episodes, world.sim.max_steps, world.size(),
+                        std::llround(fcd_bytes / (1 << 20)),
+                        std::llround(kMaxFcdBytes / (1 << 20)))),
+        scenario::Scenario::descriptor());
+    std::cerr << e.what() << "\n";
+    return kExitBadInput;
+  }
   // --fcd-explain: policy-flown drones report their decision and its top-3 salient features.
   std::vector<std::string> attributes(world.size());
   if (opt.fcd_explain) {
@@ -91,7 +115,6 @@ int runScenario(const RunOptions& opt) {
     }
   }
   const std::uint64_t seed = opt.seed.value_or(world.seed);
-  const std::string fcd_path = !opt.fcd_output.empty() ? opt.fcd_output : s.outputs().fcd_output();
   const std::string json_path =
       !opt.summary_json.empty() ? opt.summary_json : s.outputs().summary_json();
 
@@ -135,14 +158,15 @@ int runScenario(const RunOptions& opt) {
   const nlohmann::ordered_json summary = runSummaryJson(world, seed, stats);
   if (!json_path.empty()) {
     std::ofstream out(json_path);
-    out << summary.dump(2) << "\n";
+    out << summary.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) << "\n";
     if (!out) {
       std::cerr << json_path << ": error: cannot write summary\n";
       return kExitFailure;
     }
   }
   if (opt.json) {
-    std::cout << summary.dump(2) << "\n";
+    std::cout << summary.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace)
+              << "\n";
   } else {
     printSummary(world, seed, stats);
   }

@@ -1,6 +1,7 @@
 // `utm validate FILE...`: every kind of scenario file (scenarios/file_kind.h), decided from its
 // content, is loaded and built as the command that runs it would, short of simulating:
-//   three-agent scenario: the World (`utm run`), every route planned;
+//   three-agent scenario: the World (`utm run`): every route planned, the clearance map and
+//   OctoMap file, every policy checkpoint loaded, the controllers and generated encounters;
 //   corridor scenario: the fleet from the file's seed and demand (`utm sweep`, `utm regress`);
 //   co-simulation scenario: its UTM scenario, controllers and deliveries (`utm cosim`).
 // Prints `FILE: ok (KIND, ...)` per good file and one located error per bad one (exit 2).
@@ -12,11 +13,9 @@
 
 #include "scenarios/corridor_builder.h"
 #include "scenarios/corridor_loader.h"
-#include "scenarios/encounter_generator.h"
 #include "scenarios/file_kind.h"
-#include "scenarios/loader.h"
-#include "scenarios/world_builder.h"
 #include "tools/commands.h"
+#include "tools/loaded_scenario.h"
 
 #ifdef UTM_HAVE_COSIM
 #include "tools/interop/cosim/cosim_scenario.h"
@@ -29,15 +28,10 @@ namespace {
 std::string check(const std::string& file, scenario::FileKind kind) {
   switch (kind) {
     case scenario::FileKind::kThreeAgent: {
-      const scenario::Scenario s = scenario::loadScenario(file);
-      const World world = scenario::buildWorld(s, file);
-      std::string generated;
-      if (s.has_encounters()) {
-        const scenario::EncounterGenerator encounters(s, world, file);
-        generated = ", generated encounters";
-      }
-      return std::to_string(world.size()) + " agents, " + std::to_string(world.obstacles.size()) +
-             " obstacles" + generated;
+      const LoadedScenario l = loadScenarioForSimulation(file);
+      return std::to_string(l.world.size()) + " agents, " +
+             std::to_string(l.world.obstacles.size()) + " obstacles" +
+             (l.encounters ? ", generated encounters" : "");
     }
     case scenario::FileKind::kCorridor: {
       const scenario::CorridorScenario c = scenario::loadCorridor(file);
