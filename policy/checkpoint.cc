@@ -307,6 +307,12 @@ void validateCheckpoint(const Checkpoint& ckpt) {
     invalid(origin, "feature schema has " + std::to_string(ckpt.features.size()) +
                         " entries, obs_dim is " + std::to_string(ckpt.obsDim()));
   }
+  if (ckpt.shield) {
+    if (ckpt.role != PolicyRole::kHero || ckpt.isSetNetwork()) {
+      invalid(origin, "an evasion shield needs a Hero MLP policy");
+    }
+    checkShieldParams(*ckpt.shield);
+  }
   if (ckpt.resume) {
     const auto check = [&](const AdamMoments& a, std::size_t n, const char* name) {
       if (a.m.size() != n || a.v.size() != n) {
@@ -357,6 +363,13 @@ std::string serializeCheckpoint(const Checkpoint& ckpt) {
   prov->set_phase(ckpt.provenance.phase);
   for (const std::string& r : ckpt.provenance.rounds) prov->add_rounds(r);
   payload.set_observation_layout(std::string(layoutName(ckpt.layout)));
+  if (ckpt.shield) {
+    EvasionShield* shield = payload.mutable_shield();
+    shield->set_depth(ckpt.shield->search.depth);
+    shield->set_safety_margin_m(ckpt.shield->search.safety_margin_m);
+    shield->set_separation_weight(ckpt.shield->search.separation_weight);
+    shield->set_slack(ckpt.shield->slack);
+  }
   prov->set_created_utc(ckpt.provenance.created_utc.empty() ? nowUtc()
                                                             : ckpt.provenance.created_utc);
   if (ckpt.resume) {
@@ -480,6 +493,11 @@ Checkpoint parseCheckpoint(const std::string& bytes, const std::string& origin) 
     ckpt.layout = *layout;
   }
   ckpt.provenance.created_utc = prov.created_utc();
+  if (payload.has_shield()) {
+    const EvasionShield& shield = payload.shield();
+    ckpt.shield = EvasionShieldParams{
+        {shield.depth(), shield.safety_margin_m(), shield.separation_weight()}, shield.slack()};
+  }
   if (payload.has_resume()) {
     ResumeState r;
     if (ckpt.isSetNetwork()) {

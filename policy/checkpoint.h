@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "policy/evasion_shield.h"
 #include "policy/intruder_set_net.h"
 #include "policy/mlp.h"
 #include "policy/normalizer.h"
@@ -74,6 +75,8 @@ struct Checkpoint {
   std::vector<FeatureInfo> features;                ///< empty or obs_dim entries
   Provenance provenance;
   std::optional<ResumeState> resume;  ///< moments in the params() layout of the networks held
+  /// Worst-case shield flown with the policy (Hero MLP policies only; `utm shield`).
+  std::optional<EvasionShieldParams> shield;
 
   bool isSetNetwork() const { return set_policy.has_value() || set_value.has_value(); }
   /// Network input dim (set network: own_dim + max_intruders * intruder_dim).

@@ -13,7 +13,8 @@ PolicyController::PolicyController(const Checkpoint& checkpoint, bool greedy)
     : actor_(checkpoint.policy, checkpoint.normalizer),
       role_(checkpoint.role),
       layout_(checkpoint.layout),
-      greedy_(greedy) {
+      greedy_(greedy),
+      shield_(checkpoint.shield) {
   const int want = role_ == PolicyRole::kHero ? heroObsDim(layout_) : adversaryObsDim(layout_);
   if (checkpoint.obsDim() != want || checkpoint.actDim() != kNumActions) {
     throw std::invalid_argument(fmt::format(
@@ -39,6 +40,8 @@ void PolicyController::observe(const World& world, const SimState& state, int se
 
 int PolicyController::act(const World& world, const SimState& state, int self, Rng& rng) {
   observe(world, state, self, obs_);
+  if (shield_)
+    return shieldedAction(world, state, self, actor_.logits(obs_), *shield_, greedy_, rng);
   return greedy_ ? actor_.greedy(obs_) : actor_.sample(obs_, rng);
 }
 

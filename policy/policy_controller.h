@@ -1,8 +1,10 @@
 // A trained policy (checkpoint) flying one drone: builds the drone's observation in the
 // checkpoint's layout (paper: 36-D Hero/Friend, 18-D Adversary; ego: utm/ego_observation.h),
-// normalises it and picks the greedy or sampled action.
+// normalises it and picks the greedy or sampled action, through the checkpoint's evasion shield
+// when it has one (policy/evasion_shield.h).
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -33,6 +35,7 @@ class PolicyController final : public Controller {
   PolicyRole role_;
   ObservationLayout layout_;
   bool greedy_;
+  std::optional<EvasionShieldParams> shield_;
   std::vector<float> obs_;
 };
 

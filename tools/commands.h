@@ -43,5 +43,7 @@ void addSweepCommand(CLI::App& app, int& exit_code);
 void addRegressCommand(CLI::App& app, int& exit_code);
 /// `utm generate-corridor --seed N [--kind box|tube|any] [--flights N] --out FILE.pbtxt`
 void addGenerateCorridorCommand(CLI::App& app, int& exit_code);
+/// `utm shield --hero IN --out OUT [--slack S] [--depth D] | --remove`: a Hero's evasion shield
+void addShieldCommand(CLI::App& app, int& exit_code);
 
 }  // namespace utm::tools

@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   utm::tools::addSweepCommand(app, exit_code);
   utm::tools::addRegressCommand(app, exit_code);
   utm::tools::addGenerateCorridorCommand(app, exit_code);
+  utm::tools::addShieldCommand(app, exit_code);
   utm::tools::setCommandLine(argc, argv);
   try {
     app.parse(argc, argv);

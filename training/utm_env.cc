@@ -84,7 +84,9 @@ int UtmEnv::otherAction(int i) {
     if (!hero_policy_) return route_follower_.act(w, state_, i, scripted_rng_);
     scratch_.resize(heroObsDim(hero_policy_->layout));
     buildHeroObservation(hero_policy_->layout, w, state_, i, w.adversary, partner, scratch_);
-    return hero_policy_->actor.greedy(scratch_);
+    if (!hero_policy_->shield) return hero_policy_->actor.greedy(scratch_);
+    return policy::shieldedAction(w, state_, i, hero_policy_->actor.logits(scratch_),
+                                  *hero_policy_->shield, true, scripted_rng_);
   }
   if (!friend_policy_) return route_follower_.act(w, state_, i, scripted_rng_);
   scratch_.resize(heroObsDim(layout_));

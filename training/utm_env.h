@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "policy/actor.h"
+#include "policy/evasion_shield.h"
 #include "policy/scripted_controllers.h"
 #include "training/env.h"
 #include "training/rewards.h"
@@ -36,10 +37,12 @@ namespace utm::training {
 /// Draws the World of an episode from the episode seed (deterministic).
 using WorldSampler = std::function<std::shared_ptr<const World>(std::uint64_t episode_seed)>;
 
-/// A frozen policy and the observation layout it reads.
+/// A frozen policy, the observation layout it reads and, for a Hero, its worst-case shield
+/// (policy/evasion_shield.h; flown greedy).
 struct FrozenPolicy {
   policy::Actor actor;
   ObservationLayout layout = ObservationLayout::kPaper;
+  std::optional<policy::EvasionShieldParams> shield;
 };
 
 /// One opponent of an adversary population.

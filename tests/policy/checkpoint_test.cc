@@ -91,6 +91,28 @@ class CheckpointTest : public ::testing::Test {
   fs::path dir_;
 };
 
+TEST_F(CheckpointTest, RoundTripsAHeroShieldAndRejectsOneOnAnAdversary) {
+  Checkpoint c = sample();
+  c.shield =
+      EvasionShieldParams{{.depth = 4, .safety_margin_m = 3.0, .separation_weight = 0.25}, 1.5};
+  EXPECT_THROW(serializeCheckpoint(c), std::invalid_argument);  // an Adversary
+  c.role = PolicyRole::kHero;
+  saveCheckpoint(path("s.ckpt"), c);
+  const Checkpoint d = loadCheckpoint(path("s.ckpt"));
+  ASSERT_TRUE(d.shield.has_value());
+  EXPECT_EQ(d.shield->search.depth, 4);
+  EXPECT_EQ(d.shield->search.safety_margin_m, 3.0);
+  EXPECT_EQ(d.shield->search.separation_weight, 0.25);
+  EXPECT_EQ(d.shield->slack, 1.5);
+  c.shield->slack = -1.0;
+  EXPECT_THROW(serializeCheckpoint(c), std::invalid_argument);
+  EXPECT_FALSE(loadCheckpoint(path("s.ckpt")).shield->slack < 0);
+  Checkpoint plain = sample();
+  plain.role = PolicyRole::kHero;
+  saveCheckpoint(path("p.ckpt"), plain);
+  EXPECT_FALSE(loadCheckpoint(path("p.ckpt")).shield.has_value());
+}
+
 TEST_F(CheckpointTest, RoundTripPreservesEverything) {
   const Checkpoint c = sample();
   saveCheckpoint(path("a.ckpt"), c);

@@ -1,0 +1,80 @@
+// `utm shield --hero IN --out OUT [--slack 2] [--depth 3] [--safety-margin 4]
+// [--separation-weight 0.5] | --remove`: attaches a worst-case evasion shield
+// (policy/evasion_shield.h) to a Hero checkpoint, or removes it. The shield then flies wherever
+// the checkpoint does (scenario files, utm evaluate / exploit, frozen opponents in training).
+// The networks are copied unchanged; the command line and commit go to the provenance rounds.
+#include <iostream>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "policy/checkpoint.h"
+#include "tools/commands.h"
+#include "tools/provenance.h"
+
+namespace utm::tools {
+namespace {
+
+struct Options {
+  std::string hero;
+  std::string out;
+  policy::EvasionShieldParams shield;
+  bool remove = false;
+};
+
+int runShield(const Options& o) {
+  policy::Checkpoint ckpt = policy::loadCheckpoint(o.hero);
+  if (o.remove) {
+    ckpt.shield.reset();
+  } else {
+    policy::checkShieldParams(o.shield);
+    ckpt.shield = o.shield;
+  }
+  ckpt.provenance.rounds.push_back(commandLine() + " at " + gitShortCommit());
+  policy::saveCheckpoint(o.out, ckpt);
+  if (ckpt.shield) {
+    std::cout << o.out << ": shielded, depth " << ckpt.shield->search.depth << ", slack "
+              << ckpt.shield->slack << "\n";
+  } else {
+    std::cout << o.out << ": unshielded\n";
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+void addShieldCommand(CLI::App& app, int& exit_code) {
+  auto o = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand(
+      "shield",
+      "Attach a worst-case evasion shield (the reference evader's search vetoing unsafe "
+      "actions) to a Hero checkpoint, or remove it");
+  cmd->add_option("--hero", o->hero, "Hero checkpoint to read")->required();
+  cmd->add_option("--out", o->out, "checkpoint to write (may equal --hero)")->required();
+  cmd->add_option("--slack", o->shield.slack,
+                  "allowed worst-case shortfall from the best action (metres of route), >= 0")
+      ->capture_default_str();
+  cmd->add_option("--depth", o->shield.search.depth, "search horizon [steps]")
+      ->check(CLI::Range(1, policy::ReferenceEvaderParams::kMaxDepth))
+      ->capture_default_str();
+  cmd->add_option("--safety-margin", o->shield.search.safety_margin_m,
+                  "leaf separation margin [m], > 0")
+      ->capture_default_str();
+  cmd->add_option("--separation-weight", o->shield.search.separation_weight,
+                  "leaf penalty weight [1/m], >= 0")
+      ->capture_default_str();
+  cmd->add_flag("--remove", o->remove, "write the checkpoint without a shield");
+  cmd->callback([o, &exit_code] {
+    try {
+      exit_code = runShield(*o);
+    } catch (const std::invalid_argument& e) {
+      std::cerr << "utm shield: " << e.what() << "\n";
+      exit_code = kExitBadInput;
+    } catch (const std::exception& e) {
+      std::cerr << "utm shield: " << e.what() << "\n";
+      exit_code = kExitFailure;
+    }
+  });
+}
+
+}  // namespace utm::tools
