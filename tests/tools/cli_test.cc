@@ -499,4 +499,37 @@ TEST_F(CliTest, ExplainRobustProtocolPrintsTheRobustKeys) {
   EXPECT_EQ(utm("explain --protocol robust --encounters 1").exit_code, 2);
 }
 
+// `utm shield` writes a shielded copy that `utm run` flies, refuses a bad slack and an
+// Adversary checkpoint with exit 2 and no file, and --remove takes the shield off.
+TEST_F(CliTest, ShieldAttachesAndRemovesAnEvasionShield) {
+  const std::string hero = std::string(UTM_SOURCE_DIR) + "/policy/hero_robust.ckpt";
+  const std::string adversary = std::string(UTM_SOURCE_DIR) + "/policy/adversary_phase2.ckpt";
+  const fs::path out = path("shielded.ckpt");
+  Result r = utm("shield --hero " + quote(hero) + " --out " + quote(out.string()) + " --slack -1");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("slack"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+  r = utm("shield --hero " + quote(adversary) + " --out " + quote(out.string()));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+  r = utm("shield --hero " + quote(hero) + " --out " + quote(out.string()) + " --slack 0.5");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("shielded, depth 3, slack 0.5"), std::string::npos) << r.out;
+  const fs::path plain = path("plain.ckpt");
+  r = utm("shield --hero " + quote(out.string()) + " --out " + quote(plain.string()) + " --remove");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("unshielded"), std::string::npos) << r.out;
+  // The shielded Hero flies Scenario 1 from a copy of the stock file.
+  std::string text = readFile(stock("scenario1"));
+  const std::string from = "../../policy/hero_robust.ckpt";
+  for (std::size_t at = text.find(from); at != std::string::npos; at = text.find(from)) {
+    text.replace(at, from.size(), out.string());
+  }
+  const std::string adv_from = "../../policy/adversary_phase2.ckpt";
+  text.replace(text.find(adv_from), adv_from.size(), adversary);
+  const fs::path file = writeScenario("s1.pbtxt", text);
+  r = utm("run " + quote(file.string()) + " --episodes 2");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+}
+
 }  // namespace
