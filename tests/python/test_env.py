@@ -118,3 +118,11 @@ def test_errors(source_dir):
     env.reset()
     with pytest.raises(ValueError, match="outside"):
         env.step(6)
+
+
+def test_policy_refuses_a_shielded_checkpoint(source_dir, utm_binary, tmp_path):
+    shielded = tmp_path / "shielded.ckpt"
+    subprocess.run([utm_binary, "shield", "--hero", str(source_dir / "policy/hero_robust.ckpt"),
+                    "--out", str(shielded)], check=True, capture_output=True)
+    with pytest.raises(ValueError, match="evasion shield"):
+        utmsim.Policy(str(shielded))

@@ -8,6 +8,13 @@ namespace utm::python {
 
 CheckpointPolicy::CheckpointPolicy(const std::string& path)
     : checkpoint_(policy::loadCheckpoint(path)) {
+  if (checkpoint_.shield) {
+    // The shield searches the simulator state, which an observation alone does not carry.
+    throw std::invalid_argument(path +
+                                ": the checkpoint carries an evasion shield (utm shield), which "
+                                "needs the simulator state; fly it from a scenario file with "
+                                "utmsim.Env, or remove it with utm shield --remove");
+  }
   if (checkpoint_.isSetNetwork()) {
     if (!checkpoint_.set_policy) {
       throw std::invalid_argument(path + ": the checkpoint holds no set-network policy");
