@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "policy/reference_evader.h"
+#include "tests/policy/head_on_state.h"
 #include "tests/utm/test_worlds.h"
 #include "utm/actions.h"
 #include "utm/step.h"
@@ -12,18 +13,9 @@
 namespace utm::policy {
 namespace {
 
+using utm::policy::testing::headOnState;
 using utm::testing::TemplateOptions;
 using utm::testing::templateWorld;
-
-// The Hero on its cruise leg with the Adversary 2.4 m dead ahead (no Friend).
-SimState headOn(const World& w) {
-  SimState s = resetState(w, 1);
-  s.pos[0] = Vec3(5, 5, 10.5);
-  s.waypoint[0] = 1;
-  s.heading[0] = Vec3(1, 1, 0).normalized();
-  s.pos[1] = Vec3(6.7, 6.7, 10.5);  // 2.4 m ahead: flying on collides in this step
-  return s;
-}
 
 int count(const std::array<bool, kNumActions>& keep) {
   int n = 0;
@@ -39,7 +31,7 @@ TEST(EvasionSearchTest, RejectsParametersOutOfRange) {
 
 TEST(EvasionSearchTest, NearestThreatIsTheFlyingAdversary) {
   const World w = templateWorld(TemplateOptions().noFriend());
-  SimState s = headOn(w);
+  SimState s = headOnState(w);
   EXPECT_EQ(nearestThreat(w, s, 0), 1);
   const World calm = templateWorld(TemplateOptions().noFriend().noAdversary());
   EXPECT_EQ(nearestThreat(calm, resetState(calm, 1), 0), -1);
@@ -49,7 +41,7 @@ TEST(EvasionSearchTest, NearestThreatIsTheFlyingAdversary) {
 // loss's value it drops the move straight into the attacker.
 TEST(EvasionSearchTest, NearBestGrowsWithTheSlackAndKeepsTheBest) {
   const World w = templateWorld(TemplateOptions().noFriend());
-  const SimState s = headOn(w);
+  const SimState s = headOnState(w);
   const ReferenceEvaderParams params;
   const int best = EvasionSearch(w, s, 0, 1, params).bestAction();
   std::array<bool, kNumActions> previous{};
@@ -70,7 +62,7 @@ TEST(EvasionSearchTest, NearBestGrowsWithTheSlackAndKeepsTheBest) {
 // The reference evader flies the search's best action.
 TEST(EvasionSearchTest, TheReferenceEvaderFliesTheBestAction) {
   const World w = templateWorld(TemplateOptions().noFriend());
-  const SimState s = headOn(w);
+  const SimState s = headOnState(w);
   ReferenceEvader evader;
   Rng rng(1);
   EXPECT_EQ(evader.act(w, s, 0, rng), EvasionSearch(w, s, 0, 1, evader.params()).bestAction());

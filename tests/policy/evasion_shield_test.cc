@@ -6,6 +6,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "tests/policy/head_on_state.h"
 #include "tests/utm/test_worlds.h"
 #include "utm/actions.h"
 #include "utm/step.h"
@@ -13,19 +14,11 @@
 namespace utm::policy {
 namespace {
 
+using utm::policy::testing::headOnState;
 using utm::testing::TemplateOptions;
 using utm::testing::templateWorld;
 
 constexpr int kForward = static_cast<int>(Action::kForwardLevel);
-
-SimState headOn(const World& w) {
-  SimState s = resetState(w, 1);
-  s.pos[0] = Vec3(5, 5, 10.5);
-  s.waypoint[0] = 1;
-  s.heading[0] = Vec3(1, 1, 0).normalized();
-  s.pos[1] = Vec3(6.7, 6.7, 10.5);  // 2.4 m ahead: flying on collides in this step
-  return s;
-}
 
 // Logits preferring `first`, then the other actions in index order.
 std::array<float, kNumActions> preferring(int first) {
@@ -56,7 +49,7 @@ TEST(EvasionShieldTest, WithoutAThreatThePolicyFliesUnchanged) {
 // search keeps; a policy that already leaves the line keeps its action.
 TEST(EvasionShieldTest, VetoesTheMoveIntoTheAttackerOnly) {
   const World w = templateWorld(TemplateOptions().noFriend());
-  const SimState s = headOn(w);
+  const SimState s = headOnState(w);
   const EvasionShieldParams params{.slack = 2.0};
   const auto keep = EvasionSearch(w, s, 0, 1, params.search).nearBest(params.slack);
   ASSERT_FALSE(keep[kForward]);
@@ -75,7 +68,7 @@ TEST(EvasionShieldTest, VetoesTheMoveIntoTheAttackerOnly) {
 // Sampled: only kept actions are ever drawn, and the same stream draws the same actions.
 TEST(EvasionShieldTest, SamplesOnlyKeptActionsDeterministically) {
   const World w = templateWorld(TemplateOptions().noFriend());
-  const SimState s = headOn(w);
+  const SimState s = headOnState(w);
   const EvasionShieldParams params{.slack = 2.0};
   const auto keep = EvasionSearch(w, s, 0, 1, params.search).nearBest(params.slack);
   const std::array<float, kNumActions> flat{};
