@@ -20,9 +20,9 @@ import traci_bench  # noqa: E402  (puts SUMO's tools on the path)
 import traci  # noqa: E402
 
 
-def write_scenario(path, drones):
+def write_scenario(path, drones, max_steps):
     """`drones` drones on parallel 2 km legs 5 m apart: d0 is the Hero (the scenario format needs
-    one), the others Friends; the episode lasts ~2,700 steps (the Hero's goal)."""
+    one), the others Friends; the episode ends at the Hero's goal (~2,700 steps) or at `max_steps`."""
     with open(path, "w") as f:
         f.write('name: "bench%d"\n' % drones)
         f.write('airspace { min { x: -10 y: -10 z: 0 } max { x: 2010 y: %d z: 30 } }\n'
@@ -31,7 +31,8 @@ def write_scenario(path, drones):
             f.write('agent { id: "d%d" role: %s start { x: 0 y: %d z: 0 } '
                     'goal { x: 2000 y: %d z: 0 } controller { route_follower {} } }\n'
                     % (i, "HERO" if i == 0 else "FRIEND", 5 * i, 5 * i))
-        f.write("simulation { max_steps: 100000 }\nseed: 1\n")
+        # Enough steps for the measurement, within the loader's drones x steps bound.
+        f.write("simulation { max_steps: %d }\nseed: 1\n" % max_steps)
 
 
 def main():
@@ -43,7 +44,7 @@ def main():
     args = ap.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         scenario = os.path.join(tmp, "bench.pbtxt")
-        write_scenario(scenario, args.drones)
+        write_scenario(scenario, args.drones, args.steps + 100)
         proc = subprocess.Popen([args.utm, "serve", scenario, "--port", "0"],
                                 stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
         port = int(proc.stdout.readline().split()[1])
