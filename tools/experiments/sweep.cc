@@ -6,6 +6,7 @@
 #include <atomic>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <stdexcept>
 #include <thread>
@@ -201,7 +202,8 @@ const MeanInterval& SweepRow::metric(const std::string& name) const {
 }
 
 SweepResult runSweep(const SweepConfig& config,
-                     const std::function<void(const SweepJobReport&)>& on_job) {
+                     const std::function<void(const SweepJobReport&)>& on_job,
+                     const SweepCellStore& store) {
   SweepResult res;
   res.config = config;
   SweepConfig& o = res.config;
@@ -265,10 +267,30 @@ SweepResult runSweep(const SweepConfig& config,
   for (const auto m : o.modes) {
     res.parameters.emplace_back(m, policy::controllerParameters(fleets[0], m, {}, {}, fleet_obs));
   }
-  std::atomic<std::size_t> next{0}, done{0};
+  // Runs finished earlier (a resumed sweep) are taken as they were stored.
+  std::vector<std::size_t> pending;
+  for (std::size_t k = 0; k < jobs.size(); ++k) {
+    Job& j = jobs[k];
+    std::optional<SweepCell> cell;
+    if (store.find) cell = store.find({j.density_index, j.seed, j.mode});
+    if (!cell) {
+      pending.push_back(k);
+      continue;
+    }
+    if (cell->metrics.size() != sweepMetricNames().size()) {
+      throw std::runtime_error(fmt::format("stored run has {} metrics, expected {}",
+                                           cell->metrics.size(), sweepMetricNames().size()));
+    }
+    for (std::size_t i = 0; i < cell->metrics.size(); ++i) {
+      j.metrics.emplace_back(sweepMetricNames()[i], cell->metrics[i]);
+    }
+    j.decisions = std::move(cell->decisions);
+  }
+  std::atomic<std::size_t> next{0}, done{jobs.size() - pending.size()};
   std::mutex report_mutex;
   auto worker = [&] {
-    for (std::size_t k; (k = next.fetch_add(1)) < jobs.size();) {
+    for (std::size_t p; (p = next.fetch_add(1)) < pending.size();) {
+      const std::size_t k = pending[p];
       Job& j = jobs[k];
       const Fleet& f = fleets[j.density_index * o.seeds + j.seed];
       SteadyStateRecorder recorder;
@@ -284,6 +306,12 @@ SweepResult runSweep(const SweepConfig& config,
                                   DetectionMode::kGrid, o.interceptors, adversary.get(),
                                   fleet_policy.get());
       j.metrics = metricList(j.result, recorder, o.steady_fraction);
+      if (store.save) {
+        SweepCell cell;
+        for (const auto& [name, v] : j.metrics) cell.metrics.push_back(v);
+        cell.decisions = j.decisions;
+        store.save({j.density_index, j.seed, j.mode}, cell);
+      }
       const std::size_t n = ++done;
       if (on_job) {
         std::lock_guard<std::mutex> lock(report_mutex);
@@ -389,6 +417,7 @@ void writeSweepParametersCsv(const SweepResult& result, std::ostream& out) {
 nlohmann::json sweepJson(const SweepResult& result) {
   const SweepConfig& o = result.config;
   nlohmann::json out;
+  out["format_version"] = kSweepFormatVersion;
   out["corridor"] = o.corridor;
   out["seeds"] = o.seeds;
   out["steady_fraction"] = o.steady_fraction;

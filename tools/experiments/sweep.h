@@ -23,6 +23,7 @@
 #include <cmath>
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <ostream>
 #include <string>
 #include <utility>
@@ -31,6 +32,7 @@
 #include "policy/controller_parameters.h"
 #include "policy/fleet_controller.h"
 #include "tools/experiments/confidence_interval.h"
+#include "xai/decision.h"
 
 namespace utm::experiments {
 
@@ -115,12 +117,38 @@ struct SweepJobReport {
   const policy::FleetRunResult* result = nullptr;
 };
 
-/// Runs the sweep. `on_job` is called (serialised, from worker threads) after each run.
+/// One run (cell) of the sweep: a density (index into SweepConfig::densities), a seed index in
+/// [0, seeds) and a controller.
+struct SweepCellKey {
+  int density_index = 0;
+  int seed = 0;
+  policy::AvoidanceMode mode = policy::AvoidanceMode::kNone;
+};
+
+/// What a finished run leaves for the aggregation (all a resumed sweep needs of it).
+struct SweepCell {
+  /// Every metric in sweepMetricNames() order; "dep" is NaN (set once all runs are known).
+  std::vector<double> metrics;
+  /// Sampled decisions of a learned controller (episode = job-unique flight id, step, obs).
+  std::vector<xai::Decision> decisions;
+};
+
+/// Persistence of finished runs (tools/experiments/sweep_journal.h). Either may be empty.
+struct SweepCellStore {
+  /// A run finished earlier, which is then not flown again; nullopt when it must be flown.
+  std::function<std::optional<SweepCell>(const SweepCellKey&)> find;
+  /// Called after each run flown, possibly from several worker threads at once.
+  std::function<void(const SweepCellKey&, const SweepCell&)> save;
+};
+
+/// Runs the sweep. `on_job` is called (serialised, from worker threads) after each run flown;
+/// runs that `store.find` returns are not flown and not reported (`done` starts after them).
 /// Throws std::invalid_argument for a density < 1, seeds or threads < 1, a steady fraction
 /// outside (0, 1], or a missing or wrong-role checkpoint; scenario::ScenarioError for a bad
 /// corridor file.
 SweepResult runSweep(const SweepConfig& config,
-                     const std::function<void(const SweepJobReport&)>& on_job = {});
+                     const std::function<void(const SweepJobReport&)>& on_job = {},
+                     const SweepCellStore& store = {});
 
 /// The table as CSV: header "density,controller,<m>,<m>_lo,<m>_hi for every metric m,
 /// xai_decisions,decision_transparency,attribution_consistency,attention_first_intruder,
@@ -135,7 +163,10 @@ void writeSweepRunsCsv(const SweepResult& result, std::ostream& out);
 /// The controllers' parameters as CSV: header "controller,parameter,value", one line each.
 void writeSweepParametersCsv(const SweepResult& result, std::ostream& out);
 
-/// The table as JSON: {"corridor", "seeds", "steady_fraction", "dep_reference" ("none" or
+/// Version of the sweep.json layout below ("format_version"); readers refuse a newer one.
+inline constexpr int kSweepFormatVersion = 1;
+
+/// The table as JSON: {"format_version" (kSweepFormatVersion), "corridor", "seeds", "steady_fraction", "dep_reference" ("none" or
 /// null), "policy", "interceptors", "adversary_policy", "parameters": {<controller>: {<name>:
 /// value}}, "rows": [{"density", "controller", <metric>: mean, <metric>_ci: [lo, hi] or null,
 /// [xai fields]}], "runs": [{"density", "seed", "controller", <metric>: value}]}; non-finite

@@ -54,6 +54,7 @@ TEST(SweepTest, ResultsAreIdenticalAtOneAndTwoThreads) {
   EXPECT_EQ(one.rows[0].density, 4);
   EXPECT_EQ(one.rows[1].mode, policy::AvoidanceMode::kNone);
   EXPECT_EQ(sweepJson(one)["policy"], "");  // no Hero flown
+  EXPECT_EQ(sweepJson(one)["format_version"], kSweepFormatVersion);
 }
 
 TEST(SweepTest, DefaultControllersAreHeroMvpAndNone) {
