@@ -166,11 +166,11 @@ void writeSweepParametersCsv(const SweepResult& result, std::ostream& out);
 /// Version of the sweep.json layout below ("format_version"); readers refuse a newer one.
 inline constexpr int kSweepFormatVersion = 1;
 
-/// The table as JSON: {"format_version" (kSweepFormatVersion), "corridor", "seeds", "steady_fraction", "dep_reference" ("none" or
-/// null), "policy", "interceptors", "adversary_policy", "parameters": {<controller>: {<name>:
-/// value}}, "rows": [{"density", "controller", <metric>: mean, <metric>_ci: [lo, hi] or null,
-/// [xai fields]}], "runs": [{"density", "seed", "controller", <metric>: value}]}; non-finite
-/// values are null.
+/// The table as JSON: {"format_version" (kSweepFormatVersion), "corridor", "seeds",
+/// "steady_fraction", "dep_reference" ("none" or null), "policy", "interceptors",
+/// "adversary_policy", "parameters": {<controller>: {<name>: value}}, "rows": [{"density",
+/// "controller", <metric>: mean, <metric>_ci: [lo, hi] or null, [xai fields]}], "runs":
+/// [{"density", "seed", "controller", <metric>: value}]}; non-finite values are null.
 nlohmann::json sweepJson(const SweepResult& result);
 
 }  // namespace utm::experiments
