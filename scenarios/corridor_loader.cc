@@ -11,6 +11,7 @@
 
 #include "scenarios/build_helpers.h"
 #include "scenarios/file_kind.h"
+#include "scenarios/format_version.h"
 #include "scenarios/input_limits.h"
 #include "scenarios/obstacles.h"
 #include "scenarios/simulation_checks.h"
@@ -375,7 +376,7 @@ CorridorScenario parseCorridor(std::string_view text, const std::string& display
   requireFileKind(text, display_name, FileKind::kCorridor);
   CorridorScenario c;
   ParseInfoTree tree;
-  parseText(text, display_name, c, tree);
+  parseVersionedText(text, display_name, c, tree, kCorridorFormatVersion);
   Checker(c, tree, display_name).run();
   return c;
 }

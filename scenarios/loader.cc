@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "scenarios/file_kind.h"
+#include "scenarios/format_version.h"
 #include "scenarios/input_limits.h"
 #include "scenarios/obstacles.h"
 #include "scenarios/simulation_checks.h"
@@ -550,7 +551,7 @@ Scenario parseScenario(std::string_view text, const std::string& display_name,
   requireFileKind(text, display_name, FileKind::kThreeAgent);
   Scenario scenario;
   ParseInfoTree tree;
-  parseText(text, display_name, scenario, tree);
+  parseVersionedText(text, display_name, scenario, tree, kScenarioFormatVersion);
   Validator(scenario, tree, display_name, base_dir).run();
   return scenario;
 }
