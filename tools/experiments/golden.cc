@@ -5,7 +5,10 @@
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <stdexcept>
+
+#include "tools/experiments/json_format_version.h"
 
 namespace utm::experiments {
 
@@ -14,12 +17,15 @@ namespace fs = std::filesystem;
 Golden readGolden(const fs::path& file) {
   std::ifstream in(file);
   if (!in) throw std::runtime_error("cannot read " + file.string());
+  std::stringstream text;
+  text << in.rdbuf();
   nlohmann::json j;
   try {
-    in >> j;
+    j = nlohmann::json::parse(text.str());
   } catch (const nlohmann::json::exception& e) {
     throw std::runtime_error(file.string() + ": not JSON: " + e.what());
   }
+  checkJsonFormatVersion(j, text.str(), file.string(), kGoldenFormatVersion);
   if (!j.is_object() || !j.contains("metrics") || !j["metrics"].is_object()) {
     throw std::runtime_error(file.string() + ": no \"metrics\" object");
   }
@@ -47,6 +53,7 @@ Golden readGolden(const fs::path& file) {
 
 void writeGolden(const fs::path& file, const Golden& golden) {
   nlohmann::json j;
+  j["format_version"] = kGoldenFormatVersion;
   j["scenario"] = golden.scenario;
   j["tolerance"] = {{"abs", golden.abs_tol}, {"rel", golden.rel_tol}};
   j["metrics"] = golden.metrics;

@@ -1,12 +1,13 @@
 // Golden files of the scenario regression: NAME.golden.json beside the case NAME.pbtxt, with
 // the metrics of one reference run, the comparison tolerances, the checksums of the policy
 // checkpoints the case flies and why/where the golden was written:
-//   {"scenario": "NAME.pbtxt", "tolerance": {"abs": 1e-9, "rel": 1e-6},
+//   {"format_version": 1, "scenario": "NAME.pbtxt", "tolerance": {"abs": 1e-9, "rel": 1e-6},
 //    "metrics": {"steps": 65.0, ...},
 //    "checkpoints": {"../../policy/hero_robust.ckpt": "fnv1a64:...", ...},   (optional)
 //    "provenance": {"reason": "...", "commit": "abc1234", "command": "utm regress ..."}}
 //                                                                               (optional)
 // Goldens written before checkpoints/provenance were recorded have neither; both read fine.
+// "format_version" (kGoldenFormatVersion) is written by writeGolden; absent means version 1.
 #pragma once
 
 #include <filesystem>
@@ -15,6 +16,9 @@
 #include <string>
 
 namespace utm::experiments {
+
+/// Newest golden file format this build reads and the one writeGolden writes.
+inline constexpr int kGoldenFormatVersion = 1;
 
 /// Metric name -> value (counts and enums as doubles).
 using Metrics = std::map<std::string, double>;
@@ -38,7 +42,8 @@ struct Golden {
 };
 
 /// Reads a golden file. Throws std::runtime_error (naming `file`) when it cannot be read, is
-/// not JSON, or has no "metrics" object.
+/// not JSON, has a format_version newer than kGoldenFormatVersion (or not >= 1; located
+/// `FILE:LINE:COL: error: ...`, json_format_version.h) or has no "metrics" object.
 Golden readGolden(const std::filesystem::path& file);
 
 /// Writes `golden` as indented JSON (through a temporary file renamed into place). Throws

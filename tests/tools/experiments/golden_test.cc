@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 
 namespace utm::experiments {
@@ -44,6 +45,26 @@ TEST(GoldenTest, ReadsGoldensWithoutProvenanceAndRejectsBadFiles) {
   EXPECT_THROW(readGolden(f), std::runtime_error);
   fs::remove(f);
   EXPECT_THROW(readGolden(f), std::runtime_error);
+}
+
+TEST(GoldenTest, WritesItsFormatVersionAndRefusesANewerOne) {
+  const fs::path f = fs::temp_directory_path() / "utm_golden_version_test.json";
+  Golden g;
+  g.scenario = "s.pbtxt";
+  g.metrics = {{"steps", 65.0}};
+  writeGolden(f, g);
+  std::ifstream written(f);
+  const nlohmann::json j = nlohmann::json::parse(written);
+  EXPECT_EQ(j["format_version"], kGoldenFormatVersion);
+  std::ofstream(f) << "{\"metrics\": {\"steps\": 41.0},\n \"format_version\": 2}\n";
+  try {
+    readGolden(f);
+    ADD_FAILURE() << "a newer golden was read";
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()),
+              f.string() + ":2:20: error: format_version 2 is newer than this utm supports (1)");
+  }
+  fs::remove(f);
 }
 
 TEST(GoldenTest, ComparesWithinAbsoluteAndRelativeTolerance) {
