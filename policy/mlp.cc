@@ -144,7 +144,8 @@ Mlp<Scalar> Mlp<Scalar>::orthogonal(std::vector<int> sizes, double hidden_gain, 
   utm::Rng rng(seed);
   for (int l = 0; l < net.numLayers(); ++l) {
     const double gain = (l + 1 == net.numLayers()) ? output_gain : hidden_gain;
-    net.weight(l) = orthogonalMatrix(net.sizes_[l + 1], net.sizes_[l], gain, rng).cast<Scalar>();
+    net.weight(l) =
+        orthogonalMatrix(net.sizes_[l + 1], net.sizes_[l], gain, rng).template cast<Scalar>();
   }
   return net;
 }
