@@ -26,7 +26,8 @@ if(TARGET utm_tools_tests)
   target_compile_definitions(utm_tools_tests PRIVATE UTM_BINARY="$<TARGET_FILE:utm>")
   add_dependencies(utm_tools_tests utm)
   # Unit-tested pieces of the utm program itself.
-  target_sources(utm_tools_tests PRIVATE ${PROJECT_SOURCE_DIR}/tools/fcd_explainer.cc
+  target_sources(utm_tools_tests PRIVATE ${PROJECT_SOURCE_DIR}/tools/data_paths.cc
+                                         ${PROJECT_SOURCE_DIR}/tools/fcd_explainer.cc
                                          ${PROJECT_SOURCE_DIR}/tools/kind_hint.cc
                                          ${PROJECT_SOURCE_DIR}/tools/loaded_scenario.cc)
   # cli_test.cc expects `utm validate` to check co-simulation files when utm links the cosim.
@@ -62,3 +63,7 @@ endif()
 if(UTM_BUILD_PYTHON)
   add_subdirectory(python)
 endif()
+
+# Fuzz targets (docs/fuzzing.md): replay tests of their regression inputs and seeds in every
+# build, the libFuzzer programs themselves with UTM_BUILD_FUZZERS.
+add_subdirectory(fuzz)
