@@ -14,6 +14,7 @@ packages=(
   sumo sumo-tools
   python3-matplotlib
   pybind11-dev python3-dev python3-numpy python3-pytest
+  clang libclang-rt-14-dev
 )
 
 missing=()
