@@ -11,6 +11,7 @@
 #include <string>
 
 #include "tools/commands.h"
+#include "tools/data_paths.h"
 #include "tools/experiments/decision_bench.h"
 
 namespace utm::tools {
@@ -128,6 +129,9 @@ int runBench(const BenchOptions& o) {
 void addBenchCommand(CLI::App& app, int& exit_code) {
   auto o = std::make_shared<BenchOptions>();
   experiments::DecisionBenchConfig& c = o->config;
+  // Shipped data by default (tools/data_paths.h); paths given as options keep their meaning.
+  c.scenario_dir = shippedPath(c.scenario_dir);
+  c.policy_dir = shippedPath(c.policy_dir);
   auto* cmd =
       app.add_subcommand("bench", "Table II: policy decision latency and batched throughput");
   cmd->add_flag("--json", o->json, "Print JSON (scenario1.mean_us, scenario1.std_us, ...)");

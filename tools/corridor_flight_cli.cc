@@ -1,8 +1,13 @@
 #include "tools/corridor_flight_cli.h"
 
+#include "tools/data_paths.h"
+
 namespace utm::tools {
 
 void addCorridorFlightOptions(CLI::App& cmd, CorridorFlightCli& o) {
+  // Shipped data by default (tools/data_paths.h); paths given as options keep their meaning.
+  o.flight.hero_policy = shippedPath(o.flight.hero_policy);
+  o.flight.adversary_policy = shippedPath(o.flight.adversary_policy);
   cmd.add_option("--controller", o.controller,
                  "Corridors: cooperative drones fly hero (learned policy), mvp, mvp-moves, orca "
                  "or none")

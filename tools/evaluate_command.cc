@@ -10,6 +10,7 @@
 
 #include "scenarios/scenario_error.h"
 #include "tools/commands.h"
+#include "tools/data_paths.h"
 #include "tools/experiments/robust_protocol.h"
 #include "tools/experiments/table1.h"
 #include "tools/progress.h"
@@ -174,6 +175,11 @@ int runEvaluate(EvaluateOptions o) {
 void addEvaluateCommand(CLI::App& app, int& exit_code) {
   auto o = std::make_shared<EvaluateOptions>();
   experiments::Table1Config& c = o->config;
+  // Shipped data by default (tools/data_paths.h); paths given as options keep their meaning.
+  c.scenario_dir = shippedPath(c.scenario_dir);
+  c.policy_dir = shippedPath(c.policy_dir);
+  o->robust.hero = shippedPath(o->robust.hero);
+  o->robust.scenario = shippedPath(o->robust.scenario);
   auto* cmd = app.add_subcommand(
       "evaluate",
       "Table I: goal/collision/timeout rates of the trained policies, beside the paper's");

@@ -11,6 +11,7 @@
 
 #include "scenarios/scenario_error.h"
 #include "tools/commands.h"
+#include "tools/data_paths.h"
 #include "tools/experiments/explain_robust.h"
 #include "tools/experiments/explain_run.h"
 #include "tools/progress.h"
@@ -93,7 +94,7 @@ int runExplain(const ExplainCliOptions& o) {
   }
   try {
     std::filesystem::create_directories(o.out);
-    const std::string script = o.no_plots ? "" : std::string(UTM_SOURCE_DIR) + "/tools/plot_xai.py";
+    const std::string script = o.no_plots ? "" : shippedPath("tools/plot_xai.py");
     const int plot_status = xai::writeReport(rep, o.out, script);
     if (plot_status != 0) {
       std::cerr << "utm explain: the plot script failed (status " << plot_status << "), see "
@@ -117,6 +118,11 @@ int runExplain(const ExplainCliOptions& o) {
 void addExplainCommand(CLI::App& app, int& exit_code) {
   auto o = std::make_shared<ExplainCliOptions>();
   experiments::ExplainRunConfig& c = o->config;
+  // Shipped data by default (tools/data_paths.h); paths given as options keep their meaning.
+  c.scenario_dir = shippedPath(c.scenario_dir);
+  c.policy_dir = shippedPath(c.policy_dir);
+  o->robust.protocol.hero = shippedPath(o->robust.protocol.hero);
+  o->robust.protocol.scenario = shippedPath(o->robust.protocol.scenario);
   auto* cmd = app.add_subcommand(
       "explain",
       "Explain a Phase 3 Hero policy: the paper's ten XAI methods, Table III, sanity checks, "

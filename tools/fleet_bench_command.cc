@@ -9,6 +9,7 @@
 #include <string>
 
 #include "tools/commands.h"
+#include "tools/data_paths.h"
 #include "tools/experiments/fleet_bench.h"
 
 namespace utm::tools {
@@ -82,6 +83,10 @@ int runFleetBenchDefault(bool json) {
 void addFleetBenchCommand(CLI::App& app, int& exit_code) {
   auto o = std::make_shared<FleetBenchOptions>();
   experiments::FleetBenchConfig& c = o->config;
+  // Shipped data by default (tools/data_paths.h); paths given as options keep their meaning.
+  c.policy = shippedPath(c.policy);
+  c.adversary_policy = shippedPath(c.adversary_policy);
+  c.fleet_policy = shippedPath(c.fleet_policy);
   CLI::App* cmd = app.add_subcommand(
       "bench-fleet", "Fleet step cost at 100/1,000/10,000 drones (grid vs brute-force detection)");
   cmd->add_flag("--json", o->json, "print JSON (fleet.<N>.step_ms, fleet.<N>.bruteforce_step_ms)");

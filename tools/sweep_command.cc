@@ -24,6 +24,7 @@
 
 #include "scenarios/scenario_error.h"
 #include "tools/commands.h"
+#include "tools/data_paths.h"
 #include "tools/experiments/sweep.h"
 #include "tools/experiments/sweep_report.h"
 #include "tools/kind_hint.h"
@@ -56,7 +57,7 @@ void printJob(const experiments::SweepJobReport& j) {
 // PNG plots of sweep.csv through tools/plot_sweep.py (Debian's python3 has matplotlib;
 // UTM_PYTHON overrides the interpreter). A failure is reported, not fatal.
 void plot(const fs::path& csv, const std::string& out) {
-  const std::string script = std::string(UTM_SOURCE_DIR) + "/tools/plot_sweep.py";
+  const std::string script = shippedPath("tools/plot_sweep.py");
   const char* env = std::getenv("UTM_PYTHON");
   const std::string py = env != nullptr                   ? env
                          : fs::exists("/usr/bin/python3") ? "/usr/bin/python3"
@@ -114,6 +115,10 @@ int runSweep(SweepOptions& o) {
 void addSweepCommand(CLI::App& app, int& exit_code) {
   auto o = std::make_shared<SweepOptions>();
   experiments::SweepConfig& c = o->config;
+  // Shipped data by default (tools/data_paths.h); paths given as options keep their meaning.
+  c.policy = shippedPath(c.policy);
+  c.fleet_policy = shippedPath(c.fleet_policy);
+  c.adversary_policy = shippedPath(c.adversary_policy);
   CLI::App* cmd = app.add_subcommand("sweep", "Density sweep of a corridor per controller");
   cmd->add_option("corridor", c.corridor, "corridor file (.pbtxt)")->required();
   cmd->add_option("--densities", c.densities,
