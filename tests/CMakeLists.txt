@@ -47,6 +47,15 @@ foreach(src ${bench_srcs})
   target_compile_definitions(${bn} PRIVATE UTM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
 utm_test_suite(utm_experiments_tests tools/experiments utm_experiments)
+utm_test_suite(utm_viewer_tests tools/viewer utm_viewer)
+# The `utm view` page in headless Chromium: loads without console errors, drones move between
+# two times (tests/tools/viewer/view_chromium_test.sh; skipped without chromium or the bundle).
+if(TARGET utm)
+  add_test(NAME viewer_chromium
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/viewer/view_chromium_test.sh
+                   $<TARGET_FILE:utm> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(viewer_chromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 90)
+endif()
 if(TARGET utm_traci)
   utm_test_suite(utm_traci_tests tools/interop/traci utm_traci)
 endif()

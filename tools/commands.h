@@ -49,5 +49,8 @@ void addRegressCommand(CLI::App& app, int& exit_code);
 void addGenerateCorridorCommand(CLI::App& app, int& exit_code);
 /// `utm shield --hero IN --out OUT [--slack S] [--depth D] | --remove`: a Hero's evasion shield
 void addShieldCommand(CLI::App& app, int& exit_code);
+/// `utm view INPUT -o OUT.html [--scenario FILE | --corridor FILE] [--density N] [--seed K]
+/// [--controller NAME] [--stride N]`: 3-D replay page of an FCD file or a sweep run
+void addViewCommand(CLI::App& app, int& exit_code);
 
 }  // namespace utm::tools

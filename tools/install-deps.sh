@@ -15,6 +15,7 @@ packages=(
   python3-matplotlib
   pybind11-dev python3-dev python3-numpy python3-pytest
   clang libclang-rt-14-dev
+  nodejs npm chromium
 )
 
 missing=()
@@ -26,12 +27,19 @@ done
 
 if [ ${#missing[@]} -eq 0 ]; then
   echo "install-deps: all ${#packages[@]} packages present"
-  exit 0
+else
+  SUDO=""
+  if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+  echo "install-deps: installing ${missing[*]}"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq "${missing[@]}"
 fi
 
-SUDO=""
-if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
-echo "install-deps: installing ${missing[*]}"
-$SUDO apt-get update -qq
-DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq "${missing[@]}"
+# The viewer's JavaScript dependencies (three.js, esbuild) from the npm registry, exactly as
+# tools/viewer/package-lock.json pins them; the build bundles them (docs/viewer.md).
+viewer="$(cd "$(dirname "$0")" && pwd)/viewer"
+if [ ! -x "$viewer/node_modules/.bin/esbuild" ]; then
+  echo "install-deps: npm ci in $viewer"
+  (cd "$viewer" && npm ci --no-audit --no-fund)
+fi
 echo "install-deps: done"

@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
   utm::tools::addRegressCommand(app, exit_code);
   utm::tools::addGenerateCorridorCommand(app, exit_code);
   utm::tools::addShieldCommand(app, exit_code);
+  utm::tools::addViewCommand(app, exit_code);
   utm::tools::setCommandLine(argc, argv);
   try {
     app.parse(argc, argv);
