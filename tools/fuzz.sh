@@ -57,7 +57,7 @@ if [ "$smoke" -eq 1 ]; then
   seconds="${seconds:-15}"
   selected=("${targets[@]}")
 else
-  [ -n "$target" ] && [ -n "$seconds" ] || usage
+  if [ -z "$target" ] || [ -z "$seconds" ]; then usage; fi
   seeds_of "$target" >/dev/null
   selected=("$target")
 fi
@@ -65,6 +65,7 @@ fi
 [ -z "$runs" ] || [[ "$runs" =~ ^[0-9]+$ ]] || { echo "fuzz.sh: --runs needs a number" >&2; exit 2; }
 
 # The clang build: configured once, then only the selected fuzz targets are (re)built.
+# shellcheck disable=SC1091  # this machine's shared ccache settings, when present
 if [ -f /work/ccache.env ]; then source /work/ccache.env; fi
 launcher=()
 if command -v ccache >/dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
