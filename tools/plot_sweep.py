@@ -84,7 +84,13 @@ def main():
         ax.grid(True, alpha=0.3)
         ax.legend()
         fig.tight_layout()
-        fig.savefig(os.path.join(sys.argv[2], key + ".png"), dpi=110)
+        # Written beside the target and renamed, so a killed run leaves no half PNG.
+        target = os.path.join(sys.argv[2], key + ".png")
+        tmp = os.path.join(sys.argv[2], "." + key + ".png.tmp")
+        fig.savefig(tmp, dpi=110, format="png")
+        with open(tmp, "rb") as f:
+            os.fsync(f.fileno())
+        os.replace(tmp, target)
         plt.close(fig)
 
 

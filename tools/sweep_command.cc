@@ -2,7 +2,7 @@
 // [--controller hero|fleet|hybrid|mvp|mvp-moves|orca|none]... --out DIR [--json]
 // [--threads N] [--policy FILE] [--fleet-policy FILE] [--interceptor policy|pursuit]
 // [--adversary-policy FILE]
-// [--steady-fraction F]`: runs every density x seed x controller of a corridor
+// [--steady-fraction F] [--resume]`: runs every density x seed x controller of a corridor
 // (tools/experiments/sweep.h; interceptors fly the Adversary policy by default,
 // policy::InterceptorMode), writes DIR/sweep.csv and DIR/sweep.json (every metric per density
 // and controller, mean over seeds and 95 % interval, with the XAI scores per density; the JSON
@@ -10,22 +10,26 @@
 // parameters, also in sweep.json), DIR/report.md (who wins where,
 // tools/experiments/sweep_report.h) and PNG plots through tools/plot_sweep.py. --protocol
 // standard presets densities, seeds and controllers (experiments::standardProtocol); explicit
-// flags override it.
+// flags override it. Every finished run is journaled in DIR/sweep.journal as it ends
+// (tools/experiments/sweep_journal.h) and every output is written atomically, so a killed
+// sweep continues with --resume (same arguments) to the outputs of an uninterrupted one.
 #include <fmt/format.h>
 
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <limits>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "scenarios/scenario_error.h"
 #include "tools/commands.h"
 #include "tools/data_paths.h"
+#include "tools/experiments/atomic_file.h"
 #include "tools/experiments/sweep.h"
+#include "tools/experiments/sweep_journal.h"
 #include "tools/experiments/sweep_report.h"
 #include "tools/kind_hint.h"
 
@@ -43,7 +47,16 @@ struct SweepOptions {
   std::string out;
   bool json = false;
   bool plots = true;
+  bool resume = false;  ///< continue the journal of an interrupted sweep in `out`
 };
+
+// Writes what `write` prints to `file` atomically.
+template <typename Write>
+void writeOutput(const fs::path& file, Write write) {
+  std::ostringstream s;
+  write(s);
+  experiments::writeFileAtomically(file, s.str());
+}
 
 void printJob(const experiments::SweepJobReport& j) {
   const policy::FleetRunResult& r = *j.result;
@@ -80,27 +93,26 @@ int runSweep(SweepOptions& o) {
     c.modes.push_back(policy::parseAvoidanceMode(name));
   }
   o.config.interceptors = policy::parseInterceptorMode(o.interceptor);
-  const experiments::SweepResult result = experiments::runSweep(o.config, printJob);
-  fs::create_directories(o.out);
-  const fs::path csv = fs::path(o.out) / "sweep.csv";
-  {
-    std::ofstream f(csv);
-    experiments::writeSweepCsv(result, f);
+  const experiments::SweepJournal journal(o.out, o.config, o.resume);
+  if (journal.recordedRuns() > 0) {
+    std::cerr << fmt::format("utm sweep: resuming, {} runs recorded in {}\n",
+                             journal.recordedRuns(), journal.dir().string());
   }
-  {
-    std::ofstream f(fs::path(o.out) / "sweep_runs.csv");
-    experiments::writeSweepRunsCsv(result, f);
-  }
-  {
-    std::ofstream f(fs::path(o.out) / "sweep_parameters.csv");
-    experiments::writeSweepParametersCsv(result, f);
-  }
-  {
-    std::ofstream f(fs::path(o.out) / "report.md");
-    experiments::writeSweepReport(result, f);
-  }
+  const experiments::SweepResult result =
+      experiments::runSweep(o.config, printJob, journal.store());
+  const fs::path dir(o.out);
+  fs::create_directories(dir);
+  const fs::path csv = dir / "sweep.csv";
+  writeOutput(csv, [&](std::ostream& f) { experiments::writeSweepCsv(result, f); });
+  writeOutput(dir / "sweep_runs.csv",
+              [&](std::ostream& f) { experiments::writeSweepRunsCsv(result, f); });
+  writeOutput(dir / "sweep_parameters.csv",
+              [&](std::ostream& f) { experiments::writeSweepParametersCsv(result, f); });
+  writeOutput(dir / "report.md",
+              [&](std::ostream& f) { experiments::writeSweepReport(result, f); });
   const nlohmann::json table = experiments::sweepJson(result);
-  std::ofstream(fs::path(o.out) / "sweep.json") << table.dump(2) << "\n";
+  writeOutput(dir / "sweep.json", [&](std::ostream& f) { f << table.dump(2) << "\n"; });
+  journal.remove();
   if (o.plots) plot(csv, o.out);
   if (o.json)
     std::cout << table.dump(2) << "\n";
@@ -160,6 +172,9 @@ void addSweepCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--xai-samples", c.xai_samples, "sampled Hero decisions per run")
       ->check(CLI::Range(0, std::numeric_limits<int>::max()));
   cmd->add_flag("!--no-plots", o->plots, "skip the PNG plots");
+  cmd->add_flag("--resume", o->resume,
+                "continue an interrupted sweep from DIR/sweep.journal (same arguments; runs "
+                "already finished are not flown again)");
   cmd->callback([o, &exit_code] {
     try {
       exit_code = runSweep(*o);
