@@ -165,70 +165,93 @@ const char* caseStatusName(CaseStatus s) {
   return "?";
 }
 
+std::vector<fs::path> caseFiles(const fs::path& dir) {
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.is_regular_file() && e.path().extension() == ".pbtxt") files.push_back(e.path());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+namespace {
+
+// Runs one case and returns its result lines (the case's, then its invariants').
+std::vector<CaseReport> runCaseLines(const RegressionOptions& o, const fs::path& file) {
+  const std::string name = file.filename().string();
+  const std::string stem = name.substr(0, name.size() - 6);  // drop ".pbtxt"
+  const fs::path golden_file = file.parent_path() / (stem + ".golden.json");
+  const bool have_golden = fs::exists(golden_file);
+  const auto t0 = std::chrono::steady_clock::now();
+  CaseRun run;
+  Golden golden;
+  try {
+    if (!o.update && have_golden) {
+      golden = readGolden(golden_file);
+      const std::string stale = staleness(golden, caseCheckpoints(file));
+      if (!stale.empty()) {
+        return {{stem, CaseStatus::kStale, 0,
+                 stale + "; regenerate with `utm regress " + o.dir.string() +
+                     " --update --reason TEXT`"}};
+      }
+    }
+    run = runCase(file);
+  } catch (const std::exception& e) {
+    return {{stem, CaseStatus::kError, 0, e.what()}};
+  }
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::vector<CaseReport> lines;
+  if (o.update) {
+    Golden written;
+    written.scenario = name;
+    written.metrics = run.metrics;
+    written.checkpoints = run.checkpoints;
+    written.provenance = o.provenance;
+    writeGolden(golden_file, written);
+    lines.push_back(
+        {stem, CaseStatus::kUpdate, secs, fmt::format("{} metrics written", run.metrics.size())});
+  } else if (!have_golden) {
+    lines.push_back(
+        {stem, CaseStatus::kNew, secs, "no golden file " + golden_file.filename().string()});
+  } else {
+    const MetricComparison c = compareMetrics(golden, run.metrics);
+    std::string detail = c.moved ? c.first : fmt::format("{} metrics", run.metrics.size());
+    if (c.moved > 1) detail += fmt::format(" (+{} more)", c.moved - 1);
+    lines.push_back({stem, c.moved ? CaseStatus::kFail : CaseStatus::kPass, secs, detail});
+  }
+  for (const InvariantCheck& inv : run.invariants) {
+    lines.push_back(
+        {stem + "/" + inv.name, inv.pass ? CaseStatus::kPass : CaseStatus::kFail, 0, inv.detail});
+  }
+  return lines;
+}
+
+}  // namespace
+
 RegressionSummary runRegression(const RegressionOptions& o,
                                 const std::function<void(const CaseReport&)>& report) {
   if (o.update && o.provenance.reason.empty()) {
     throw std::invalid_argument("--update needs a reason (why the goldens change)");
   }
-  std::vector<fs::path> files;
-  for (const auto& e : fs::directory_iterator(o.dir)) {
-    if (e.is_regular_file() && e.path().extension() == ".pbtxt") files.push_back(e.path());
-  }
-  std::sort(files.begin(), files.end());
+  const std::vector<fs::path> files = caseFiles(o.dir);
   if (files.empty()) throw std::invalid_argument("no .pbtxt files in " + o.dir.string());
   RegressionSummary sum;
   sum.cases = static_cast<int>(files.size());
   for (const fs::path& file : files) {
     const std::string name = file.filename().string();
-    const std::string stem = name.substr(0, name.size() - 6);  // drop ".pbtxt"
-    const fs::path golden_file = file.parent_path() / (stem + ".golden.json");
-    const bool have_golden = fs::exists(golden_file);
-    const auto t0 = std::chrono::steady_clock::now();
-    CaseRun run;
-    Golden golden;
-    try {
-      if (!o.update && have_golden) {
-        golden = readGolden(golden_file);
-        const std::string stale = staleness(golden, caseCheckpoints(file));
-        if (!stale.empty()) {
-          report({stem, CaseStatus::kStale, 0,
-                  stale + "; regenerate with `utm regress " + o.dir.string() +
-                      " --update --reason TEXT`"});
-          ++sum.stale;
-          continue;
-        }
-      }
-      run = runCase(file);
-    } catch (const std::exception& e) {
-      report({stem, CaseStatus::kError, 0, e.what()});
-      ++sum.failed;
-      continue;
+    std::optional<std::vector<CaseReport>> lines;
+    if (o.store.find) lines = o.store.find(name);
+    if (!lines) {
+      lines = runCaseLines(o, file);
+      if (o.store.save) o.store.save(name, *lines);
     }
-    const double secs =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (o.update) {
-      Golden written;
-      written.scenario = name;
-      written.metrics = run.metrics;
-      written.checkpoints = run.checkpoints;
-      written.provenance = o.provenance;
-      writeGolden(golden_file, written);
-      report(
-          {stem, CaseStatus::kUpdate, secs, fmt::format("{} metrics written", run.metrics.size())});
-    } else if (!have_golden) {
-      report({stem, CaseStatus::kNew, secs, "no golden file " + golden_file.filename().string()});
-      ++sum.failed;
-    } else {
-      const MetricComparison c = compareMetrics(golden, run.metrics);
-      std::string detail = c.moved ? c.first : fmt::format("{} metrics", run.metrics.size());
-      if (c.moved > 1) detail += fmt::format(" (+{} more)", c.moved - 1);
-      report({stem, c.moved ? CaseStatus::kFail : CaseStatus::kPass, secs, detail});
-      sum.failed += c.moved ? 1 : 0;
-    }
-    for (const InvariantCheck& inv : run.invariants) {
-      report(
-          {stem + "/" + inv.name, inv.pass ? CaseStatus::kPass : CaseStatus::kFail, 0, inv.detail});
-      sum.failed += inv.pass ? 0 : 1;
+    for (const CaseReport& r : *lines) {
+      report(r);
+      sum.failed += r.status == CaseStatus::kFail || r.status == CaseStatus::kNew ||
+                            r.status == CaseStatus::kError
+                        ? 1
+                        : 0;
+      sum.stale += r.status == CaseStatus::kStale ? 1 : 0;
     }
   }
   return sum;

@@ -17,6 +17,7 @@
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -69,12 +70,25 @@ struct CaseReport {
   std::string detail;  ///< first moved metric, metric count, error or hint
 };
 
+/// Persistence of finished cases (tools/experiments/regress_journal.h). Either may be empty.
+struct CaseStore {
+  /// The result lines of a case finished earlier (given its file name), replayed instead of
+  /// running the case; nullopt when it must be run.
+  std::function<std::optional<std::vector<CaseReport>>(const std::string&)> find;
+  /// Called after each case run (and its golden written, with `update`) with its lines.
+  std::function<void(const std::string&, const std::vector<CaseReport>&)> save;
+};
+
 struct RegressionOptions {
   std::filesystem::path dir;  ///< folder of case files (not searched recursively)
   bool update = false;        ///< rewrite every golden from this run
   /// Stored in every golden written; `reason` must be non-empty when `update` is set.
   GoldenProvenance provenance;
+  CaseStore store;  ///< finished cases of an interrupted run (`utm regress --resume`)
 };
+
+/// The case files of `dir` (NAME.pbtxt, not searched recursively), in file-name order.
+std::vector<std::filesystem::path> caseFiles(const std::filesystem::path& dir);
 
 struct RegressionSummary {
   int cases = 0;   ///< case files found
@@ -84,8 +98,8 @@ struct RegressionSummary {
 };
 
 /// Runs every case of `options.dir` in file-name order, calling `report` for every line as it
-/// is known. Throws std::invalid_argument when the folder holds no .pbtxt file or `update` is
-/// set without a reason.
+/// is known (a case `options.store` finds is replayed, not run). Throws std::invalid_argument when
+/// the folder holds no .pbtxt file or `update` is set without a reason.
 RegressionSummary runRegression(const RegressionOptions& options,
                                 const std::function<void(const CaseReport&)>& report);
 
