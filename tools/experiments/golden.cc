@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "tools/experiments/atomic_file.h"
 #include "tools/experiments/json_format_version.h"
 
 namespace utm::experiments {
@@ -63,13 +64,7 @@ void writeGolden(const fs::path& file, const Golden& golden) {
                        {"commit", golden.provenance->commit},
                        {"command", golden.provenance->command}};
   }
-  const fs::path tmp = file.string() + ".tmp";
-  {
-    std::ofstream out(tmp);
-    out << j.dump(2) << "\n";
-    if (!out) throw std::runtime_error("cannot write " + tmp.string());
-  }
-  fs::rename(tmp, file);
+  writeFileAtomically(file, j.dump(2) + "\n");
 }
 
 MetricComparison compareMetrics(const Golden& golden, const Metrics& actual) {

@@ -46,7 +46,7 @@ struct Golden {
 /// `FILE:LINE:COL: error: ...`, json_format_version.h) or has no "metrics" object.
 Golden readGolden(const std::filesystem::path& file);
 
-/// Writes `golden` as indented JSON (through a temporary file renamed into place). Throws
+/// Writes `golden` as indented JSON, atomically (tools/experiments/atomic_file.h). Throws
 /// std::runtime_error when the file cannot be written.
 void writeGolden(const std::filesystem::path& file, const Golden& golden);
 
