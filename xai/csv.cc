@@ -20,12 +20,18 @@ CsvWriter::CsvWriter(const std::string& path, const std::string& header) : path_
 }
 
 void CsvWriter::appendRaw(std::string& line, bool& first, const std::string& s) {
-  if (s.find_first_of(",\n\r") != std::string::npos) {
-    throw std::invalid_argument("CSV field '" + s + "' contains a comma or newline");
-  }
   if (!first) line += ',';
-  line += s;
   first = false;
+  if (s.find_first_of(",\"\n\r") == std::string::npos) {
+    line += s;
+    return;
+  }
+  line += '"';
+  for (const char c : s) {
+    if (c == '"') line += '"';
+    line += c;
+  }
+  line += '"';
 }
 
 void CsvWriter::rowFields(const std::vector<std::string>& fields) {
@@ -41,11 +47,36 @@ void CsvWriter::close() {
 }
 
 namespace {
-std::vector<std::string> splitLine(const std::string& line) {
-  std::vector<std::string> out;
+
+// Splits one record (RFC 4180: a quoted field may hold commas, doubled quotes and line breaks,
+// so further lines are read from `in` while a quote is open; `lineno` counts them). A CR
+// outside quotes is dropped. Returns false when the file ends inside a quoted field.
+bool splitRecord(std::string line, std::istream& in, int& lineno, std::vector<std::string>& out) {
+  out.clear();
   std::string cur;
-  for (char c : line) {
-    if (c == ',') {
+  bool quoted = false;
+  for (std::size_t i = 0;; ++i) {
+    if (i == line.size()) {
+      if (!quoted) break;
+      if (!std::getline(in, line)) return false;
+      ++lineno;
+      cur += '\n';
+      i = static_cast<std::size_t>(-1);
+      continue;
+    }
+    const char c = line[i];
+    if (quoted) {
+      if (c != '"') {
+        cur += c;
+      } else if (i + 1 < line.size() && line[i + 1] == '"') {
+        cur += '"';
+        ++i;
+      } else {
+        quoted = false;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
       out.push_back(cur);
       cur.clear();
     } else if (c != '\r') {
@@ -53,8 +84,9 @@ std::vector<std::string> splitLine(const std::string& line) {
     }
   }
   out.push_back(cur);
-  return out;
+  return true;
 }
+
 }  // namespace
 
 int CsvTable::column(const std::string& name) const {
@@ -84,21 +116,25 @@ CsvTable readCsv(const std::string& path) {
   t.path = path;
   std::string line;
   int lineno = 0;
+  std::vector<std::string> fields;
   while (std::getline(in, line)) {
-    ++lineno;
+    const int first_line = ++lineno;
     if (line.empty() || line == "\r") continue;
-    auto fields = splitLine(line);
+    if (!splitRecord(line, in, lineno, fields)) {
+      throw std::invalid_argument(path + ":" + std::to_string(first_line) +
+                                  ": quoted field not closed before the end of the file");
+    }
     if (t.header.empty()) {
       t.header = std::move(fields);
       continue;
     }
     if (fields.size() != t.header.size()) {
-      throw std::invalid_argument(path + ":" + std::to_string(lineno) + ": " +
+      throw std::invalid_argument(path + ":" + std::to_string(first_line) + ": " +
                                   std::to_string(fields.size()) + " fields, header has " +
                                   std::to_string(t.header.size()));
     }
     t.rows.push_back(std::move(fields));
-    t.line_of_row.push_back(lineno);
+    t.line_of_row.push_back(first_line);
   }
   if (t.header.empty()) throw std::invalid_argument(path + ": empty file");
   return t;

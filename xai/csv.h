@@ -1,6 +1,7 @@
-// Minimal CSV writer/reader for the XAI data files (comma separated, one header line, no
-// quoting: fields must not contain commas or newlines, which holds for feature names, labels
-// and numbers). Numbers are written with 10 significant digits; NaN as "nan", inf as "inf".
+// Minimal CSV writer/reader for the XAI data files (comma separated, one header line, RFC 4180
+// quoting: a field holding a comma, a double quote or a line break is written in double quotes
+// with its quotes doubled, and read back as it was). Numbers are written with 10 significant
+// digits; NaN as "nan", inf as "inf".
 #pragma once
 
 #include <fstream>
@@ -20,8 +21,8 @@ class CsvWriter {
   /// Opens `path` and writes `header`. Throws std::runtime_error if it cannot be opened.
   CsvWriter(const std::string& path, const std::string& header);
 
-  /// Writes one row of fields (numbers via formatNumber, strings verbatim). Throws
-  /// std::invalid_argument if a string field contains a comma or newline.
+  /// Writes one row of fields (numbers via formatNumber, strings verbatim or quoted when they
+  /// hold a comma, a double quote or a line break).
   template <typename... Ts>
   void row(const Ts&... fields) {
     std::string line;
@@ -64,8 +65,9 @@ struct CsvTable {
   double number(std::size_t row, int col) const;
 };
 
-/// Reads `path`; throws std::invalid_argument if it cannot be opened, is empty, or a row has
-/// a different field count than the header (message names file:line).
+/// Reads `path` (quoted fields as CsvWriter writes them); throws std::invalid_argument if it
+/// cannot be opened, is empty, ends inside a quoted field, or a row has a different field count
+/// than the header (message names file:line).
 CsvTable readCsv(const std::string& path);
 
 }  // namespace utm::xai

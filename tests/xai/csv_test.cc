@@ -16,11 +16,14 @@ TEST(CsvTest, WriteAndReadBack) {
     CsvWriter w(path, "a,b,c");
     w.row(1, std::string("x"), 0.1);
     w.row(-2, "y", std::numeric_limits<double>::quiet_NaN());
-    EXPECT_THROW(w.row(3, "bad,field", 1.0), std::invalid_argument);
+    w.row(3, "hostile, \"quoted\"\nname", 1.0);
     w.close();
   }
   const CsvTable t = readCsv(path);
-  ASSERT_EQ(t.rows.size(), 2u);
+  ASSERT_EQ(t.rows.size(), 3u);
+  EXPECT_EQ(t.rows[2][1], "hostile, \"quoted\"\nname");
+  EXPECT_EQ(t.line_of_row[2], 4);
+  EXPECT_DOUBLE_EQ(t.number(2, 2), 1.0);
   EXPECT_EQ(t.column("b"), 1);
   EXPECT_DOUBLE_EQ(t.number(0, 2), 0.1);
   EXPECT_TRUE(std::isnan(t.number(1, 2)));
@@ -36,6 +39,11 @@ TEST(CsvTest, WriteAndReadBack) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find(":3:"), std::string::npos) << e.what();
   }
+  {
+    std::ofstream bad(path);
+    bad << "a,b\n1,\"open\n";
+  }
+  EXPECT_THROW(readCsv(path), std::invalid_argument);
   std::filesystem::remove(path);
   EXPECT_EQ(formatNumber(std::numeric_limits<double>::infinity()), "inf");
   EXPECT_EQ(formatNumber(0.25), "0.25");
