@@ -144,6 +144,12 @@ std::optional<std::pair<int, int>> previousTokenStart(std::string_view text, int
 
 std::string readTextFile(const fs::path& file) {
   const std::string name = file.string();
+  // Messages and outputs (JSON, XML, reports) name the file: its name must be text.
+  if (!isCleanUtf8(name)) {
+    throw ScenarioError(quoteText(name), 0, 0, "",
+                        "the file name is not valid UTF-8 (or holds control characters); rename "
+                        "the file");
+  }
   std::error_code ec;
   const fs::file_status st = fs::status(file, ec);
   if (!fs::exists(st)) {

@@ -29,7 +29,8 @@ namespace utm::scenario {
 /// Largest scenario file (any kind) the loaders read [bytes] (64 MiB); larger input is an error.
 inline constexpr std::uintmax_t kMaxTextFileBytes = 64u << 20;
 
-/// Reads `file` whole. Throws ScenarioError (unlocated: `FILE: error: ...`) when it does not
+/// Reads `file` whole. Throws ScenarioError (unlocated: `FILE: error: ...`) when its name is
+/// not clean UTF-8 (isCleanUtf8; FILE is then the name as quoteText shows it), it does not
 /// exist, is a directory or a device (`/dev/zero`; pipes are read), cannot be opened or read, or
 /// is larger than kMaxTextFileBytes (read in chunks, so a pipe stops there).
 std::string readTextFile(const std::filesystem::path& file);

@@ -218,5 +218,21 @@ TEST(ReadTextFile, ReadsAndReportsUnreadableFiles) {
   fs::remove_all(dir);
 }
 
+TEST(ReadTextFile, FileNamesThatAreNotTextAreRefusedBeforeReading) {
+  const fs::path dir = fs::temp_directory_path() / "utm_text_diagnostics_name_test";
+  fs::create_directories(dir);
+  const fs::path file = dir / "c\xff.pbtxt";
+  std::FILE* f = std::fopen(file.c_str(), "wb");
+  ASSERT_NE(f, nullptr);
+  std::fputs("name: \"a\"\n", f);
+  std::fclose(f);
+  const ScenarioError e = expectError([&] { readTextFile(file); });
+  EXPECT_EQ(e.line(), 0);
+  EXPECT_EQ(e.file(), "\"" + dir.string() + "/c\\xff.pbtxt\"");
+  EXPECT_TRUE(isCleanUtf8(e.what())) << "the message repeats the broken name";
+  EXPECT_NE(std::string(e.what()).find("not valid UTF-8"), std::string::npos) << e.what();
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace utm::scenario
