@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "tools/experiments/markdown_text.h"
+
 namespace utm::experiments {
 namespace {
 
@@ -86,7 +88,8 @@ Verdict verdict(const SweepResult& result, int density, const HeadlineMetric& me
 void writeSweepReport(const SweepResult& result, std::ostream& out) {
   const SweepConfig& c = result.config;
   out << "# Density sweep: who wins where\n\n";
-  out << fmt::format("Corridor `{}`, {} seed(s) per density, controllers", c.corridor, c.seeds);
+  out << fmt::format("Corridor {}, {} seed(s) per density, controllers", markdownCode(c.corridor),
+                     c.seeds);
   for (const auto m : c.modes) out << " " << policy::avoidanceModeName(m);
   out << fmt::format(
       ", steady-state window from {} x peak airborne. Means over seeds with 95 % Student t "

@@ -97,5 +97,14 @@ TEST(SweepReportTest, ReportHasARowPerDensity) {
   EXPECT_EQ(md.find("DEP) is undefined"), std::string::npos);
 }
 
+TEST(SweepReportTest, HostileCorridorPathIsShownLiterally) {
+  SweepResult res = twoDensities();
+  res.config.corridor = "a`b``|*<&>\nc.pbtxt";
+  std::ostringstream out;
+  writeSweepReport(res, out);
+  EXPECT_NE(out.str().find("Corridor ```a`b``\\|*<&>\\nc.pbtxt```, 3 seed(s)"), std::string::npos)
+      << out.str();
+}
+
 }  // namespace
 }  // namespace utm::experiments
