@@ -103,3 +103,6 @@ if(UTM_BUILD_TESTS)
 elseif(UTM_BUILD_FUZZERS)
   add_subdirectory(tests/fuzz)
 endif()
+
+# Install rules, the exported CMake package and their acceptance test (cmake/UtmInstall.cmake).
+include(cmake/UtmInstall.cmake)
