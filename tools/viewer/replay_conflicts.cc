@@ -84,7 +84,9 @@ ReplayConflicts detectReplayConflicts(const Replay& r) {
     for (const auto& [key, flags] : flagged) {
       current[key] |= flags;
     }
-    for (const auto& [key, flags] : current) {
+    for (const auto& entry : current) {
+      const std::pair<int, int>& key = entry.first;
+      const std::uint8_t flags = entry.second;
       if ((flags & encounter_flag::kLoss) != 0) {
         out.pairs[f].push_back({key.first, key.second, flags});
       }

@@ -80,6 +80,12 @@ Replay replaySweepRun(const std::string& dir, const SweepRunChoice& choice) {
   }
 
   const std::string corridor_path = sweep["corridor"].get<std::string>();
+  if (!fs::exists(corridor_path)) {
+    throw ViewInputError(json_path, 0, 0,
+                         fmt::format("the sweep's corridor {} is not there (a relative path is "
+                                     "relative to the folder utm sweep ran in: run utm view there)",
+                                     corridor_path));
+  }
   const std::string hero_path = sweep.value("policy", "");
   const std::string adversary_path = sweep.value("adversary_policy", "");
   const policy::InterceptorMode interceptors =

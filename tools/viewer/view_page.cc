@@ -16,6 +16,9 @@ namespace {
 
 double cm(double v) { return std::round(v * 100.0) / 100.0; }
 
+// Times to the microsecond (frame times summed from steps print as 53.900000000000006).
+double us(double t) { return std::round(t * 1e6) / 1e6; }
+
 nlohmann::json vec(const Vec3& v) {
   return nlohmann::json::array({cm(v.x()), cm(v.y()), cm(v.z())});
 }
@@ -86,7 +89,7 @@ nlohmann::json replayJson(const Replay& r, const ReplayConflicts& c, int stride)
   const bool explained = !r.explain_actions.empty();
   for (std::size_t f = 0; f < r.frames.size(); f += static_cast<std::size_t>(stride)) {
     const ReplayFrame& fr = r.frames[f];
-    times.push_back(fr.time);
+    times.push_back(us(fr.time));
     nlohmann::json pos = nlohmann::json::array();
     for (std::size_t k = 0; k < fr.drone.size(); ++k) {
       pos.push_back(fr.drone[k]);
@@ -114,8 +117,8 @@ nlohmann::json replayJson(const Replay& r, const ReplayConflicts& c, int stride)
       decisions.push_back(std::move(df));
     }
   }
-  j["dt"] = r.frames.size() > 1 ? (r.frames.back().time - r.frames.front().time) /
-                                      double(r.frames.size() - 1) * stride
+  j["dt"] = r.frames.size() > 1 ? us((r.frames.back().time - r.frames.front().time) /
+                                     static_cast<double>(r.frames.size() - 1) * stride)
                                 : 0.1;
   j["times"] = std::move(times);
   j["frames"] = std::move(frames);
@@ -126,7 +129,7 @@ nlohmann::json replayJson(const Replay& r, const ReplayConflicts& c, int stride)
                            : nlohmann::json(nullptr);
   j["events"] = nlohmann::json::array();
   for (const ReplayEvent& e : c.events) {
-    j["events"].push_back({e.time, eventKindName(e.kind), e.i, e.j, cm(e.where.x()),
+    j["events"].push_back({us(e.time), eventKindName(e.kind), e.i, e.j, cm(e.where.x()),
                            cm(e.where.y()), cm(e.where.z())});
   }
   j["counts"] = {{"los", c.loss_events},

@@ -146,8 +146,8 @@ function main() {
   const camera =
       new THREE.PerspectiveCamera(45, view.clientWidth / view.clientHeight, 0.1, extent.size * 20);
   camera.up.set(0, 0, 1);
-  camera.position.set(extent.centre.x - 0.35 * extent.size, extent.centre.y - 0.95 * extent.size,
-                      extent.centre.z + 0.7 * extent.size);
+  camera.position.set(extent.centre.x - 0.33 * extent.size, extent.centre.y - 0.9 * extent.size,
+                      extent.centre.z + 0.66 * extent.size);
   const controls = new OrbitControls(camera, renderer.domElement);
   controls.target.copy(extent.centre);
   controls.update();
