@@ -22,9 +22,11 @@
 #include <memory>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "scenarios/scenario_error.h"
+#include "scenarios/text_diagnostics.h"
 #include "tools/commands.h"
 #include "tools/data_paths.h"
 #include "tools/experiments/atomic_file.h"
@@ -93,6 +95,19 @@ int runSweep(SweepOptions& o) {
     c.modes.push_back(policy::parseAvoidanceMode(name));
   }
   o.config.interceptors = policy::parseInterceptorMode(o.interceptor);
+  // Paths are written into sweep.json and report.md: they must be text (before any work).
+  for (const auto& [flag, path] :
+       {std::pair<const char*, const std::string&>{"corridor", c.corridor},
+        {"--policy", c.policy},
+        {"--fleet-policy", c.fleet_policy},
+        {"--adversary-policy", c.adversary_policy},
+        {"--out", o.out}}) {
+    if (!scenario::isCleanUtf8(path)) {
+      throw std::invalid_argument(
+          fmt::format("{} {}: the file name is not valid UTF-8 (or holds control characters)", flag,
+                      scenario::quoteText(path)));
+    }
+  }
   const experiments::SweepJournal journal(o.out, o.config, o.resume);
   if (journal.recordedRuns() > 0) {
     std::cerr << fmt::format("utm sweep: resuming, {} runs recorded in {}\n",

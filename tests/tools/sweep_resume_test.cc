@@ -111,6 +111,18 @@ TEST(SweepResumeTest, BadInputWritesNothing) {
   fs::remove_all(out);
   EXPECT_EQ(runUtm("sweep /nonexistent.pbtxt --densities 2 --no-plots --out " + out.string()), 2);
   EXPECT_FALSE(fs::exists(out));
+  // File names that are not text would end in sweep.json: refused before any run.
+  const std::string none = " --densities 2 --controller none --interceptor pursuit --no-plots ";
+  EXPECT_EQ(runUtm("sweep " + kCorridor + none + "--out '" + out.string() + "\xff'"), 2);
+  const fs::path ckpt = fs::temp_directory_path() / "utm_sweep_resume_a\xff.ckpt";
+  fs::copy_file(fs::path(UTM_SOURCE_DIR) / "policy/adversary_phase2.ckpt", ckpt,
+                fs::copy_options::overwrite_existing);
+  EXPECT_EQ(runUtm("sweep " + kCorridor +
+                   " --densities 2 --controller none --no-plots --adversary-policy '" +
+                   ckpt.string() + "' --out " + out.string()),
+            2);
+  fs::remove(ckpt);
+  EXPECT_FALSE(fs::exists(out));
 }
 
 }  // namespace
