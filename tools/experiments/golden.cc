@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -15,6 +16,36 @@ namespace utm::experiments {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+// `FILE:LINE:COL: error: not JSON: DETAIL` at the parser's byte position (1-based), DETAIL being
+// the parser's reason with bytes outside printable ASCII as \xHH (an ill-formed UTF-8 byte is
+// echoed in it).
+std::string parseErrorMessage(const std::string& file, const std::string& text,
+                              const nlohmann::json::parse_error& e) {
+  const std::size_t at = std::min<std::size_t>(e.byte > 0 ? e.byte - 1 : 0, text.size());
+  int line = 1, column = 1;
+  for (std::size_t i = 0; i < at; ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      column = 1;
+    } else {
+      ++column;
+    }
+  }
+  std::string reason = e.what();
+  const std::size_t colon = reason.find(": ", reason.find("parse error"));
+  if (colon != std::string::npos) reason = reason.substr(colon + 2);
+  std::string detail;
+  for (const char c : reason) {
+    const auto u = static_cast<unsigned char>(c);
+    detail += u >= 0x20 && u < 0x7f ? std::string(1, c) : fmt::format("\\x{:02x}", u);
+  }
+  return fmt::format("{}:{}:{}: error: not JSON: {}", file, line, column, detail);
+}
+
+}  // namespace
+
 Golden readGolden(const fs::path& file) {
   std::ifstream in(file);
   if (!in) throw std::runtime_error("cannot read " + file.string());
@@ -23,6 +54,8 @@ Golden readGolden(const fs::path& file) {
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text.str());
+  } catch (const nlohmann::json::parse_error& e) {
+    throw std::runtime_error(parseErrorMessage(file.string(), text.str(), e));
   } catch (const nlohmann::json::exception& e) {
     throw std::runtime_error(file.string() + ": not JSON: " + e.what());
   }

@@ -43,6 +43,17 @@ TEST(GoldenTest, ReadsGoldensWithoutProvenanceAndRejectsBadFiles) {
   EXPECT_THROW(readGolden(f), std::runtime_error);
   std::ofstream(f) << "not json";
   EXPECT_THROW(readGolden(f), std::runtime_error);
+  // Invalid UTF-8 in a string: located, the byte escaped in the message.
+  std::ofstream(f) << "{\"metrics\": {},\n \"scenario\": \"x\xff.pbtxt\"}";
+  try {
+    readGolden(f);
+    ADD_FAILURE() << "a golden with invalid UTF-8 was read";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.rfind(f.string() + ":2:", 0), 0u) << what;
+    EXPECT_NE(what.find("error: not JSON"), std::string::npos) << what;
+    EXPECT_EQ(what.find('\xff'), std::string::npos) << what;
+  }
   fs::remove(f);
   EXPECT_THROW(readGolden(f), std::runtime_error);
 }
