@@ -40,10 +40,12 @@ void addFleetBenchCommand(CLI::App& app, int& exit_code);
 /// prints the table (or JSON with fleet.<N>.step_ms / bruteforce_step_ms) and returns the exit
 /// code.
 int runFleetBenchDefault(bool json);
-/// `utm sweep CORRIDOR --densities LIST ... --out DIR`: density sweep (docs/corridors.md)
+/// `utm sweep CORRIDOR --densities LIST ... --out DIR [--resume]`: density sweep
+/// (docs/corridors.md); runs journaled in DIR/sweep.journal, --resume continues a killed sweep
 void addSweepCommand(CLI::App& app, int& exit_code);
-/// `utm regress DIR [--update --reason TEXT]`: batch scenario regression against golden metrics
-/// and invariants
+/// `utm regress DIR [--update --reason TEXT] [--resume]`: batch scenario regression against
+/// golden metrics and invariants; cases journaled in DIR/.regress.journal, --resume continues
+/// a killed run
 void addRegressCommand(CLI::App& app, int& exit_code);
 /// `utm generate-corridor --seed N [--kind box|tube|any] [--flights N] --out FILE.pbtxt`
 void addGenerateCorridorCommand(CLI::App& app, int& exit_code);
