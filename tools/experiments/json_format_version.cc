@@ -41,41 +41,52 @@ std::optional<std::size_t> valueOffset(std::string_view text) {
   return std::nullopt;
 }
 
-[[noreturn]] void fail(std::string_view text, const std::string& file, const std::string& what) {
+// `what` located at the value of the member in `text`.
+FormatVersionProblem problem(std::string_view text, std::string what) {
+  FormatVersionProblem p{0, 0, std::move(what)};
   const std::optional<std::size_t> at = valueOffset(text);
-  if (!at) throw std::runtime_error(file + ": error: " + what);
-  int line = 1;
-  int column = 1;
+  if (!at) return p;
+  p.line = 1;
+  p.column = 1;
   for (std::size_t i = 0; i < *at; ++i) {
     if (text[i] == '\n') {
-      ++line;
-      column = 1;
+      ++p.line;
+      p.column = 1;
     } else {
-      ++column;
+      ++p.column;
     }
   }
-  throw std::runtime_error(fmt::format("{}:{}:{}: error: {}", file, line, column, what));
+  return p;
 }
 
 }  // namespace
 
-void checkJsonFormatVersion(const nlohmann::json& doc, std::string_view text,
-                            const std::string& file, int supported) {
-  if (!doc.is_object() || !doc.contains(kKey)) return;
+std::optional<FormatVersionProblem> findFormatVersionProblem(const nlohmann::json& doc,
+                                                             std::string_view text, int supported) {
+  if (!doc.is_object() || !doc.contains(kKey)) return std::nullopt;
   const nlohmann::json& v = doc[std::string(kKey)];
   if (!v.is_number_integer()) {
-    fail(text, file, fmt::format("format_version = {}: not an integer", v.dump()));
+    return problem(text, fmt::format("format_version = {}: not an integer", v.dump()));
   }
   const auto version = v.get<long long>();
   if (version > supported) {
-    fail(text, file,
-         fmt::format("format_version {} is newer than this utm supports ({})", version, supported));
+    return problem(text, fmt::format("format_version {} is newer than this utm supports ({})",
+                                     version, supported));
   }
   if (version < 1) {
-    fail(text, file,
-         fmt::format("format_version = {}: must be >= 1 (this utm supports 1 to {})", version,
-                     supported));
+    return problem(
+        text, fmt::format("format_version = {}: must be >= 1 (this utm supports 1 to {})", version,
+                          supported));
   }
+  return std::nullopt;
+}
+
+void checkJsonFormatVersion(const nlohmann::json& doc, std::string_view text,
+                            const std::string& file, int supported) {
+  const std::optional<FormatVersionProblem> p = findFormatVersionProblem(doc, text, supported);
+  if (!p) return;
+  if (p->line == 0) throw std::runtime_error(file + ": error: " + p->detail);
+  throw std::runtime_error(fmt::format("{}:{}:{}: error: {}", file, p->line, p->column, p->detail));
 }
 
 }  // namespace utm::experiments

@@ -8,6 +8,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <sstream>
 #include <vector>
 
 #include "policy/actor.h"
@@ -15,7 +16,9 @@
 #include "policy/fleet_controller.h"
 #include "scenarios/corridor_builder.h"
 #include "scenarios/corridor_loader.h"
+#include "tools/experiments/json_format_version.h"
 #include "tools/experiments/role_checkpoint.h"
+#include "tools/experiments/sweep.h"
 #include "tools/viewer/fcd_reader.h"
 #include "utm/rng.h"
 
@@ -27,11 +30,17 @@ Replay replaySweepRun(const std::string& dir, const SweepRunChoice& choice) {
   const std::string json_path = (fs::path(dir) / "sweep.json").string();
   std::ifstream in(json_path);
   if (!in) throw ViewInputError(dir, 0, 0, "not a sweep folder: no readable sweep.json in it");
+  std::stringstream text;
+  text << in.rdbuf();
   nlohmann::json sweep;
   try {
-    sweep = nlohmann::json::parse(in);
+    sweep = nlohmann::json::parse(text.str());
   } catch (const nlohmann::json::exception& e) {
     throw ViewInputError(json_path, 0, 0, fmt::format("not valid JSON ({})", e.what()));
+  }
+  if (const auto p = experiments::findFormatVersionProblem(sweep, text.str(),
+                                                           experiments::kSweepFormatVersion)) {
+    throw ViewInputError(json_path, p->line, p->column, p->detail);
   }
   if (!sweep.is_object() || !sweep.contains("corridor") || !sweep["corridor"].is_string() ||
       !sweep.contains("runs") || !sweep["runs"].is_array()) {

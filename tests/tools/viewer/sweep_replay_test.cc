@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -79,6 +80,25 @@ TEST_F(SweepReplayTest, ChoicesTheSweepDidNotRunAreErrors) {
   choice.seed = 1;
   EXPECT_THROW(replaySweepRun(dir_->string(), choice), ViewInputError);
   EXPECT_THROW(replaySweepRun("/nonexistent", {}), ViewInputError);
+}
+
+TEST_F(SweepReplayTest, ANewerSweepFormatIsRefusedAtItsVersion) {
+  const fs::path dir = *dir_ / "newer";
+  fs::create_directories(dir);
+  nlohmann::json j = experiments::sweepJson(*result_);
+  j["format_version"] = experiments::kSweepFormatVersion + 1;
+  const std::string text = j.dump(1);  // one top-level member per line, indented by one
+  std::ofstream(dir / "sweep.json") << text;
+  const auto line =
+      1 + std::count(text.begin(), text.begin() + text.find("\"format_version\""), '\n');
+  try {
+    replaySweepRun(dir.string(), {});
+    ADD_FAILURE() << "a newer sweep.json was replayed";
+  } catch (const ViewInputError& e) {
+    EXPECT_EQ(std::string(e.what()), (dir / "sweep.json").string() + ":" + std::to_string(line) +
+                                         ":20: error: format_version 2 is newer than this "
+                                         "utm supports (1)");
+  }
 }
 
 }  // namespace
