@@ -84,7 +84,7 @@ int view(const ViewOptions& o) {
     return kExitFailure;
   }
   std::cout << "wrote " << o.output << ": " << replay.drones.size() << " drones, "
-            << replay.frames.size() << " steps (every " << stride << ". in the page), "
+            << replay.frames.size() << " steps (page stride " << stride << "), "
             << conflicts.loss_events << " LoS, " << conflicts.nmac_events << " NMAC, "
             << conflicts.collisions << " collisions\n";
   return kExitOk;

@@ -226,22 +226,31 @@ function main() {
     opt.textContent = `${data.drones[i].id} (${data.drones[i].kind})`;
     droneSelect.appendChild(opt);
   }
-  const shownEvents = data.events.slice(0, 300);
-  for (const ev of shownEvents) {
-    const li = document.createElement('li');
-    li.className = ev[1];
-    li.textContent = `${ev[0].toFixed(1)} s  ${ev[1].toUpperCase()}  ${data.drones[ev[2]].id} – ${data.drones[ev[3]].id}`;
-    li.addEventListener('click', () => {
-      setTime(ev[0]);
-      select(ev[2]);
-    });
-    eventList.appendChild(li);
+  // The event list: the first 300 events at or above the chosen severity.
+  const SEVERITY = {los: 0, nmac: 1, collision: 2};
+  const eventFilter = document.getElementById('event-filter');
+  function listEvents() {
+    eventList.textContent = '';
+    const wanted = data.events.filter((ev) => SEVERITY[ev[1]] >= SEVERITY[eventFilter.value]);
+    for (const ev of wanted.slice(0, 300)) {
+      const li = document.createElement('li');
+      li.className = ev[1];
+      li.textContent = `${ev[0].toFixed(1)} s  ${ev[1].toUpperCase()}  ${data.drones[ev[2]].id} – ${data.drones[ev[3]].id}`;
+      li.addEventListener('click', () => {
+        setTime(ev[0]);
+        select(ev[2]);
+      });
+      eventList.appendChild(li);
+    }
+    if (wanted.length > 300) {
+      const li = document.createElement('li');
+      li.textContent = `… ${wanted.length - 300} more`;
+      eventList.appendChild(li);
+    }
+    if (!wanted.length) eventList.textContent = 'none';
   }
-  if (data.events.length > shownEvents.length) {
-    const li = document.createElement('li');
-    li.textContent = `… ${data.events.length - shownEvents.length} more`;
-    eventList.appendChild(li);
-  }
+  eventFilter.addEventListener('change', listEvents);
+  listEvents();
   document.getElementById('summary').textContent = data.summary_text;
   document.getElementById('title').textContent = data.title;
 

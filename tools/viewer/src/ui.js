@@ -31,7 +31,7 @@ const LEGEND = [
 ];
 
 /// Creates the elements main.js uses (ids: view, bar, play, speed, time, clock, title, summary,
-/// drone, info, events) in document.body.
+/// drone, info, event-filter, events) in document.body.
 export function buildLayout() {
   const style = document.createElement('style');
   style.textContent = CSS;
@@ -60,7 +60,11 @@ export function buildLayout() {
   <h2>Selected drone</h2>
   <select id="drone"><option value="-1">(none)</option></select>
   <div id="info"></div>
-  <h2>Events (LoS, NMAC, collision entries)</h2>
+  <h2>Events (entries into LoS, NMAC, collision)</h2>
+  <select id="event-filter" title="which events to list">
+    <option value="los">all</option><option value="nmac">NMAC and collisions</option>
+    <option value="collision">collisions</option>
+  </select>
   <ul id="events"></ul>
 </div>`;
   document.body.insertBefore(layout, document.body.firstChild);
