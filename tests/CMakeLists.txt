@@ -55,6 +55,10 @@ if(TARGET utm)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/viewer/view_chromium_test.sh
                    $<TARGET_FILE:utm> ${PROJECT_SOURCE_DIR})
   set_tests_properties(viewer_chromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 90)
+  # `utm view` on bad input: exit codes, located messages, no page.
+  add_test(NAME viewer_cli
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/viewer/view_cli_test.sh
+                   $<TARGET_FILE:utm> ${PROJECT_SOURCE_DIR})
 endif()
 if(TARGET utm_traci)
   utm_test_suite(utm_traci_tests tools/interop/traci utm_traci)

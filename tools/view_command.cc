@@ -35,13 +35,6 @@ struct ViewOptions {
 };
 
 int view(const ViewOptions& o) {
-  const std::optional<fs::path> bundle_path = viewer::locateViewerBundle();
-  if (!bundle_path) {
-    std::cerr << "utm view: error: the viewer bundle (viewer/viewer.js) is missing: install "
-                 "node and npm, run `npm ci` in tools/viewer (tools/install-deps.sh does both) "
-                 "and build again, or set UTM_VIEWER_BUNDLE\n";
-    return kExitFailure;
-  }
   if (!o.scenario.empty() && !o.corridor.empty()) {
     std::cerr << "utm view: error: give --scenario or --corridor, not both\n";
     return kExitBadInput;
@@ -66,6 +59,13 @@ int view(const ViewOptions& o) {
   } catch (const std::exception& e) {
     std::cerr << e.what() << "\n";
     return kExitBadInput;
+  }
+  const std::optional<fs::path> bundle_path = viewer::locateViewerBundle();
+  if (!bundle_path) {
+    std::cerr << "utm view: error: the viewer bundle (viewer/viewer.js) is missing: install "
+                 "node and npm, run `npm ci` in tools/viewer (tools/install-deps.sh does both) "
+                 "and build again, or set UTM_VIEWER_BUNDLE\n";
+    return kExitFailure;
   }
   const viewer::ReplayConflicts conflicts = viewer::detectReplayConflicts(replay);
   const int stride = o.stride > 0 ? o.stride : viewer::autoStride(replay);
