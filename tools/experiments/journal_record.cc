@@ -15,13 +15,13 @@ namespace {
 constexpr std::size_t kMagicBytes = 8;
 constexpr std::uintmax_t kMaxRecordBytes = std::uintmax_t{1} << 30;
 
-void put(std::string& out, std::uint64_t v) {
-  for (int i = 0; i < 8; ++i) out.push_back(static_cast<char>((v >> (8 * i)) & 0xff));
+void put(std::string& out, std::uint64_t v, int bytes = 8) {
+  for (int i = 0; i < bytes; ++i) out.push_back(static_cast<char>((v >> (8 * i)) & 0xff));
 }
 
-std::uint64_t get(const std::string& bytes, std::size_t pos) {
+std::uint64_t get(const std::string& bytes, std::size_t pos, int n = 8) {
   std::uint64_t v = 0;
-  for (int i = 0; i < 8; ++i) {
+  for (int i = 0; i < n; ++i) {
     v |= std::uint64_t{static_cast<unsigned char>(bytes[pos + i])} << (8 * i);
   }
   return v;
@@ -40,7 +40,7 @@ RecordWriter::RecordWriter(std::string_view magic) : bytes_(magic) {
 void RecordWriter::u64(std::uint64_t v) { put(bytes_, v); }
 void RecordWriter::i64(std::int64_t v) { put(bytes_, static_cast<std::uint64_t>(v)); }
 void RecordWriter::f64(double v) { put(bytes_, std::bit_cast<std::uint64_t>(v)); }
-void RecordWriter::f32(float v) { put(bytes_, std::bit_cast<std::uint32_t>(v)); }
+void RecordWriter::f32(float v) { put(bytes_, std::bit_cast<std::uint32_t>(v), 4); }
 
 void RecordWriter::str(std::string_view s) {
   put(bytes_, s.size());
@@ -82,9 +82,10 @@ std::int64_t RecordReader::i64() { return static_cast<std::int64_t>(u64()); }
 double RecordReader::f64() { return std::bit_cast<double>(u64()); }
 
 float RecordReader::f32() {
-  const std::uint64_t v = u64();
-  if (v > 0xffffffffu) fail("bad float field");
-  return std::bit_cast<float>(static_cast<std::uint32_t>(v));
+  if (end_ - pos_ < 4) fail("truncated record");
+  const auto v = static_cast<std::uint32_t>(get(bytes_, pos_, 4));
+  pos_ += 4;
+  return std::bit_cast<float>(v);
 }
 
 std::string RecordReader::str() {

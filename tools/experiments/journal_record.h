@@ -1,7 +1,7 @@
 // Binary records of a run journal (tools/experiments/sweep_journal.h, regress_journal.h): a
-// fixed 8-byte magic, little-endian fields (integers, doubles and floats by their bit
-// patterns, so a value read back is the value written, NaN included; strings as length and
-// bytes, so any byte sequence survives) and a trailing 64-bit FNV-1a checksum of everything
+// fixed 8-byte magic, little-endian fields (8-byte integers and doubles, 4-byte floats, by
+// their bit patterns, so a value read back is the value written, NaN included; strings as length
+// and bytes, so any byte sequence survives) and a trailing 64-bit FNV-1a checksum of everything
 // before it. A record is written whole with writeFileAtomically; the checksum catches a file
 // damaged afterwards.
 #pragma once

@@ -16,7 +16,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr char kCellMagic[] = "UTMSWC01";
+constexpr char kCellMagic[] = "UTMSWC02";  // 02: 4-byte floats
 constexpr char kParametersFile[] = "parameters";
 constexpr char kCellExtension[] = ".cell";
 // Decisions per run are bounded by xai_samples; obs sizes by the feature schemas.
