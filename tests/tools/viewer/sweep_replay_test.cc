@@ -1,6 +1,7 @@
 #include "tools/viewer/sweep_replay.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -35,7 +36,10 @@ class SweepReplayTest : public ::testing::Test {
     c.interceptors = policy::InterceptorMode::kPursuit;
     c.xai_samples = 0;
     result_ = new experiments::SweepResult(experiments::runSweep(c));
-    dir_ = new fs::path(fs::temp_directory_path() / "utm_sweep_replay_test");
+    // One folder per process: ctest -j runs this suite's tests as concurrent processes, and
+    // each one's TearDownTestSuite removes its folder.
+    dir_ = new fs::path(fs::temp_directory_path() /
+                        ("utm_sweep_replay_test_" + std::to_string(getpid())));
     fs::create_directories(*dir_);
     std::ofstream(*dir_ / "sweep.json") << experiments::sweepJson(*result_).dump();
   }
