@@ -34,7 +34,7 @@ int runRobust(EvaluateOptions& o) {
   if (c.adversaries.empty()) c.adversaries = experiments::robustPopulation(o.config.policy_dir);
   std::vector<experiments::RobustRow> rows;
   try {
-    const auto modes = 1 + (c.sampled ? 1 : 0) + (c.reference ? 1 : 0);
+    const auto modes = 1 + (c.sampled ? 1 : 0) + (c.reference ? 1 : 0) + (c.clairvoyant ? 1 : 0);
     const auto total = static_cast<long>((c.pursuit_leads.size() + c.adversaries.size()) * modes);
     ProgressBar bar(std::max(1L, total), "robust");
     rows = experiments::runRobustProtocol(c, [&](int done, int) { bar.update(done); });
@@ -195,6 +195,10 @@ void addEvaluateCommand(CLI::App& app, int& exit_code) {
       ->capture_default_str();
   cmd->add_flag("!--no-reference", o->robust.reference,
                 "Skip the reference evader's rows (robust)");
+  cmd->add_flag("!--no-sampled", o->robust.sampled, "Skip the sampled Hero's rows (robust)");
+  cmd->add_flag("--clairvoyant", o->robust.clairvoyant,
+                "Add the clairvoyant planner's rows (robust; it simulates the opponents' real "
+                "controllers: an upper reference, slow)");
   cmd->add_option("--adversary", o->robust.adversaries,
                   "Trained opponents (robust; default: <policy-dir>/robust/adversary_r*.ckpt)");
   cmd->add_option("--seed", c.seed, "Base seed (paper)")->capture_default_str();

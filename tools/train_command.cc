@@ -7,6 +7,7 @@
 #include <memory>
 #include <string>
 
+#include "scenarios/scenario_error.h"
 #include "tools/commands.h"
 #include "tools/progress.h"
 #include "tools/provenance.h"
@@ -22,7 +23,10 @@ struct TrainCliOptions {
   std::string phase;
   bool curriculum = false;
   bool robust = false;
+  bool distill = false;  // --distill: only the robust curriculum's expert iterations
   int rounds = 3;
+  int distill_iterations = training::RobustPlan{}.distill_iterations;
+  int distill_episodes = training::RobustPlan{}.distill_episodes;
   double entropy = 0.01;
   double paper_fraction = training::RobustPlan{}.paper_fraction;
   int clone_episodes = 2000;
@@ -76,11 +80,17 @@ int runFleetTrain(const TrainCliOptions& o, const std::string& command_line) {
 }
 
 int runTrain(const TrainCliOptions& o, const std::string& command_line) {
-  if (static_cast<int>(o.curriculum) + static_cast<int>(o.robust) + (o.phase.empty() ? 0 : 1) !=
+  if (static_cast<int>(o.curriculum) + static_cast<int>(o.robust) + static_cast<int>(o.distill) +
+          (o.phase.empty() ? 0 : 1) !=
       1) {
-    std::cerr
-        << "utm train: give exactly one of --phase {1,2,s1,s2,corridor,fleet}, --curriculum or "
-           "--robust\n";
+    std::cerr << "utm train: give exactly one of --phase {1,2,s1,s2,corridor,fleet}, --curriculum, "
+                 "--robust or --distill\n";
+    return kExitBadInput;
+  }
+  if (o.distill_iterations < 0 || o.distill_episodes < 1 ||
+      (o.distill && o.distill_iterations < 1)) {
+    std::cerr << "utm train: --distill-iterations must be >= 0 (>= 1 with --distill) and "
+                 "--distill-episodes >= 1\n";
     return kExitBadInput;
   }
   if (o.rounds < 1) {
@@ -91,7 +101,7 @@ int runTrain(const TrainCliOptions& o, const std::string& command_line) {
   std::vector<training::PhaseSpec> specs =
       training::stockCurriculum(o.scenario_dir, o.policy_dir, o.episode_scale);
   training::RobustPlan plan;
-  if (o.robust) {
+  if (o.robust || o.distill) {
     plan.scenario_file = o.robust_scenario;
     plan.policy_dir = o.policy_dir;
     plan.rounds = o.rounds;
@@ -108,6 +118,8 @@ int runTrain(const TrainCliOptions& o, const std::string& command_line) {
     plan.exploiter_hero_episodes = o.exploiter_hero_episodes;
     plan.exploiter_file = o.scenario_dir + "/phase2.pbtxt";
     plan.paper_adversary = o.paper_adversary;
+    plan.distill_iterations = o.distill_iterations;
+    plan.distill_episodes = o.distill_episodes;
     if (o.paper_adversary == TrainCliOptions{}.paper_adversary) {
       plan.paper_adversary = o.policy_dir + "/adversary_phase2.ckpt";
       if (!std::filesystem::exists(plan.paper_adversary)) {
@@ -127,7 +139,7 @@ int runTrain(const TrainCliOptions& o, const std::string& command_line) {
     plan.adversary_episodes = scaled(plan.adversary_episodes);
     plan.exploiter_episodes = scaled(plan.exploiter_episodes);
     plan.exploiter_hero_episodes = scaled(plan.exploiter_hero_episodes);
-    specs = training::robustCurriculum(plan);
+    specs = o.distill ? std::vector<training::PhaseSpec>{} : training::robustCurriculum(plan);
   } else if (o.phase == "corridor") {
     specs = {training::corridorPhase(o.corridor, o.policy_dir, o.episode_scale)};
   } else if (!o.curriculum && !o.robust) {
@@ -190,13 +202,39 @@ int runTrain(const TrainCliOptions& o, const std::string& command_line) {
       return kExitFailure;
     }
   }
-  if (o.robust) {
+  if (plan.distill_iterations > 0 && (o.robust || o.distill)) {
+    try {
+      std::cout << fmt::format(
+          "distilling the clairvoyant planner into the Hero: {} iterations "
+          "x {} episodes...\n",
+          plan.distill_iterations, plan.distill_episodes);
+      const training::DistillResult r = training::distillRound(
+          plan, o.seed, command_line, gitCommit(), [](int i, const training::DistillIteration& f) {
+            std::cout << fmt::format(
+                             "distill {:>2}  : Hero goal {:.1f}%, collision {:.1f}%; {} decisions, "
+                             "{} relabelled; label agreement {:.1f}% -> {:.1f}%; {:.1f} s\n",
+                             i + 1, 100 * f.hero_goal_rate, 100 * f.hero_collision_rate,
+                             f.decisions, f.relabelled, 100 * f.accuracy_before, 100 * f.accuracy,
+                             f.seconds)
+                      << std::flush;
+          });
+      std::cout << fmt::format("distilled in {:.1f} s  -> {}\n", r.seconds,
+                               training::robustDistilledPath(plan));
+    } catch (const scenario::ScenarioError& e) {
+      std::cerr << e.what() << "\n";
+      return kExitBadInput;
+    } catch (const std::exception& e) {
+      std::cerr << "utm train: distill: " << e.what() << "\n";
+      return kExitFailure;
+    }
+  }
+  if (o.robust || o.distill) {
     const auto copy = [](const std::string& from, const std::string& to) {
       std::filesystem::copy_file(from, to, std::filesystem::copy_options::overwrite_existing);
       std::cout << fmt::format("{} -> {}\n", from, to);
     };
     copy(training::lastRoundHero(plan), training::robustHeroPath(plan));
-    copy(training::lastRoundAdversary(plan), training::robustAdversaryPath(plan));
+    if (o.robust) copy(training::lastRoundAdversary(plan), training::robustAdversaryPath(plan));
   }
   return kExitOk;
 }
@@ -215,6 +253,16 @@ void addTrainCommand(CLI::App& app, int& exit_code) {
   cmd->add_flag("--robust", o->robust,
                 "Train the robust curriculum: a Hero on generated encounters with the ego-centric "
                 "observation, then adversarial rounds (docs/robust.md)");
+  cmd->add_flag("--distill", o->distill,
+                "Only the robust curriculum's expert iterations (--distill-iterations), from the "
+                "last round's Hero and Adversaries in <policy-dir>/robust");
+  cmd->add_option("--distill-iterations", o->distill_iterations,
+                  "--robust / --distill: expert iterations after the last round: the clairvoyant "
+                  "planner labels the Hero's decisions, the Hero is fitted to them (0 = none)")
+      ->capture_default_str();
+  cmd->add_option("--distill-episodes", o->distill_episodes,
+                  "--robust / --distill: Hero episodes per expert iteration")
+      ->capture_default_str();
   cmd->add_option("--rounds", o->rounds, "--robust: adversarial rounds after round 0")
       ->capture_default_str();
   cmd->add_option("--clone-episodes", o->clone_episodes,

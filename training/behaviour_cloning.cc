@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cmath>
 #include <memory>
-#include <random>
 #include <stdexcept>
 
 #include "policy/episode_runner.h"
@@ -13,7 +12,7 @@
 #include "scenarios/encounter_generator.h"
 #include "scenarios/loader.h"
 #include "scenarios/world_builder.h"
-#include "training/adam.h"
+#include "training/cross_entropy_fit.h"
 #include "utm/actions.h"
 #include "utm/rng.h"
 
@@ -110,46 +109,13 @@ CloneResult cloneReferenceEvader(const CloneSpec& spec) {
       policy::Mlp<float>::orthogonal(sizes, std::sqrt(2.0), 0.01, deriveSeed(spec.seed, 1));
   policy::Mlp<float> value =
       policy::Mlp<float>::orthogonal(value_sizes, std::sqrt(2.0), 1.0, deriveSeed(spec.seed, 2));
-  Adam adam(student.numParams());
-  std::vector<float> grad(student.numParams());
-  policy::Mlp<float>::BatchCache cache;
-  std::vector<Eigen::Index> order(static_cast<std::size_t>(n));
-  for (Eigen::Index j = 0; j < n; ++j) order[j] = j;
-  std::mt19937_64 gen(deriveSeed(spec.seed, 3));
-  const auto mb = static_cast<Eigen::Index>(spec.minibatch);
-  Eigen::MatrixXf batch, dlogits;
-  for (int epoch = 0; epoch < spec.epochs; ++epoch) {
-    for (Eigen::Index i = n - 1; i > 0; --i) {
-      std::swap(order[i], order[gen() % static_cast<std::uint64_t>(i + 1)]);
-    }
-    for (Eigen::Index start = 0; start < n; start += mb) {
-      const Eigen::Index b = std::min(mb, n - start);
-      batch.resize(dim, b);
-      for (Eigen::Index j = 0; j < b; ++j) batch.col(j) = x.col(order[start + j]);
-      const Eigen::MatrixXf& logits = student.forwardBatch(batch, cache);
-      dlogits.resize(kNumActions, b);
-      for (Eigen::Index j = 0; j < b; ++j) {
-        const Eigen::VectorXf z = logits.col(j).array() - logits.col(j).maxCoeff();
-        const Eigen::VectorXf p = z.array().exp() / z.array().exp().sum();
-        dlogits.col(j) = p / static_cast<float>(b);
-        dlogits(labels[order[start + j]], j) -= 1.0f / static_cast<float>(b);
-      }
-      std::fill(grad.begin(), grad.end(), 0.0f);
-      student.backward(cache, dlogits, grad);
-      adam.step(student.params(), grad, static_cast<float>(spec.learning_rate));
-    }
-  }
-  long agree = 0;
-  for (Eigen::Index start = 0; start < n; start += 4096) {
-    const Eigen::Index b = std::min<Eigen::Index>(4096, n - start);
-    const Eigen::MatrixXf& logits = student.forwardBatch(x.middleCols(start, b), cache);
-    for (Eigen::Index j = 0; j < b; ++j) {
-      Eigen::Index best = 0;
-      logits.col(j).maxCoeff(&best);
-      agree += best == labels[start + j];
-    }
-  }
-  result.accuracy = n > 0 ? static_cast<double>(agree) / n : 0.0;
+  CrossEntropyFit fit;
+  fit.epochs = spec.epochs;
+  fit.minibatch = spec.minibatch;
+  fit.learning_rate = spec.learning_rate;
+  fit.seed = deriveSeed(spec.seed, 3);
+  fitCrossEntropy(student, x, oneHot(labels, kNumActions), fit);
+  result.accuracy = greedyAgreement(student, x, labels);
 
   policy::Checkpoint& ck = result.checkpoint;
   ck.role = policy::PolicyRole::kHero;

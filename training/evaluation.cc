@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "policy/checkpoint.h"
+#include "policy/clairvoyant_planner.h"
 #include "policy/controller_factory.h"
 #include "policy/episode_runner.h"
 #include "policy/policy_controller.h"
@@ -29,7 +30,7 @@ policy::EpisodeStats evaluate(const EvalSpec& spec) {
         std::make_unique<policy::Checkpoint>(policy::loadCheckpoint(spec.adversary_checkpoint));
   }
   for (int i = 0; i < world.size(); ++i) {
-    if (spec.reference_hero && i == world.hero) {
+    if (spec.hero_stand_in == HeroStandIn::kReferenceEvader && i == world.hero) {
       controllers[i] = std::make_unique<policy::ReferenceEvader>();
     } else if (world.agents[i].role != Role::kAdversary) {
       controllers[i] = std::make_unique<policy::PolicyController>(hero, spec.greedy);
@@ -44,6 +45,11 @@ policy::EpisodeStats evaluate(const EvalSpec& spec) {
     encounters = std::make_unique<scenario::EncounterGenerator>(s, world, spec.scenario_file);
   }
   auto raw = policy::rawPointers(controllers);
+  if (spec.hero_stand_in == HeroStandIn::kClairvoyant && world.hero >= 0) {
+    // The planner's base policy is the Hero's checkpoint controller, kept alive beside it.
+    controllers.push_back(std::make_unique<policy::ClairvoyantPlanner>(raw));
+    raw[world.hero] = controllers.back().get();
+  }
   if (spec.hero_controller != nullptr) raw[world.hero] = spec.hero_controller;
   policy::EpisodeStats stats;
   for (int k = 0; k < spec.episodes; ++k) {

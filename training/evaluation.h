@@ -14,6 +14,15 @@
 
 namespace utm::training {
 
+/// A non-learned Hero that can take the checkpoint's place in an evaluation.
+enum class HeroStandIn {
+  kPolicy,           ///< none: the Hero flies hero_checkpoint
+  kReferenceEvader,  ///< the worst-case reference evader (policy/reference_evader.h), defaults
+  kClairvoyant,      ///< the clairvoyant planner (policy/clairvoyant_planner.h), defaults, on
+                     ///< hero_checkpoint as its base policy: it simulates the drones' real
+                     ///< controllers
+};
+
 /// One evaluation setting.
 struct EvalSpec {
   std::string scenario_file;         ///< stock scenario of the setting
@@ -25,11 +34,10 @@ struct EvalSpec {
   /// When set (and adversary_checkpoint is empty), the Adversary flies the scripted pursuit
   /// with this lead time [s] instead of the scenario's own controller.
   std::optional<double> pursuit_lead_s;
-  /// The Hero (not the Friend) flies the reference evader (policy/reference_evader.h) with its
-  /// default parameters instead of hero_checkpoint: the yardstick row of a table.
-  bool reference_hero = false;
-  /// When non-null, flies the Hero (not the Friend) instead of hero_checkpoint or the
-  /// reference evader. Not owned; must outlive evaluate(). Lets a caller record decisions.
+  /// Who flies the Hero (not the Friend): hero_checkpoint, or a yardstick row of a table.
+  HeroStandIn hero_stand_in = HeroStandIn::kPolicy;
+  /// When non-null, flies the Hero (not the Friend) instead of hero_checkpoint or a stand-in.
+  /// Not owned; must outlive evaluate(). Lets a caller record decisions.
   policy::Controller* hero_controller = nullptr;
   /// Called with the episode index k (0-based) before episode k is flown.
   std::function<void(int)> on_episode;

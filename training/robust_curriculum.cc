@@ -244,9 +244,55 @@ std::string robustAdversaryPath(const RobustPlan& plan) {
   return plan.policy_dir + "/adversary_robust.ckpt";
 }
 
-std::string lastRoundHero(const RobustPlan& plan) {
+namespace {
+
+std::string undistilledHero(const RobustPlan& plan) {
   return plan.exploiter_rounds > 0 ? exploiterHeroPath(plan, plan.exploiter_rounds)
                                    : roundPath(plan, "hero", plan.rounds);
+}
+
+}  // namespace
+
+std::string lastRoundHero(const RobustPlan& plan) {
+  return plan.distill_iterations > 0 ? robustDistilledPath(plan) : undistilledHero(plan);
+}
+
+std::vector<std::string> robustRoundAdversaries(const RobustPlan& plan) {
+  std::vector<std::string> out;
+  for (int k = 1; k <= plan.rounds; ++k) {
+    out.push_back(roundPath(plan, "adversary", k));
+    if (plan.paper_layout_adversaries) out.push_back(roundPath(plan, "adversary_paper", k));
+  }
+  return out;
+}
+
+std::string robustDistilledPath(const RobustPlan& plan) {
+  return plan.policy_dir + "/robust/hero_distilled.ckpt";
+}
+
+DistillResult distillRound(const RobustPlan& plan, std::uint64_t seed,
+                           const std::string& command_line, const std::string& git_commit,
+                           const std::function<void(int, const DistillIteration&)>& on_iteration) {
+  DistillSpec spec;
+  spec.scenario_file = plan.scenario_file;
+  spec.hero_checkpoint = undistilledHero(plan);
+  spec.pursuit_leads = plan.pursuit_leads;
+  spec.adversaries = robustRoundAdversaries(plan);
+  spec.iterations = plan.distill_iterations;
+  spec.episodes = plan.distill_episodes;
+  spec.seed = seed;
+  DistillResult r = distillClairvoyant(spec, on_iteration);
+  policy::Provenance& prov = r.checkpoint.provenance;
+  prov.command_line = command_line;
+  prov.git_commit = git_commit;
+  prov.rounds.push_back(fmt::format(
+      "round D: {} from {}, {} expert iterations x {} episodes, clairvoyant planner (depth {}, "
+      "{}-step macros) labelling vs {} and {} trained adversaries",
+      std::filesystem::path(robustDistilledPath(plan)).stem().string(),
+      std::filesystem::path(spec.hero_checkpoint).stem().string(), spec.iterations, spec.episodes,
+      spec.teacher.depth, spec.teacher.macro_steps, leads(plan), spec.adversaries.size()));
+  policy::saveCheckpoint(robustDistilledPath(plan), r.checkpoint);
+  return r;
 }
 
 std::string lastRoundAdversary(const RobustPlan& plan) {

@@ -9,6 +9,10 @@
 //             the Hero of round k-1 is fine-tuned against the population of every Adversary so
 //             far plus the scripted pursuers (fictitious play: each episode draws one opponent).
 //
+//   round D   (distill_iterations > 0, last) expert iterations: the clairvoyant planner labels
+//             the last Hero's decisions and the Hero is fitted to them
+//             (training/clairvoyant_distillation.h).
+//
 //   round Hj  (j = 1..exploiter_rounds, after the adversarial rounds) exploiter rounds, the
 //             league's "exploiters": `exploiters_per_round` fresh Adversaries train from scratch
 //             against the frozen current Hero on the paper's own encounter (Phase 2), the way
@@ -25,10 +29,12 @@
 // Each Hero checkpoint lists the rounds before it in Provenance::rounds.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "training/behaviour_cloning.h"
+#include "training/clairvoyant_distillation.h"
 #include "training/curriculum.h"
 
 namespace utm::training {
@@ -74,6 +80,11 @@ struct RobustPlan {
   double exploiter_fraction = 0.5;
   /// The paper's Phase 2 Adversary, also flown in those episodes ("" = none).
   std::string paper_adversary;
+  /// Expert iterations after the last round (training/clairvoyant_distillation.h): the
+  /// clairvoyant planner labels the last Hero's decisions against the scripted pursuers and every
+  /// round's Adversaries, and the Hero is fitted to the labels; 0 = none.
+  int distill_iterations = 0;
+  int distill_episodes = 1200;  ///< Hero episodes per expert iteration, >= 1
 };
 
 /// The phases of `plan` in training order (their rounds provenance filled in as they will be
@@ -89,12 +100,27 @@ std::string robustClonePath(const RobustPlan& plan);
 CloneResult cloneRound0(const RobustPlan& plan, std::uint64_t seed, const std::string& command_line,
                         const std::string& git_commit);
 
+/// The trained opponents of rounds 1..rounds of `plan` (both kinds when
+/// paper_layout_adversaries), in training order.
+std::vector<std::string> robustRoundAdversaries(const RobustPlan& plan);
+
+/// Path of the distilled Hero (distill_iterations > 0).
+std::string robustDistilledPath(const RobustPlan& plan);
+
+/// The expert iterations: distils lastRoundHero(plan) against the scripted pursuers and
+/// robustRoundAdversaries(plan) (seed `seed`) and saves it to robustDistilledPath(plan), its
+/// provenance the last Hero's rounds plus one line. Run after the phases of
+/// robustCurriculum(plan) when distill_iterations > 0.
+DistillResult distillRound(const RobustPlan& plan, std::uint64_t seed,
+                           const std::string& command_line, const std::string& git_commit,
+                           const std::function<void(int, const DistillIteration&)>& on_iteration);
+
 /// Path of the final Hero / Adversary of `plan` (where `utm train --robust` copies them).
 std::string robustHeroPath(const RobustPlan& plan);
 std::string robustAdversaryPath(const RobustPlan& plan);
 
-/// Checkpoints of the last Hero and of the last adversarial round's Adversary of `plan` (what
-/// robustHeroPath / robustAdversaryPath receive).
+/// Checkpoints of the last Hero (the distilled one when distill_iterations > 0) and of the last
+/// adversarial round's Adversary of `plan` (what robustHeroPath / robustAdversaryPath receive).
 std::string lastRoundHero(const RobustPlan& plan);
 std::string lastRoundAdversary(const RobustPlan& plan);
 

@@ -57,22 +57,27 @@ std::vector<RobustRow> runRobustProtocol(const RobustConfig& c,
                                          const std::function<void(int, int)>& on_row) {
   if (c.episodes < 1) throw std::invalid_argument("robust protocol: episodes must be >= 1");
   const std::vector<RobustOpponent> opponents = robustOpponents(c);
-  // Modes: 0 greedy Hero, 1 sampled Hero, 2 reference evader.
+  // Modes: 0 greedy Hero, 1 sampled Hero, 2 reference evader, 3 clairvoyant planner.
   std::vector<int> modes = {0};
   if (c.sampled) modes.push_back(1);
   if (c.reference) modes.push_back(2);
+  if (c.clairvoyant) modes.push_back(3);
   const int total = static_cast<int>(opponents.size() * modes.size());
-  static constexpr const char* kSuffix[] = {"", "_sampled", ""};
-  static constexpr const char* kPrefix[] = {"", "", "reference_"};
-  static constexpr const char* kLabel[] = {"", " (sampled Hero)", " vs reference evader"};
+  static constexpr const char* kSuffix[] = {"", "_sampled", "", ""};
+  static constexpr const char* kPrefix[] = {"", "", "reference_", "clairvoyant_"};
+  static constexpr const char* kLabel[] = {"", " (sampled Hero)", " vs reference evader",
+                                           " vs clairvoyant planner"};
+  static constexpr training::HeroStandIn kStandIn[] = {
+      training::HeroStandIn::kPolicy, training::HeroStandIn::kPolicy,
+      training::HeroStandIn::kReferenceEvader, training::HeroStandIn::kClairvoyant};
   std::vector<RobustRow> rows;
-  policy::EpisodeStats pooled[3];
+  policy::EpisodeStats pooled[4];
   int done = 0;
   for (const int m : modes) {
     const bool greedy = m != 1;
     for (const RobustOpponent& o : opponents) {
       training::EvalSpec spec = robustEvalSpec(c, o, greedy);
-      spec.reference_hero = m == 2;
+      spec.hero_stand_in = kStandIn[m];
       const policy::EpisodeStats s = training::evaluate(spec);
       pooled[m].merge(s);
       rows.push_back(robustRow(kPrefix[m] + o.key + kSuffix[m], o.label + kLabel[m], s));

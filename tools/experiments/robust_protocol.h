@@ -26,6 +26,9 @@ struct RobustConfig {
   std::uint64_t seed = 7'000'001;  ///< base of the held-out seeds (deriveSeed(seed, k))
   bool sampled = true;             ///< also run with sampled Hero actions
   bool reference = true;           ///< also fly the reference evader as the Hero (its own rows)
+  /// Also fly the clairvoyant planner (policy/clairvoyant_planner.h) as the Hero, greedy
+  /// opponents (its own rows; slow: about 1,000x the policy's cost per decision in a threat).
+  bool clairvoyant = false;
 };
 
 /// Rates of one row with their intervals.
@@ -56,7 +59,8 @@ training::EvalSpec robustEvalSpec(const RobustConfig& config, const RobustOppone
 std::vector<std::string> robustPopulation(const std::string& policy_dir);
 
 /// Runs every (opponent, action mode) row, the reference evader's rows (key
-/// "reference_<opponent>"), then the pooled rows. `on_row(done, total)`.
+/// "reference_<opponent>"), the clairvoyant planner's ("clairvoyant_<opponent>"), then the
+/// pooled rows. `on_row(done, total)`.
 std::vector<RobustRow> runRobustProtocol(const RobustConfig& config,
                                          const std::function<void(int, int)>& on_row = {});
 

@@ -1,0 +1,89 @@
+#include "policy/clairvoyant_planner.h"
+
+#include <gtest/gtest.h>
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "policy/episode_runner.h"
+#include "policy/scripted_controllers.h"
+#include "scenarios/loader.h"
+#include "scenarios/world_builder.h"
+
+namespace utm::policy {
+namespace {
+
+World stockWorld(const std::string& name) {
+  const std::string file = std::string(UTM_SOURCE_DIR) + "/scenarios/stock/" + name + ".pbtxt";
+  return scenario::buildWorld(scenario::loadScenario(file), file);
+}
+
+// Controllers for the template roles: `hero` for the Hero, the route follower for the Friend,
+// `adversary` for the Adversary.
+std::vector<Controller*> roles(const World& w, Controller* hero, Controller& friend_flyer,
+                               Controller& adversary) {
+  std::vector<Controller*> c;
+  for (const AgentSpec& a : w.agents) {
+    c.push_back(a.role == Role::kHero     ? hero
+                : a.role == Role::kFriend ? &friend_flyer
+                                          : &adversary);
+  }
+  return c;
+}
+
+// Goal > timeout > collision.
+int rank(EpisodeStatus s) {
+  return s == EpisodeStatus::kGoalReached ? 2 : s == EpisodeStatus::kTimeout ? 1 : 0;
+}
+
+TEST(ClairvoyantPlannerTest, RejectsParametersOutOfRange) {
+  EXPECT_THROW(ClairvoyantPlanner({}, {.depth = 0}), std::invalid_argument);
+  EXPECT_THROW(ClairvoyantPlanner({}, {.depth = 4}), std::invalid_argument);
+  EXPECT_THROW(ClairvoyantPlanner({}, {.macro_steps = 0}), std::invalid_argument);
+  EXPECT_THROW(ClairvoyantPlanner({}, {.macro_steps = 51}), std::invalid_argument);
+  EXPECT_NO_THROW(ClairvoyantPlanner({}, {.depth = 3, .macro_steps = 50}));
+}
+
+// Without an adversary the base policy (the route follower) reaches the goal by itself, so the
+// planner flies it action for action.
+TEST(ClairvoyantPlannerTest, FliesTheBasePolicyWhereItAlreadyWins) {
+  const World w = stockWorld("phase1");
+  ASSERT_LT(w.adversary, 0);
+  RouteFollower follower;
+  ClairvoyantPlanner planner(std::vector<Controller*>(w.size(), &follower));
+  std::vector<Controller*> c(w.size(), &follower);
+  c[w.hero] = &planner;
+  const EpisodeSummary planned = runEpisode(w, c, 3);
+  const EpisodeSummary followed = runEpisode(w, std::vector<Controller*>(w.size(), &follower), 3);
+  EXPECT_EQ(planned.outcome, EpisodeStatus::kGoalReached);
+  EXPECT_EQ(planned.steps, followed.steps);
+  EXPECT_EQ(planned.hero_flown, followed.hero_flown);
+}
+
+// The rollout property: against the deterministic pursuit, in the paper's Scenario 1, the
+// route follower collides in every episode; the planner on the route follower never ends an
+// episode worse than its base policy and wins most of them.
+TEST(ClairvoyantPlannerTest, NeverEndsWorseThanItsBasePolicyAndBeatsThePursuit) {
+  const World w = stockWorld("scenario1");
+  ASSERT_GE(w.adversary, 0);
+  RouteFollower follower;
+  PursuitInterceptor pursuit(0.5);
+  const std::vector<Controller*> base = roles(w, &follower, follower, pursuit);
+  ClairvoyantPlanner planner(base);
+  const std::vector<Controller*> planned = roles(w, &planner, follower, pursuit);
+  int goals = 0;
+  const int episodes = 6;
+  for (int k = 0; k < episodes; ++k) {
+    const std::uint64_t seed = 100 + k;
+    const EpisodeSummary b = runEpisode(w, base, seed);
+    const EpisodeSummary p = runEpisode(w, planned, seed);
+    EXPECT_EQ(b.outcome, EpisodeStatus::kCollision) << "seed " << seed;
+    EXPECT_GE(rank(p.outcome), rank(b.outcome)) << "seed " << seed;
+    goals += p.outcome == EpisodeStatus::kGoalReached;
+  }
+  EXPECT_GE(goals, episodes - 1);
+}
+
+}  // namespace
+}  // namespace utm::policy
