@@ -27,6 +27,7 @@ struct TrainCliOptions {
   int rounds = 3;
   int distill_iterations = training::RobustPlan{}.distill_iterations;
   int distill_episodes = training::RobustPlan{}.distill_episodes;
+  int distill_blame_window = training::RobustPlan{}.distill_blame_window;
   double entropy = 0.01;
   double paper_fraction = training::RobustPlan{}.paper_fraction;
   int clone_episodes = 2000;
@@ -87,10 +88,10 @@ int runTrain(const TrainCliOptions& o, const std::string& command_line) {
                  "--robust or --distill\n";
     return kExitBadInput;
   }
-  if (o.distill_iterations < 0 || o.distill_episodes < 1 ||
+  if (o.distill_iterations < 0 || o.distill_episodes < 1 || o.distill_blame_window < 1 ||
       (o.distill && o.distill_iterations < 1)) {
-    std::cerr << "utm train: --distill-iterations must be >= 0 (>= 1 with --distill) and "
-                 "--distill-episodes >= 1\n";
+    std::cerr << "utm train: --distill-iterations must be >= 0 (>= 1 with --distill), "
+                 "--distill-episodes and --distill-blame-window >= 1\n";
     return kExitBadInput;
   }
   if (o.rounds < 1) {
@@ -120,6 +121,7 @@ int runTrain(const TrainCliOptions& o, const std::string& command_line) {
     plan.paper_adversary = o.paper_adversary;
     plan.distill_iterations = o.distill_iterations;
     plan.distill_episodes = o.distill_episodes;
+    plan.distill_blame_window = o.distill_blame_window;
     if (o.paper_adversary == TrainCliOptions{}.paper_adversary) {
       plan.paper_adversary = o.policy_dir + "/adversary_phase2.ckpt";
       if (!std::filesystem::exists(plan.paper_adversary)) {
@@ -262,6 +264,10 @@ void addTrainCommand(CLI::App& app, int& exit_code) {
       ->capture_default_str();
   cmd->add_option("--distill-episodes", o->distill_episodes,
                   "--robust / --distill: Hero episodes per expert iteration")
+      ->capture_default_str();
+  cmd->add_option("--distill-blame-window", o->distill_blame_window,
+                  "--robust / --distill: relabel a decision only when the Hero's own future "
+                  "collides within this many steps")
       ->capture_default_str();
   cmd->add_option("--rounds", o->rounds, "--robust: adversarial rounds after round 0")
       ->capture_default_str();

@@ -280,6 +280,7 @@ DistillResult distillRound(const RobustPlan& plan, std::uint64_t seed,
   spec.adversaries = robustRoundAdversaries(plan);
   spec.iterations = plan.distill_iterations;
   spec.episodes = plan.distill_episodes;
+  spec.blame_window_steps = plan.distill_blame_window;
   spec.seed = seed;
   DistillResult r = distillClairvoyant(spec, on_iteration);
   policy::Provenance& prov = r.checkpoint.provenance;
@@ -287,10 +288,11 @@ DistillResult distillRound(const RobustPlan& plan, std::uint64_t seed,
   prov.git_commit = git_commit;
   prov.rounds.push_back(fmt::format(
       "round D: {} from {}, {} expert iterations x {} episodes, clairvoyant planner (depth {}, "
-      "{}-step macros) labelling vs {} and {} trained adversaries",
+      "{}-step macros, blame window {} steps) labelling vs {} and {} trained adversaries",
       std::filesystem::path(robustDistilledPath(plan)).stem().string(),
       std::filesystem::path(spec.hero_checkpoint).stem().string(), spec.iterations, spec.episodes,
-      spec.teacher.depth, spec.teacher.macro_steps, leads(plan), spec.adversaries.size()));
+      spec.teacher.depth, spec.teacher.macro_steps, spec.blame_window_steps, leads(plan),
+      spec.adversaries.size()));
   policy::saveCheckpoint(robustDistilledPath(plan), r.checkpoint);
   return r;
 }

@@ -85,6 +85,8 @@ struct RobustPlan {
   /// round's Adversaries, and the Hero is fitted to the labels; 0 = none.
   int distill_iterations = 0;
   int distill_episodes = 1200;  ///< Hero episodes per expert iteration, >= 1
+  /// DistillSpec::blame_window_steps of the expert iterations, >= 1.
+  int distill_blame_window = DistillSpec{}.blame_window_steps;
 };
 
 /// The phases of `plan` in training order (their rounds provenance filled in as they will be

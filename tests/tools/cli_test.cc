@@ -276,6 +276,18 @@ TEST_F(CliTest, RunOnABadFileExitsTwoAndWritesNothing) {
   EXPECT_TRUE(r.out.empty()) << r.out;
 }
 
+TEST_F(CliTest, TrainDistillRejectsBadSettingsAndWritesNothing) {
+  for (const char* args : {"--distill --distill-iterations 0", "--distill --distill-episodes 0",
+                           "--distill --distill-iterations 1 --distill-blame-window 0",
+                           "--distill --robust --distill-iterations 1"}) {
+    const Result r = utm(std::string("train ") + args + " --policy-dir " + quote(dir_.string()));
+    EXPECT_EQ(r.exit_code, 2) << args;
+    EXPECT_FALSE(r.err.empty()) << args;
+  }
+  EXPECT_FALSE(fs::exists(path("hero_robust.ckpt")));
+  EXPECT_FALSE(fs::exists(path("robust")));
+}
+
 TEST_F(CliTest, RunOnAMissingFileExitsTwo) {
   const fs::path fcd = path("never.xml");
   const Result r =
