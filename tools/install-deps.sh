@@ -15,7 +15,7 @@ packages=(
   python3-matplotlib
   pybind11-dev python3-dev python3-numpy python3-pytest
   clang libclang-rt-14-dev
-  nodejs npm chromium
+  nodejs chromium
 )
 
 missing=()
@@ -33,6 +33,17 @@ else
   echo "install-deps: installing ${missing[*]}"
   $SUDO apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq "${missing[@]}"
+fi
+
+# npm: Debian's `npm` package on a plain Debian 12, but NodeSource's `nodejs` (installed on some
+# machines instead of Debian's) ships npm itself and conflicts with Debian's npm package, so the
+# package is installed only when the command is missing.
+if ! command -v npm >/dev/null 2>&1; then
+  SUDO=""
+  if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+  echo "install-deps: installing npm"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq npm
 fi
 
 # The viewer's JavaScript dependencies (three.js, esbuild) from the npm registry, exactly as
