@@ -32,9 +32,20 @@ std::string vecText(const Vec3& v) {
 
 // Voxel index range [first, last] of voxels [i*res, (i+1)*res] whose open interior overlaps the
 // open interval (lo, hi).
+// Indices are clamped to +-2^52 before the conversion (an unbounded or non-finite extent, e.g.
+// of a damaged OctoMap file, clips to the airspace instead of overflowing); a NaN bound gives an
+// empty range.
 void voxelRange(double lo, double hi, double res, long& first, long& last) {
-  first = static_cast<long>(std::floor(lo / res + kSnap));
-  last = static_cast<long>(std::ceil(hi / res - kSnap)) - 1;
+  constexpr double kMaxIndex = 4503599627370496.0;  // 2^52
+  const double f = std::floor(lo / res + kSnap);
+  const double l = std::ceil(hi / res - kSnap);
+  if (std::isnan(f) || std::isnan(l)) {
+    first = 0;
+    last = -1;
+    return;
+  }
+  first = static_cast<long>(std::clamp(f, -kMaxIndex, kMaxIndex));
+  last = static_cast<long>(std::clamp(l, -kMaxIndex, kMaxIndex)) - 1;
 }
 
 // Voxel index box of `b` clipped to the airspace grown by one voxel (as inserted); false when
