@@ -82,15 +82,16 @@ int ClairvoyantPlanner::stepsToCollision(double value) {
   return outcomeOf(value) == 0 ? static_cast<int>(value - kCollisionValue) : -1;
 }
 
-std::array<double, kNumActions> ClairvoyantPlanner::firstActionValues(const World& world,
-                                                                      const SimState& state,
-                                                                      int self, Rng& rng) {
-  std::array<double, kNumActions> values;
+ClairvoyantPlanner::Search ClairvoyantPlanner::firstActionValues(const World& world,
+                                                                 const SimState& state, int self,
+                                                                 Rng& rng) {
+  Search out;
+  std::array<double, kNumActions>& values = out.values;
   values.fill(-std::numeric_limits<double>::infinity());
   Rng copy = rng;
-  const int own = base(self).act(world, state, self, copy);
-  values[own] = rollout(world, state, self, rng, {});
-  if (outcomeOf(values[own]) == 2) return values;
+  out.base_action = base(self).act(world, state, self, copy);
+  values[out.base_action] = rollout(world, state, self, rng, {});
+  if (outcomeOf(values[out.base_action]) == 2) return out;
   int plans = 1;
   for (int d = 0; d < params_.depth; ++d) plans *= kNumActions;
   std::vector<int> plan(static_cast<std::size_t>(params_.depth));
@@ -102,15 +103,14 @@ std::array<double, kNumActions> ClairvoyantPlanner::firstActionValues(const Worl
     }
     values[plan[0]] = std::max(values[plan[0]], rollout(world, state, self, rng, plan));
   }
-  return values;
+  return out;
 }
 
 int ClairvoyantPlanner::act(const World& world, const SimState& state, int self, Rng& rng) {
-  const std::array<double, kNumActions> values = firstActionValues(world, state, self, rng);
-  Rng copy = rng;
-  int best = base(self).act(world, state, self, copy);
+  const Search search = firstActionValues(world, state, self, rng);
+  int best = search.base_action;
   for (int a = 0; a < kNumActions; ++a) {
-    if (values[a] > values[best]) best = a;
+    if (search.values[a] > search.values[best]) best = a;
   }
   return best;
 }

@@ -52,10 +52,16 @@ class ClairvoyantPlanner final : public Controller {
                               const ClairvoyantParams& params = {});
   int act(const World& world, const SimState& state, int self, Rng& rng) override;
 
-  /// Value of the best plan found for each first action (-infinity: not searched). The base
-  /// policy's own future is simulated first; when it reaches the goal nothing else is searched.
-  std::array<double, kNumActions> firstActionValues(const World& world, const SimState& state,
-                                                    int self, Rng& rng);
+  /// The search of one decision.
+  struct Search {
+    int base_action = 0;  ///< the base policy's action in this state
+    /// Value of the best plan found for each first action (-infinity: not searched).
+    std::array<double, kNumActions> values{};
+  };
+
+  /// The base policy's own future is simulated first; when it reaches the goal nothing else is
+  /// searched.
+  Search firstActionValues(const World& world, const SimState& state, int self, Rng& rng);
 
   /// Outcome of a plan value: 2 goal, 1 timeout, 0 collision, -1 not searched.
   static int outcomeOf(double value);

@@ -41,8 +41,10 @@ class Labeller final : public policy::Controller {
         targets_(targets),
         relabelled_(relabelled) {}
   int act(const World& w, const SimState& s, int self, Rng& rng) override {
-    const int own = student_.act(w, s, self, rng);
-    const std::array<double, kNumActions> values = teacher_.firstActionValues(w, s, self, rng);
+    // The planner's base policy is the student: its base action is the student's own.
+    const policy::ClairvoyantPlanner::Search search = teacher_.firstActionValues(w, s, self, rng);
+    const int own = search.base_action;
+    const std::array<double, kNumActions>& values = search.values;
     student_.observe(w, s, self, scratch_);
     const std::span<const float> lg = student_.actor().logits(scratch_);
     const std::vector<float> logits(lg.begin(), lg.end());
