@@ -313,6 +313,14 @@ void validateCheckpoint(const Checkpoint& ckpt) {
     }
     checkShieldParams(*ckpt.shield);
   }
+  if (ckpt.predictive_shield) {
+    if (ckpt.role != PolicyRole::kHero || ckpt.isSetNetwork()) {
+      invalid(origin, "a predictive shield needs a Hero MLP policy");
+    }
+    if (ckpt.shield)
+      invalid(origin, "a checkpoint carries an evasion or a predictive shield, not both");
+    checkPredictiveShieldParams(*ckpt.predictive_shield);
+  }
   if (ckpt.resume) {
     const auto check = [&](const AdamMoments& a, std::size_t n, const char* name) {
       if (a.m.size() != n || a.v.size() != n) {
@@ -369,6 +377,12 @@ std::string serializeCheckpoint(const Checkpoint& ckpt) {
     shield->set_safety_margin_m(ckpt.shield->search.safety_margin_m);
     shield->set_separation_weight(ckpt.shield->search.separation_weight);
     shield->set_slack(ckpt.shield->slack);
+  }
+  if (ckpt.predictive_shield) {
+    PredictiveShieldSettings* shield = payload.mutable_predictive_shield();
+    for (const double lead : ckpt.predictive_shield->pursuit_leads_s)
+      shield->add_pursuit_lead_s(lead);
+    shield->set_macro_steps(ckpt.predictive_shield->macro_steps);
   }
   prov->set_created_utc(ckpt.provenance.created_utc.empty() ? nowUtc()
                                                             : ckpt.provenance.created_utc);
@@ -497,6 +511,11 @@ Checkpoint parseCheckpoint(const std::string& bytes, const std::string& origin) 
     const EvasionShield& shield = payload.shield();
     ckpt.shield = EvasionShieldParams{
         {shield.depth(), shield.safety_margin_m(), shield.separation_weight()}, shield.slack()};
+  }
+  if (payload.has_predictive_shield()) {
+    const PredictiveShieldSettings& shield = payload.predictive_shield();
+    ckpt.predictive_shield = PredictiveShieldParams{
+        {shield.pursuit_lead_s().begin(), shield.pursuit_lead_s().end()}, shield.macro_steps()};
   }
   if (payload.has_resume()) {
     ResumeState r;

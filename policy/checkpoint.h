@@ -18,6 +18,7 @@
 #include "policy/intruder_set_net.h"
 #include "policy/mlp.h"
 #include "policy/normalizer.h"
+#include "policy/predictive_shield.h"
 #include "utm/observation_layout.h"
 
 namespace utm::policy {
@@ -77,6 +78,9 @@ struct Checkpoint {
   std::optional<ResumeState> resume;  ///< moments in the params() layout of the networks held
   /// Worst-case shield flown with the policy (Hero MLP policies only; `utm shield`).
   std::optional<EvasionShieldParams> shield;
+  /// Model-predictive shield flown with the policy (Hero MLP policies only, not with `shield`;
+  /// `utm shield --predictive`).
+  std::optional<PredictiveShieldParams> predictive_shield;
 
   bool isSetNetwork() const { return set_policy.has_value() || set_value.has_value(); }
   /// Network input dim (set network: own_dim + max_intruders * intruder_dim).

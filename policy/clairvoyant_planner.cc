@@ -33,16 +33,23 @@ void checkClairvoyantParams(const ClairvoyantParams& p) {
 
 ClairvoyantPlanner::ClairvoyantPlanner(std::vector<Controller*> controllers,
                                        const ClairvoyantParams& params)
-    : controllers_(std::move(controllers)), params_(params) {
+    : ClairvoyantPlanner(std::vector<std::vector<Controller*>>{std::move(controllers)}, params) {}
+
+ClairvoyantPlanner::ClairvoyantPlanner(std::vector<std::vector<Controller*>> models,
+                                       const ClairvoyantParams& params)
+    : models_(std::move(models)), params_(params) {
   checkClairvoyantParams(params_);
+  if (models_.empty()) throw std::invalid_argument("clairvoyant planner: no model to plan against");
 }
 
 Controller& ClairvoyantPlanner::base(int self) {
-  Controller* c = self < static_cast<int>(controllers_.size()) ? controllers_[self] : nullptr;
+  const std::vector<Controller*>& first = models_.front();
+  Controller* c = self < static_cast<int>(first.size()) ? first[self] : nullptr;
   return c != nullptr ? *c : follower_;
 }
 
-double ClairvoyantPlanner::rollout(const World& world, SimState state, int self, Rng rng,
+double ClairvoyantPlanner::rollout(const std::vector<Controller*>& controllers, const World& world,
+                                   SimState state, int self, Rng rng,
                                    const std::vector<int>& plan) {
   const int start = state.step;
   const std::size_t planned = plan.size() * static_cast<std::size_t>(params_.macro_steps);
@@ -56,7 +63,7 @@ double ClairvoyantPlanner::rollout(const World& world, SimState state, int self,
         actions_[i] =
             t < planned ? plan[t / params_.macro_steps] : base(self).act(world, state, i, rng);
       } else {
-        actions_[i] = controllers_[i]->act(world, state, i, rng);
+        actions_[i] = controllers[i]->act(world, state, i, rng);
       }
     }
     step(world, state, actions_);
@@ -70,6 +77,20 @@ double ClairvoyantPlanner::rollout(const World& world, SimState state, int self,
     default:
       return kTimeoutValue;
   }
+}
+
+double ClairvoyantPlanner::meanRollout(const World& world, const SimState& state, int self,
+                                       const Rng& rng, const std::vector<int>& plan,
+                                       bool* all_goals) {
+  double total = 0.0;
+  bool wins = true;
+  for (const std::vector<Controller*>& model : models_) {
+    const double v = rollout(model, world, state, self, rng, plan);
+    wins = wins && outcomeOf(v) == 2;
+    total += v;
+  }
+  if (all_goals != nullptr) *all_goals = wins;
+  return total / static_cast<double>(models_.size());
 }
 
 int ClairvoyantPlanner::outcomeOf(double value) {
@@ -90,8 +111,10 @@ ClairvoyantPlanner::Search ClairvoyantPlanner::firstActionValues(const World& wo
   values.fill(-std::numeric_limits<double>::infinity());
   Rng copy = rng;
   out.base_action = base(self).act(world, state, self, copy);
-  values[out.base_action] = rollout(world, state, self, rng, {});
-  if (outcomeOf(values[out.base_action]) == 2) return out;
+  bool base_wins = false;
+  values[out.base_action] = meanRollout(world, state, self, rng, {}, &base_wins);
+  out.searched = !base_wins;
+  if (base_wins) return out;
   int plans = 1;
   for (int d = 0; d < params_.depth; ++d) plans *= kNumActions;
   std::vector<int> plan(static_cast<std::size_t>(params_.depth));
@@ -101,7 +124,8 @@ ClairvoyantPlanner::Search ClairvoyantPlanner::firstActionValues(const World& wo
       a = rest % kNumActions;
       rest /= kNumActions;
     }
-    values[plan[0]] = std::max(values[plan[0]], rollout(world, state, self, rng, plan));
+    values[plan[0]] =
+        std::max(values[plan[0]], meanRollout(world, state, self, rng, plan, nullptr));
   }
   return out;
 }

@@ -50,17 +50,24 @@ class ClairvoyantPlanner final : public Controller {
   /// is the base policy (null: the route follower). Non-null entries must outlive the planner.
   explicit ClairvoyantPlanner(std::vector<Controller*> controllers,
                               const ClairvoyantParams& params = {});
+  /// Plans against several models of the other drones at once: `models[m][i]` drives drone i
+  /// in model m's futures (the planner's own drone's entry of model 0 is the base policy); a
+  /// plan's value is its mean over the models, so a plan that wins against more models ranks
+  /// higher. At least one model.
+  explicit ClairvoyantPlanner(std::vector<std::vector<Controller*>> models,
+                              const ClairvoyantParams& params = {});
   int act(const World& world, const SimState& state, int self, Rng& rng) override;
 
   /// The search of one decision.
   struct Search {
-    int base_action = 0;  ///< the base policy's action in this state
+    int base_action = 0;    ///< the base policy's action in this state
+    bool searched = false;  ///< false: the base policy reached the goal in every model's future
     /// Value of the best plan found for each first action (-infinity: not searched).
     std::array<double, kNumActions> values{};
   };
 
-  /// The base policy's own future is simulated first; when it reaches the goal nothing else is
-  /// searched.
+  /// The base policy's own future is simulated first; when it reaches the goal in every model's
+  /// future nothing else is searched.
   Search firstActionValues(const World& world, const SimState& state, int self, Rng& rng);
 
   /// Outcome of a plan value: 2 goal, 1 timeout, 0 collision, -1 not searched.
@@ -71,11 +78,15 @@ class ClairvoyantPlanner final : public Controller {
  private:
   /// Simulates from `state` to the episode's end with drone `self` on `plan` (macro actions,
   /// then the base policy); returns the plan's value.
-  double rollout(const World& world, SimState state, int self, Rng rng,
-                 const std::vector<int>& plan);
+  double rollout(const std::vector<Controller*>& controllers, const World& world, SimState state,
+                 int self, Rng rng, const std::vector<int>& plan);
+  /// The mean rollout value of `plan` over the models; `all_goals` (when non-null) is set to
+  /// whether it reaches the goal in every model's future.
+  double meanRollout(const World& world, const SimState& state, int self, const Rng& rng,
+                     const std::vector<int>& plan, bool* all_goals);
   Controller& base(int self);
 
-  std::vector<Controller*> controllers_;
+  std::vector<std::vector<Controller*>> models_;
   ClairvoyantParams params_;
   RouteFollower follower_;
   std::vector<int> actions_;  // scratch: one action per drone

@@ -24,6 +24,12 @@ PolicyController::PolicyController(const Checkpoint& checkpoint, bool greedy)
         layoutName(layout_), want, kNumActions));
   }
   obs_.resize(want);
+  if (checkpoint.predictive_shield) {
+    Checkpoint bare = checkpoint;
+    bare.predictive_shield.reset();
+    base_ = std::make_unique<PolicyController>(bare, true);
+    predictive_ = std::make_unique<PredictiveShield>(*checkpoint.predictive_shield, *base_);
+  }
 }
 
 void PolicyController::observe(const World& world, const SimState& state, int self,
@@ -42,7 +48,8 @@ int PolicyController::act(const World& world, const SimState& state, int self, R
   observe(world, state, self, obs_);
   if (shield_)
     return shieldedAction(world, state, self, actor_.logits(obs_), *shield_, greedy_, rng);
-  return greedy_ ? actor_.greedy(obs_) : actor_.sample(obs_, rng);
+  const int own = greedy_ ? actor_.greedy(obs_) : actor_.sample(obs_, rng);
+  return predictive_ ? predictive_->act(world, state, self, own, rng) : own;
 }
 
 }  // namespace utm::policy

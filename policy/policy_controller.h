@@ -1,9 +1,10 @@
 // A trained policy (checkpoint) flying one drone: builds the drone's observation in the
 // checkpoint's layout (paper: 36-D Hero/Friend, 18-D Adversary; ego: utm/ego_observation.h),
 // normalises it and picks the greedy or sampled action, through the checkpoint's evasion shield
-// when it has one (policy/evasion_shield.h).
+// or its predictive shield when it has one (policy/evasion_shield.h, policy/predictive_shield.h).
 #pragma once
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -36,6 +37,9 @@ class PolicyController final : public Controller {
   ObservationLayout layout_;
   bool greedy_;
   std::optional<EvasionShieldParams> shield_;
+  /// With a predictive shield: the unshielded greedy network its futures fly, and the shield.
+  std::unique_ptr<PolicyController> base_;
+  std::unique_ptr<PredictiveShield> predictive_;
   std::vector<float> obs_;
 };
 

@@ -1,7 +1,9 @@
 // `utm shield --hero IN --out OUT [--slack 2] [--depth 3] [--safety-margin 4]
-// [--separation-weight 0.5] | --remove`: attaches a worst-case evasion shield
-// (policy/evasion_shield.h) to a Hero checkpoint, or removes it. The shield then flies wherever
-// the checkpoint does (scenario files, utm evaluate / exploit, frozen opponents in training).
+// [--separation-weight 0.5] | --predictive [--leads 0,0.5,1] [--macro-steps 10] | --remove`:
+// attaches a worst-case evasion shield (policy/evasion_shield.h) or a predictive shield
+// (policy/predictive_shield.h) to a Hero checkpoint, or removes both. The shield then flies
+// wherever the checkpoint does (scenario files, utm evaluate / exploit, frozen opponents in
+// training).
 // The networks are copied unchanged; the command line and commit go to the provenance rounds.
 #include <iostream>
 #include <memory>
@@ -19,14 +21,19 @@ struct Options {
   std::string hero;
   std::string out;
   policy::EvasionShieldParams shield;
+  bool predictive = false;
+  policy::PredictiveShieldParams predictive_shield;
   bool remove = false;
 };
 
 int runShield(const Options& o) {
   policy::Checkpoint ckpt = policy::loadCheckpoint(o.hero);
-  if (o.remove) {
-    ckpt.shield.reset();
-  } else {
+  ckpt.shield.reset();
+  ckpt.predictive_shield.reset();
+  if (o.predictive) {
+    policy::checkPredictiveShieldParams(o.predictive_shield);
+    ckpt.predictive_shield = o.predictive_shield;
+  } else if (!o.remove) {
     policy::checkShieldParams(o.shield);
     ckpt.shield = o.shield;
   }
@@ -35,6 +42,10 @@ int runShield(const Options& o) {
   if (ckpt.shield) {
     std::cout << o.out << ": shielded, depth " << ckpt.shield->search.depth << ", slack "
               << ckpt.shield->slack << "\n";
+  } else if (ckpt.predictive_shield) {
+    std::cout << o.out << ": predictive shield, " << ckpt.predictive_shield->pursuit_leads_s.size()
+              << " pursuit models, escapes held " << ckpt.predictive_shield->macro_steps
+              << " steps\n";
   } else {
     std::cout << o.out << ": unshielded\n";
   }
@@ -48,7 +59,8 @@ void addShieldCommand(CLI::App& app, int& exit_code) {
   CLI::App* cmd = app.add_subcommand(
       "shield",
       "Attach a worst-case evasion shield (the reference evader's search vetoing unsafe "
-      "actions) to a Hero checkpoint, or remove it");
+      "actions) or a predictive shield (simulated futures against pursuit models) to a Hero "
+      "checkpoint, or remove it");
   cmd->add_option("--hero", o->hero, "Hero checkpoint to read")->required();
   cmd->add_option("--out", o->out, "checkpoint to write (may equal --hero)")->required();
   cmd->add_option("--slack", o->shield.slack,
@@ -63,7 +75,17 @@ void addShieldCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--separation-weight", o->shield.search.separation_weight,
                   "leaf penalty weight [1/m], >= 0")
       ->capture_default_str();
-  cmd->add_flag("--remove", o->remove, "write the checkpoint without a shield");
+  cmd->add_flag("--predictive", o->predictive,
+                "attach the predictive shield instead (policy/predictive_shield.h)");
+  cmd->add_option("--leads", o->predictive_shield.pursuit_leads_s,
+                  "predictive: the opponent models' pursuit lead times [s], 1-8 values in [0, 5]")
+      ->delimiter(',')
+      ->capture_default_str();
+  cmd->add_option("--macro-steps", o->predictive_shield.macro_steps,
+                  "predictive: steps an escape action is held, [1, 50]")
+      ->capture_default_str();
+  cmd->add_flag("--remove", o->remove, "write the checkpoint without a shield")
+      ->excludes("--predictive");
   cmd->callback([o, &exit_code] {
     try {
       exit_code = runShield(*o);

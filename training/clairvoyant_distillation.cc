@@ -94,7 +94,8 @@ void checkSpec(const DistillSpec& spec, const policy::Checkpoint& hero) {
         "distillation: iterations, episodes, epochs, minibatch, blame window >= 1, lr > 0 and "
         "at least one opponent");
   }
-  if (hero.role != policy::PolicyRole::kHero || hero.policy.numParams() == 0 || hero.shield) {
+  if (hero.role != policy::PolicyRole::kHero || hero.policy.numParams() == 0 || hero.shield ||
+      hero.predictive_shield) {
     throw std::invalid_argument("distillation: " + spec.hero_checkpoint +
                                 " is not an unshielded Hero MLP checkpoint");
   }

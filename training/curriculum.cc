@@ -99,7 +99,7 @@ policy::Actor actorOf(const policy::Checkpoint& c) { return policy::Actor(c.poli
 
 FrozenPolicy frozenOf(const std::string& path) {
   const policy::Checkpoint c = policy::loadCheckpoint(path);
-  return {actorOf(c), c.layout, c.shield};
+  return {actorOf(c), c.layout, c.shield, c.predictive_shield};
 }
 
 /// The corridor phase's environments, sharing one fleet pool (built once, read-only).

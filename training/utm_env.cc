@@ -11,6 +11,23 @@ namespace utm::training {
 
 namespace {
 constexpr std::uint64_t kOpponentSalt = 0x0990'0e47'0000'0001ull;
+
+// A frozen Hero policy's greedy network flying a Hero or Friend drone (the futures of its
+// predictive shield).
+class GreedyHero final : public policy::Controller {
+ public:
+  explicit GreedyHero(FrozenPolicy& policy) : policy_(policy) {}
+  int act(const World& world, const SimState& state, int self, Rng& /*rng*/) override {
+    obs_.resize(heroObsDim(policy_.layout));
+    const int partner = self == world.hero ? world.friend_ : world.hero;
+    buildHeroObservation(policy_.layout, world, state, self, world.adversary, partner, obs_);
+    return policy_.actor.greedy(obs_);
+  }
+
+ private:
+  FrozenPolicy& policy_;
+  std::vector<float> obs_;
+};
 }  // namespace
 
 UtmEnv::UtmEnv(std::shared_ptr<const World> world, Phase phase, RewardConfig rewards,
@@ -41,7 +58,16 @@ int UtmEnv::obsDim() const {
 int UtmEnv::numActions() const { return kNumActions; }
 
 void UtmEnv::setWorldSampler(WorldSampler sampler) { sampler_ = std::move(sampler); }
-void UtmEnv::setHeroPolicy(FrozenPolicy hero) { hero_policy_.emplace(std::move(hero)); }
+void UtmEnv::setHeroPolicy(FrozenPolicy hero) {
+  hero_policy_.emplace(std::move(hero));
+  hero_shield_.reset();
+  hero_flyer_.reset();
+  if (hero_policy_->predictive_shield) {
+    hero_flyer_ = std::make_unique<GreedyHero>(*hero_policy_);
+    hero_shield_ =
+        std::make_unique<policy::PredictiveShield>(*hero_policy_->predictive_shield, *hero_flyer_);
+  }
+}
 void UtmEnv::setFriendPolicy(const policy::Actor& actor) { friend_policy_.emplace(actor); }
 void UtmEnv::setAdversaryPolicy(FrozenPolicy adversary) {
   setAdversaryPopulation({Opponent{std::move(adversary), 0.5}});
@@ -84,6 +110,9 @@ int UtmEnv::otherAction(int i) {
     if (!hero_policy_) return route_follower_.act(w, state_, i, scripted_rng_);
     scratch_.resize(heroObsDim(hero_policy_->layout));
     buildHeroObservation(hero_policy_->layout, w, state_, i, w.adversary, partner, scratch_);
+    if (hero_shield_) {
+      return hero_shield_->act(w, state_, i, hero_policy_->actor.greedy(scratch_), scripted_rng_);
+    }
     if (!hero_policy_->shield) return hero_policy_->actor.greedy(scratch_);
     return policy::shieldedAction(w, state_, i, hero_policy_->actor.logits(scratch_),
                                   *hero_policy_->shield, true, scripted_rng_);

@@ -25,6 +25,7 @@
 
 #include "policy/actor.h"
 #include "policy/evasion_shield.h"
+#include "policy/predictive_shield.h"
 #include "policy/scripted_controllers.h"
 #include "training/env.h"
 #include "training/rewards.h"
@@ -43,6 +44,9 @@ struct FrozenPolicy {
   policy::Actor actor;
   ObservationLayout layout = ObservationLayout::kPaper;
   std::optional<policy::EvasionShieldParams> shield;
+  /// A Hero's predictive shield (policy/predictive_shield.h): flown by the environment as the
+  /// checkpoint flies it, the network's greedy action being its own.
+  std::optional<policy::PredictiveShieldParams> predictive_shield;
 };
 
 /// One opponent of an adversary population.
@@ -103,6 +107,10 @@ class UtmEnv final : public Env {
   ObservationLayout layout_;
   SimState state_;
   std::optional<FrozenPolicy> hero_policy_;
+  /// With a predictive shield on the Hero policy: the greedy network its futures fly, and the
+  /// shield.
+  std::unique_ptr<policy::Controller> hero_flyer_;
+  std::unique_ptr<policy::PredictiveShield> hero_shield_;
   std::optional<policy::Actor> friend_policy_;
   std::vector<Opponent> population_;
   std::vector<std::shared_ptr<const World>> fixed_worlds_;

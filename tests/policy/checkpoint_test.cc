@@ -113,6 +113,27 @@ TEST_F(CheckpointTest, RoundTripsAHeroShieldAndRejectsOneOnAnAdversary) {
   EXPECT_FALSE(loadCheckpoint(path("p.ckpt")).shield.has_value());
 }
 
+TEST_F(CheckpointTest, RoundTripsAPredictiveShieldAloneOnAHero) {
+  Checkpoint c = sample();
+  c.predictive_shield = PredictiveShieldParams{.pursuit_leads_s = {0.25, 2.0}, .macro_steps = 7};
+  EXPECT_THROW(serializeCheckpoint(c), std::invalid_argument);  // an Adversary
+  c.role = PolicyRole::kHero;
+  saveCheckpoint(path("ps.ckpt"), c);
+  const Checkpoint d = loadCheckpoint(path("ps.ckpt"));
+  ASSERT_TRUE(d.predictive_shield.has_value());
+  EXPECT_EQ(d.predictive_shield->pursuit_leads_s, (std::vector<double>{0.25, 2.0}));
+  EXPECT_EQ(d.predictive_shield->macro_steps, 7);
+  EXPECT_FALSE(d.shield.has_value());
+  Checkpoint both = c;
+  both.shield = EvasionShieldParams{};
+  EXPECT_THROW(serializeCheckpoint(both), std::invalid_argument);
+  c.predictive_shield->pursuit_leads_s.clear();
+  EXPECT_THROW(serializeCheckpoint(c), std::invalid_argument);
+  c.predictive_shield->pursuit_leads_s = {0.5};
+  c.predictive_shield->macro_steps = 0;
+  EXPECT_THROW(serializeCheckpoint(c), std::invalid_argument);
+}
+
 TEST_F(CheckpointTest, RoundTripPreservesEverything) {
   const Checkpoint c = sample();
   saveCheckpoint(path("a.ckpt"), c);

@@ -38,11 +38,14 @@ int rank(EpisodeStatus s) {
 }
 
 TEST(ClairvoyantPlannerTest, RejectsParametersOutOfRange) {
-  EXPECT_THROW(ClairvoyantPlanner({}, {.depth = 0}), std::invalid_argument);
-  EXPECT_THROW(ClairvoyantPlanner({}, {.depth = 4}), std::invalid_argument);
-  EXPECT_THROW(ClairvoyantPlanner({}, {.macro_steps = 0}), std::invalid_argument);
-  EXPECT_THROW(ClairvoyantPlanner({}, {.macro_steps = 51}), std::invalid_argument);
-  EXPECT_NO_THROW(ClairvoyantPlanner({}, {.depth = 3, .macro_steps = 50}));
+  EXPECT_THROW(ClairvoyantPlanner(std::vector<Controller*>{}, {.depth = 0}), std::invalid_argument);
+  EXPECT_THROW(ClairvoyantPlanner(std::vector<Controller*>{}, {.depth = 4}), std::invalid_argument);
+  EXPECT_THROW(ClairvoyantPlanner(std::vector<Controller*>{}, {.macro_steps = 0}),
+               std::invalid_argument);
+  EXPECT_THROW(ClairvoyantPlanner(std::vector<Controller*>{}, {.macro_steps = 51}),
+               std::invalid_argument);
+  EXPECT_NO_THROW(ClairvoyantPlanner(std::vector<Controller*>{}, {.depth = 3, .macro_steps = 50}));
+  EXPECT_THROW(ClairvoyantPlanner(std::vector<std::vector<Controller*>>{}), std::invalid_argument);
 }
 
 // Without an adversary the base policy (the route follower) reaches the goal by itself, so the

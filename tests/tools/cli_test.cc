@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "policy/checkpoint.h"
 #include "scenarios/loader.h"
 
 #ifndef UTM_BINARY
@@ -542,6 +543,33 @@ TEST_F(CliTest, ShieldAttachesAndRemovesAnEvasionShield) {
   const fs::path file = writeScenario("s1.pbtxt", text);
   r = utm("run " + quote(file.string()) + " --episodes 2");
   EXPECT_EQ(r.exit_code, 0) << r.err;
+}
+
+// `utm shield --predictive` replaces an evasion shield by a predictive one, refuses bad models
+// with exit 2 and no file, and --remove is not taken with it.
+TEST_F(CliTest, ShieldAttachesAPredictiveShield) {
+  const std::string hero = std::string(UTM_SOURCE_DIR) + "/policy/hero_robust.ckpt";
+  const fs::path out = path("predictive.ckpt");
+  const std::string args = "shield --hero " + quote(hero) + " --out " + quote(out.string());
+  Result r = utm(args + " --predictive --leads 0,6");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("lead time 6"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+  r = utm(args + " --predictive --remove");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_FALSE(fs::exists(out));
+  const fs::path evasion = path("evasion.ckpt");
+  ASSERT_EQ(utm("shield --hero " + quote(hero) + " --out " + quote(evasion.string())).exit_code, 0);
+  r = utm("shield --hero " + quote(evasion.string()) + " --out " + quote(out.string()) +
+          " --predictive --leads 0,0.5 --macro-steps 8");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("predictive shield, 2 pursuit models, escapes held 8 steps"),
+            std::string::npos)
+      << r.out;
+  const utm::policy::Checkpoint c = utm::policy::loadCheckpoint(out.string());
+  EXPECT_FALSE(c.shield.has_value());
+  ASSERT_TRUE(c.predictive_shield.has_value());
+  EXPECT_EQ(c.predictive_shield->pursuit_leads_s, (std::vector<double>{0.0, 0.5}));
 }
 
 }  // namespace

@@ -6,6 +6,10 @@
 #include <string>
 #include <vector>
 
+#include "policy/checkpoint.h"
+#include "policy/episode_runner.h"
+#include "policy/policy_controller.h"
+#include "policy/scripted_controllers.h"
 #include "scenarios/loader.h"
 #include "scenarios/world_builder.h"
 #include "training/world_mix.h"
@@ -106,6 +110,42 @@ TEST(UtmEnvTest, FixedEncountersDrawFromTheirOwnPopulation) {
   EXPECT_LT(fixed, 70);
   EXPECT_GT(main_opponent_one, 10);  // the main population still has both pursuers
   EXPECT_THROW(env.setFixedEncounterPopulation({fixed_world}, {}), std::invalid_argument);
+}
+
+// The frozen Hero an Adversary learns against flies its checkpoint's predictive shield exactly
+// as the checkpoint flies it elsewhere (PolicyController), and the shield changes its flight.
+TEST(UtmEnvTest, FliesTheFrozenHerosPredictiveShield) {
+  const auto world = stockWorld("phase2", 150);
+  policy::Checkpoint ckpt =
+      policy::loadCheckpoint(std::string(UTM_SOURCE_DIR) + "/policy/hero_robust.ckpt");
+  ckpt.predictive_shield = policy::PredictiveShieldParams{};
+  const FrozenPolicy shielded{policy::Actor(ckpt.policy, ckpt.normalizer), ckpt.layout,
+                              std::nullopt, ckpt.predictive_shield};
+  FrozenPolicy bare = shielded;
+  bare.predictive_shield.reset();
+  // The learner flies the pure pursuit, computed from its own environment's state.
+  policy::PursuitInterceptor pursuit(0.0);
+  Rng rng(3);
+  const auto fly = [&](const FrozenPolicy& hero) {
+    UtmEnv env(world, Phase::kPhase2, {}, ObservationLayout::kEgo);
+    env.setHeroPolicy(hero);
+    std::vector<float> obs(env.obsDim());
+    env.reset(11, obs);
+    for (StepResult r; !r.terminated && !r.truncated;) {
+      r = env.step(pursuit.act(*world, env.state(), world->adversary, rng), obs);
+    }
+    return policy::summarizeEpisode(*world, env.state());
+  };
+  const policy::EpisodeSummary trained_against = fly(shielded);
+  policy::PolicyController hero(ckpt, true);
+  std::vector<policy::Controller*> c(world->size(), &hero);
+  c[world->adversary] = &pursuit;
+  const policy::EpisodeSummary flown = policy::runEpisode(*world, c, 11);
+  EXPECT_EQ(trained_against.outcome, flown.outcome);
+  EXPECT_EQ(trained_against.steps, flown.steps);
+  EXPECT_EQ(trained_against.hero_flown, flown.hero_flown);
+  const policy::EpisodeSummary unshielded = fly(bare);
+  EXPECT_TRUE(unshielded.steps != flown.steps || unshielded.hero_flown != flown.hero_flown);
 }
 
 }  // namespace

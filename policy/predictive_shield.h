@@ -1,0 +1,65 @@
+// A model-predictive shield around a learned Hero: the clairvoyant planner
+// (policy/clairvoyant_planner.h) with the drone's own network as its base policy, planning not
+// against the opponents' real controllers (which a deployed drone does not know) but against a
+// set of opponent models: every Adversary flying the scripted pursuit
+// (policy/scripted_controllers.h) with one of several lead times.
+//
+// Before each decision, while an Adversary flies, the shield copies the episode state and
+// simulates, through the engine and to the episode's end, the network flying the drone and its
+// partner (greedy) against each model. When the network reaches the goal against every model the
+// drone flies the network's own action (greedy or sampled); otherwise the shield also simulates
+// each of the six actions held for `macro_steps` steps followed by the network, and flies the
+// first action of the plan with the best mean value over the models (goal sooner > timeout >
+// collision later; policy/clairvoyant_planner.h).
+//
+// What it assumes: the drone sees the true state of the encounter (cooperative surveillance, as
+// network Remote ID gives a UTM client), and its simulated futures draw the engine's own
+// counter-based noise. What it does not assume: the opponents' controllers; a learned Adversary
+// is only approximated by the pursuit models.
+//
+// Cost: (1 + 6) x models rollouts of the rest of the episode per threatened decision, each step
+// two network decisions; about 0.1-0.2 s of CPU per generated encounter with three models
+// (docs/robust.md). It is for the three-agent game, not for fleets.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "policy/controller.h"
+#include "policy/scripted_controllers.h"
+
+namespace utm::policy {
+
+/// A Hero checkpoint's predictive shield (policy/checkpoint.h; `utm shield --predictive`).
+struct PredictiveShieldParams {
+  /// Opponent models: lead times of the pursuit every Adversary flies in one model [s]; 1 to
+  /// kMaxModels values, each in [0, 5].
+  std::vector<double> pursuit_leads_s = {0.0, 0.5, 1.0};
+  int macro_steps = 10;  ///< steps an escape action is held before the network resumes, [1, 50]
+
+  static constexpr int kMaxModels = 8;
+};
+
+/// Checks the ranges of `params`; throws std::invalid_argument naming the value.
+void checkPredictiveShieldParams(const PredictiveShieldParams& params);
+
+/// The predictive shield of one policy (see the file comment).
+class PredictiveShield {
+ public:
+  /// `policy` flies the shielded drone and its Hero/Friend partner in the simulated futures
+  /// (greedy, unshielded); it must outlive the shield. Checks `params`.
+  PredictiveShield(const PredictiveShieldParams& params, Controller& policy);
+
+  /// The action drone `self` flies: `own` (the policy's own choice in this state) when `self`
+  /// is not the World's Hero (a Friend flying the same checkpoint is not shielded), no Adversary
+  /// flies, or the greedy policy reaches the goal against every model; else the first action of
+  /// the best plan.
+  int act(const World& world, const SimState& state, int self, int own, Rng& rng);
+
+ private:
+  PredictiveShieldParams params_;
+  Controller& policy_;
+  std::vector<std::unique_ptr<PursuitInterceptor>> pursuers_;  // one per model
+};
+
+}  // namespace utm::policy

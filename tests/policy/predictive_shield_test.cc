@@ -1,0 +1,105 @@
+#include "policy/predictive_shield.h"
+
+#include <gtest/gtest.h>
+
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "policy/episode_runner.h"
+#include "policy/scripted_controllers.h"
+#include "scenarios/loader.h"
+#include "scenarios/world_builder.h"
+
+namespace utm::policy {
+namespace {
+
+World stockWorld(const std::string& name) {
+  const std::string file = std::string(UTM_SOURCE_DIR) + "/scenarios/stock/" + name + ".pbtxt";
+  return scenario::buildWorld(scenario::loadScenario(file), file);
+}
+
+// Flies drone `self` on `policy` through the shield (the policy's own action as `own`).
+class Shielded final : public Controller {
+ public:
+  Shielded(const PredictiveShieldParams& params, Controller& policy)
+      : policy_(policy), shield_(params, policy) {}
+  int act(const World& world, const SimState& state, int self, Rng& rng) override {
+    ++decisions;
+    const int own = policy_.act(world, state, self, rng);
+    const int flown = shield_.act(world, state, self, own, rng);
+    overruled += flown != own ? 1 : 0;
+    return flown;
+  }
+  int decisions = 0;
+  int overruled = 0;
+
+ private:
+  Controller& policy_;
+  PredictiveShield shield_;
+};
+
+TEST(PredictiveShieldTest, RejectsParametersOutOfRange) {
+  RouteFollower f;
+  const auto leads = [&](std::vector<double> l) {
+    return PredictiveShield(PredictiveShieldParams{.pursuit_leads_s = std::move(l)}, f);
+  };
+  EXPECT_THROW(leads({}), std::invalid_argument);
+  EXPECT_THROW(leads(std::vector<double>(9, 0.5)), std::invalid_argument);
+  EXPECT_THROW(leads({-0.1}), std::invalid_argument);
+  EXPECT_THROW(leads({5.5}), std::invalid_argument);
+  EXPECT_THROW(leads({std::numeric_limits<double>::quiet_NaN()}), std::invalid_argument);
+  EXPECT_THROW(PredictiveShield({.macro_steps = 0}, f), std::invalid_argument);
+  EXPECT_THROW(PredictiveShield({.macro_steps = 51}, f), std::invalid_argument);
+  EXPECT_NO_THROW(leads(std::vector<double>(8, 5.0)));
+}
+
+// Without an Adversary the shield never searches: the drone flies its policy action for action.
+TEST(PredictiveShieldTest, PassesThePolicyThroughWithoutAnAdversary) {
+  const World w = stockWorld("phase1");
+  ASSERT_LT(w.adversary, 0);
+  RouteFollower follower;
+  Shielded hero({}, follower);
+  std::vector<Controller*> c(w.size(), &follower);
+  c[w.hero] = &hero;
+  const EpisodeSummary shielded = runEpisode(w, c, 5);
+  const EpisodeSummary plain = runEpisode(w, std::vector<Controller*>(w.size(), &follower), 5);
+  EXPECT_GT(hero.decisions, 0);
+  EXPECT_EQ(hero.overruled, 0);
+  EXPECT_EQ(shielded.outcome, plain.outcome);
+  EXPECT_EQ(shielded.steps, plain.steps);
+}
+
+// In the paper's Scenario 1 the route follower collides with every pursuer; shielded by the
+// pursuit models it reaches the goal in at least 3 of 4 episodes, against a pursuit lead it
+// models (0.5 s) and one it does not (0.75 s), and the Friend flying the same policy is not
+// shielded.
+TEST(PredictiveShieldTest, EscapesPursuersItModelsAndOneItDoesNot) {
+  const World w = stockWorld("scenario1");
+  ASSERT_GE(w.adversary, 0);
+  RouteFollower follower;
+  for (const double lead : {0.5, 0.75}) {
+    PursuitInterceptor pursuit(lead);
+    int base_goals = 0;
+    int shielded_goals = 0;
+    const int episodes = 8;
+    for (int k = 0; k < episodes; ++k) {
+      std::vector<Controller*> c(w.size(), &follower);
+      c[w.adversary] = &pursuit;
+      base_goals += runEpisode(w, c, 40 + k).outcome == EpisodeStatus::kGoalReached ? 1 : 0;
+      Shielded hero({}, follower);
+      Shielded friend_flyer({}, follower);
+      c[w.hero] = &hero;
+      c[w.friend_] = &friend_flyer;
+      shielded_goals += runEpisode(w, c, 40 + k).outcome == EpisodeStatus::kGoalReached ? 1 : 0;
+      EXPECT_GT(hero.overruled, 0) << "lead " << lead;
+      EXPECT_EQ(friend_flyer.overruled, 0) << "lead " << lead;
+    }
+    EXPECT_EQ(base_goals, 0) << "lead " << lead;
+    EXPECT_GE(4 * shielded_goals, 3 * episodes) << "lead " << lead << ": " << shielded_goals;
+  }
+}
+
+}  // namespace
+}  // namespace utm::policy
