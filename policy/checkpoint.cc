@@ -383,6 +383,8 @@ std::string serializeCheckpoint(const Checkpoint& ckpt) {
     for (const double lead : ckpt.predictive_shield->pursuit_leads_s)
       shield->add_pursuit_lead_s(lead);
     shield->set_macro_steps(ckpt.predictive_shield->macro_steps);
+    shield->set_min_fit(ckpt.predictive_shield->min_fit);
+    shield->set_fit_window(ckpt.predictive_shield->fit_window);
   }
   prov->set_created_utc(ckpt.provenance.created_utc.empty() ? nowUtc()
                                                             : ckpt.provenance.created_utc);
@@ -514,8 +516,12 @@ Checkpoint parseCheckpoint(const std::string& bytes, const std::string& origin) 
   }
   if (payload.has_predictive_shield()) {
     const PredictiveShieldSettings& shield = payload.predictive_shield();
-    ckpt.predictive_shield = PredictiveShieldParams{
-        {shield.pursuit_lead_s().begin(), shield.pursuit_lead_s().end()}, shield.macro_steps()};
+    PredictiveShieldParams params;
+    params.pursuit_leads_s.assign(shield.pursuit_lead_s().begin(), shield.pursuit_lead_s().end());
+    params.macro_steps = shield.macro_steps();
+    params.min_fit = shield.min_fit();
+    if (shield.has_fit_window()) params.fit_window = shield.fit_window();
+    ckpt.predictive_shield = params;
   }
   if (payload.has_resume()) {
     ResumeState r;

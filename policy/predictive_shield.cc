@@ -23,6 +23,14 @@ void checkPredictiveShieldParams(const PredictiveShieldParams& params) {
     }
   }
   checkClairvoyantParams({.depth = 1, .macro_steps = params.macro_steps});
+  if (!(params.min_fit >= 0.0 && params.min_fit <= 1.0)) {
+    throw std::invalid_argument(
+        fmt::format("predictive shield: min_fit {} is outside [0, 1]", params.min_fit));
+  }
+  if (params.fit_window < 1 || params.fit_window > 1000) {
+    throw std::invalid_argument(
+        fmt::format("predictive shield: fit_window {} is outside [1, 1000]", params.fit_window));
+  }
 }
 
 PredictiveShield::PredictiveShield(const PredictiveShieldParams& params, Controller& policy)
@@ -31,24 +39,50 @@ PredictiveShield::PredictiveShield(const PredictiveShieldParams& params, Control
   for (const double lead : params_.pursuit_leads_s) {
     pursuers_.push_back(std::make_unique<PursuitInterceptor>(lead));
   }
+  hits_.resize(pursuers_.size());
+}
+
+void PredictiveShield::observe(const World& world, const SimState& state) {
+  const bool follows =
+      has_previous_ && state.step == previous_.step + 1 && previous_.pos.size() == state.pos.size();
+  if (!follows) {
+    for (auto& h : hits_) h.clear();
+  } else {
+    Rng unused(0);
+    for (int i = 0; i < world.size(); ++i) {
+      if (world.agents[i].role != Role::kAdversary || !previous_.flying(i)) continue;
+      const int flown = closestAction(world, previous_, i, state.pos[i]);
+      for (std::size_t m = 0; m < pursuers_.size(); ++m) {
+        hits_[m].push_back(pursuers_[m]->act(world, previous_, i, unused) == flown ? 1 : 0);
+        if (static_cast<int>(hits_[m].size()) > params_.fit_window) hits_[m].pop_front();
+      }
+    }
+  }
+  previous_ = state;
+  has_previous_ = true;
 }
 
 int PredictiveShield::act(const World& world, const SimState& state, int self, int own, Rng& rng) {
   if (self != world.hero) return own;
+  if (params_.min_fit > 0.0) observe(world, state);
   bool threatened = false;
   for (int i = 0; i < world.size(); ++i) {
     threatened = threatened || (world.agents[i].role == Role::kAdversary && state.flying(i));
   }
   if (!threatened) return own;
   std::vector<std::vector<Controller*>> models;
-  for (const auto& pursuer : pursuers_) {
+  for (std::size_t m = 0; m < pursuers_.size(); ++m) {
+    PursuitInterceptor* pursuer = pursuers_[m].get();
+    int hits = 0;
+    for (const std::uint8_t h : hits_[m]) hits += h;
+    if (hits < params_.min_fit * static_cast<double>(hits_[m].size())) continue;
     std::vector<Controller*> model;
     for (const AgentSpec& a : world.agents) {
-      model.push_back(a.role == Role::kAdversary ? static_cast<Controller*>(pursuer.get())
-                                                 : &policy_);
+      model.push_back(a.role == Role::kAdversary ? static_cast<Controller*>(pursuer) : &policy_);
     }
     models.push_back(std::move(model));
   }
+  if (models.empty()) return own;
   ClairvoyantPlanner planner(std::move(models), {.depth = 1, .macro_steps = params_.macro_steps});
   const ClairvoyantPlanner::Search search = planner.firstActionValues(world, state, self, rng);
   if (!search.searched) return own;

@@ -10,7 +10,8 @@
 // drone flies the network's own action (greedy or sampled); otherwise the shield also simulates
 // each of the six actions held for `macro_steps` steps followed by the network, and flies the
 // first action of the plan with the best mean value over the models (goal sooner > timeout >
-// collision later; policy/clairvoyant_planner.h).
+// collision later; policy/clairvoyant_planner.h). An optional model fit gate (min_fit) plans only
+// against the models that predicted most of the Adversaries' observed moves.
 //
 // What it assumes: the drone sees the true state of the encounter (cooperative surveillance, as
 // network Remote ID gives a UTM client), and its simulated futures draw the engine's own
@@ -22,6 +23,8 @@
 // (docs/robust.md). It is for the three-agent game, not for fleets.
 #pragma once
 
+#include <cstdint>
+#include <deque>
 #include <memory>
 #include <vector>
 
@@ -36,6 +39,11 @@ struct PredictiveShieldParams {
   /// kMaxModels values, each in [0, 5].
   std::vector<double> pursuit_leads_s = {0.0, 0.5, 1.0};
   int macro_steps = 10;  ///< steps an escape action is held before the network resumes, [1, 50]
+  /// Model fit gate, [0, 1]: a model is planned against only when it predicted at least this
+  /// share of the Adversaries' observed moves, the last `fit_window` of them (0: every model,
+  /// always; before the first observed move every model passes).
+  double min_fit = 0.0;
+  int fit_window = 20;  ///< observed moves the fit is counted over, [1, 1000]
 
   static constexpr int kMaxModels = 8;
 };
@@ -52,14 +60,22 @@ class PredictiveShield {
 
   /// The action drone `self` flies: `own` (the policy's own choice in this state) when `self`
   /// is not the World's Hero (a Friend flying the same checkpoint is not shielded), no Adversary
-  /// flies, or the greedy policy reaches the goal against every model; else the first action of
-  /// the best plan.
+  /// flies, no model passes the fit gate, or the greedy policy reaches the goal against every
+  /// model that does; else the first action of the best plan against those models. Call it at
+  /// every step of an episode for the fit gate to see every move.
   int act(const World& world, const SimState& state, int self, int own, Rng& rng);
 
  private:
+  /// Records, per model, whether it predicted the Adversaries' moves from the previous decision's
+  /// state to `state` (cleared when `state` does not follow it: a new episode).
+  void observe(const World& world, const SimState& state);
+
   PredictiveShieldParams params_;
   Controller& policy_;
   std::vector<std::unique_ptr<PursuitInterceptor>> pursuers_;  // one per model
+  SimState previous_;
+  bool has_previous_ = false;
+  std::vector<std::deque<std::uint8_t>> hits_;  // per model: 1 = predicted, newest last
 };
 
 }  // namespace utm::policy

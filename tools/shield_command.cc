@@ -84,6 +84,13 @@ void addShieldCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--macro-steps", o->predictive_shield.macro_steps,
                   "predictive: steps an escape action is held, [1, 50]")
       ->capture_default_str();
+  cmd->add_option("--min-fit", o->predictive_shield.min_fit,
+                  "predictive: plan against a model only when it predicted this share of the "
+                  "Adversary's last --fit-window moves, [0, 1] (0: always)")
+      ->capture_default_str();
+  cmd->add_option("--fit-window", o->predictive_shield.fit_window,
+                  "predictive: moves the model fit is counted over, [1, 1000]")
+      ->capture_default_str();
   cmd->add_flag("--remove", o->remove, "write the checkpoint without a shield")
       ->excludes("--predictive");
   cmd->callback([o, &exit_code] {

@@ -115,7 +115,8 @@ TEST_F(CheckpointTest, RoundTripsAHeroShieldAndRejectsOneOnAnAdversary) {
 
 TEST_F(CheckpointTest, RoundTripsAPredictiveShieldAloneOnAHero) {
   Checkpoint c = sample();
-  c.predictive_shield = PredictiveShieldParams{.pursuit_leads_s = {0.25, 2.0}, .macro_steps = 7};
+  c.predictive_shield = PredictiveShieldParams{
+      .pursuit_leads_s = {0.25, 2.0}, .macro_steps = 7, .min_fit = 0.75, .fit_window = 12};
   EXPECT_THROW(serializeCheckpoint(c), std::invalid_argument);  // an Adversary
   c.role = PolicyRole::kHero;
   saveCheckpoint(path("ps.ckpt"), c);
@@ -123,6 +124,8 @@ TEST_F(CheckpointTest, RoundTripsAPredictiveShieldAloneOnAHero) {
   ASSERT_TRUE(d.predictive_shield.has_value());
   EXPECT_EQ(d.predictive_shield->pursuit_leads_s, (std::vector<double>{0.25, 2.0}));
   EXPECT_EQ(d.predictive_shield->macro_steps, 7);
+  EXPECT_EQ(d.predictive_shield->min_fit, 0.75);
+  EXPECT_EQ(d.predictive_shield->fit_window, 12);
   EXPECT_FALSE(d.shield.has_value());
   Checkpoint both = c;
   both.shield = EvasionShieldParams{};
@@ -131,6 +134,9 @@ TEST_F(CheckpointTest, RoundTripsAPredictiveShieldAloneOnAHero) {
   EXPECT_THROW(serializeCheckpoint(c), std::invalid_argument);
   c.predictive_shield->pursuit_leads_s = {0.5};
   c.predictive_shield->macro_steps = 0;
+  EXPECT_THROW(serializeCheckpoint(c), std::invalid_argument);
+  c.predictive_shield->macro_steps = 10;
+  c.predictive_shield->min_fit = 2.0;
   EXPECT_THROW(serializeCheckpoint(c), std::invalid_argument);
 }
 

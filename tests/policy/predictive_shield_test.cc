@@ -5,6 +5,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "policy/episode_runner.h"
@@ -52,6 +53,10 @@ TEST(PredictiveShieldTest, RejectsParametersOutOfRange) {
   EXPECT_THROW(leads({std::numeric_limits<double>::quiet_NaN()}), std::invalid_argument);
   EXPECT_THROW(PredictiveShield({.macro_steps = 0}, f), std::invalid_argument);
   EXPECT_THROW(PredictiveShield({.macro_steps = 51}, f), std::invalid_argument);
+  EXPECT_THROW(PredictiveShield({.min_fit = -0.1}, f), std::invalid_argument);
+  EXPECT_THROW(PredictiveShield({.min_fit = 1.5}, f), std::invalid_argument);
+  EXPECT_THROW(PredictiveShield({.fit_window = 0}, f), std::invalid_argument);
+  EXPECT_THROW(PredictiveShield({.fit_window = 1001}, f), std::invalid_argument);
   EXPECT_NO_THROW(leads(std::vector<double>(8, 5.0)));
 }
 
@@ -73,13 +78,13 @@ TEST(PredictiveShieldTest, PassesThePolicyThroughWithoutAnAdversary) {
 
 // In the paper's Scenario 1 the route follower collides with every pursuer; shielded by the
 // pursuit models it reaches the goal in at least 3 of 4 episodes, against a pursuit lead it
-// models (0.5 s) and one it does not (0.75 s), and the Friend flying the same policy is not
-// shielded.
+// models (0.5 s), one it does not (0.75 s), and the modelled one with the fit gate on (the
+// pursuit fits its model); the Friend flying the same policy is not shielded.
 TEST(PredictiveShieldTest, EscapesPursuersItModelsAndOneItDoesNot) {
   const World w = stockWorld("scenario1");
   ASSERT_GE(w.adversary, 0);
   RouteFollower follower;
-  for (const double lead : {0.5, 0.75}) {
+  for (const auto& [lead, gated] : {std::pair{0.5, false}, {0.75, false}, {0.5, true}}) {
     PursuitInterceptor pursuit(lead);
     int base_goals = 0;
     int shielded_goals = 0;
@@ -88,7 +93,7 @@ TEST(PredictiveShieldTest, EscapesPursuersItModelsAndOneItDoesNot) {
       std::vector<Controller*> c(w.size(), &follower);
       c[w.adversary] = &pursuit;
       base_goals += runEpisode(w, c, 40 + k).outcome == EpisodeStatus::kGoalReached ? 1 : 0;
-      Shielded hero({}, follower);
+      Shielded hero({.min_fit = gated ? 0.8 : 0.0}, follower);
       Shielded friend_flyer({}, follower);
       c[w.hero] = &hero;
       c[w.friend_] = &friend_flyer;
@@ -99,6 +104,27 @@ TEST(PredictiveShieldTest, EscapesPursuersItModelsAndOneItDoesNot) {
     EXPECT_EQ(base_goals, 0) << "lead " << lead;
     EXPECT_GE(4 * shielded_goals, 3 * episodes) << "lead " << lead << ": " << shielded_goals;
   }
+}
+
+// An Adversary no model explains (it flies one fixed action) never passes the fit gate, so the
+// gated shield flies its policy action for action; the ungated one overrules it.
+TEST(PredictiveShieldTest, DefersToThePolicyWhereNoModelFits) {
+  const World w = stockWorld("scenario1");
+  class Fixed final : public Controller {
+   public:
+    int act(const World&, const SimState&, int, Rng&) override { return 4; }
+  } fixed;
+  RouteFollower follower;
+  std::vector<Controller*> c(w.size(), &follower);
+  c[w.adversary] = &fixed;
+  const EpisodeSummary plain = runEpisode(w, c, 9);
+  Shielded gated({.min_fit = 0.5}, follower);
+  c[w.hero] = &gated;
+  const EpisodeSummary flown = runEpisode(w, c, 9);
+  EXPECT_GT(gated.decisions, 0);
+  EXPECT_EQ(gated.overruled, 0);
+  EXPECT_EQ(flown.steps, plain.steps);
+  EXPECT_EQ(flown.hero_flown, plain.hero_flown);
 }
 
 }  // namespace

@@ -555,13 +555,17 @@ TEST_F(CliTest, ShieldAttachesAPredictiveShield) {
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("lead time 6"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out));
+  r = utm(args + " --predictive --min-fit 1.5");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("min_fit 1.5"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
   r = utm(args + " --predictive --remove");
   EXPECT_NE(r.exit_code, 0);
   EXPECT_FALSE(fs::exists(out));
   const fs::path evasion = path("evasion.ckpt");
   ASSERT_EQ(utm("shield --hero " + quote(hero) + " --out " + quote(evasion.string())).exit_code, 0);
   r = utm("shield --hero " + quote(evasion.string()) + " --out " + quote(out.string()) +
-          " --predictive --leads 0,0.5 --macro-steps 8");
+          " --predictive --leads 0,0.5 --macro-steps 8 --min-fit 0.8 --fit-window 5");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("predictive shield, 2 pursuit models, escapes held 8 steps"),
             std::string::npos)
@@ -570,6 +574,8 @@ TEST_F(CliTest, ShieldAttachesAPredictiveShield) {
   EXPECT_FALSE(c.shield.has_value());
   ASSERT_TRUE(c.predictive_shield.has_value());
   EXPECT_EQ(c.predictive_shield->pursuit_leads_s, (std::vector<double>{0.0, 0.5}));
+  EXPECT_EQ(c.predictive_shield->min_fit, 0.8);
+  EXPECT_EQ(c.predictive_shield->fit_window, 5);
 }
 
 }  // namespace
