@@ -7,6 +7,7 @@
 #include <map>
 #include <numbers>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <tuple>
 
@@ -32,9 +33,7 @@ bool routeClear(const utm::Vec3& start, const std::vector<utm::Vec3>& route,
                 const std::vector<utm::Obstacle>& obstacles, double margin) {
   utm::Vec3 prev = start;
   for (const utm::Vec3& p : route) {
-    for (const utm::Obstacle& o : obstacles) {
-      if (segmentObstacleDistance(prev, p, o) < margin) return false;
-    }
+    if (!segmentClear(prev, p, obstacles, margin)) return false;
     prev = p;
   }
   return true;
@@ -122,9 +121,7 @@ std::vector<utm::Vec3> tubeRoute(const utm::PolylineTube& tube, const utm::Vec3&
     if ((p - unique.back()).norm() > 1e-9) unique.push_back(p);
   }
   auto clear = [&](const utm::Vec3& p, const utm::Vec3& q) {
-    return std::all_of(obstacles.begin(), obstacles.end(), [&](const utm::Obstacle& o) {
-      return segmentObstacleDistance(p, q, o) >= margin;
-    });
+    return segmentClear(p, q, obstacles, margin);
   };
   std::vector<utm::Vec3> route{unique.front()};
   for (std::size_t i = 0; i + 1 < unique.size();) {
@@ -429,9 +426,41 @@ Fleet buildUnlocated(const CorridorScenario& c, std::uint64_t seed, const Corrid
 
 }  // namespace
 
+void checkFleetBudget(const CorridorScenario& c, const CorridorOptions& options,
+                      const std::string& display_name) {
+  const Demand& d = c.demand();
+  const bool own = options.flights <= 0;
+  const double flights = !own ? options.flights
+                         : d.has_concurrent()
+                             ? d.concurrent().flights()
+                             : d.flow().flights_per_hour() * d.flow().duration_s() / 3600.0;
+  const std::string field = !own                 ? ""
+                            : d.has_concurrent() ? "demand.concurrent.flights"
+                                                 : "demand.flow.flights_per_hour";
+  auto refuse = [&](const std::string& what) {
+    if (own) throw ScenarioError(display_name, 0, 0, field, field + ": " + what);
+    throw std::invalid_argument(fmt::format("{} flights: {}", options.flights, what));
+  };
+  if (flights > kMaxFlights) {
+    refuse(fmt::format("more than {} flights (scenarios/input_limits.h)", kMaxFlights));
+  }
+  if (c.has_tube()) {
+    const double chain = c.tube().centreline_size() + 3.0;
+    const double tests = flights * chain * chain / 2.0;
+    if (tests > kMaxTubeRouteTests) {
+      refuse(fmt::format(
+          "{:.0f} flights along a tube of {} centreline points need up to {:.3g} route tests "
+          "(flights x (points + 3)^2 / 2), more than {:.0g} (scenarios/input_limits.h): use "
+          "fewer flights or centreline points",
+          std::round(flights), c.tube().centreline_size(), tests, kMaxTubeRouteTests));
+    }
+  }
+}
+
 Fleet buildCorridorFleet(const CorridorScenario& c, std::uint64_t seed,
                          const CorridorOptions& options, const std::string& display_name) {
   try {
+    checkFleetBudget(c, options, display_name);
     return buildUnlocated(c, seed, options, display_name);
   } catch (const ScenarioError& e) {
     throw locateBuildError(e, CorridorScenario::descriptor());

@@ -21,6 +21,15 @@ struct CorridorOptions {
   int flights = 0;
 };
 
+/// Checks the build's size before any route is planned: at most kMaxFlights flights (the file's
+/// demand, or options.flights), and on tube corridors at most kMaxTubeRouteTests route tests
+/// (scenarios/input_limits.h). A file's own demand over a bound throws ScenarioError at its
+/// demand field (located when `display_name` is the file's path); an options.flights over a
+/// bound throws std::invalid_argument naming the count. buildCorridorFleet runs it first;
+/// callers that build many fleets (sweeps) run it for every count before the first.
+void checkFleetBudget(const CorridorScenario& corridor, const CorridorOptions& options = {},
+                      const std::string& display_name = "<corridor>");
+
 /// Generates the fleet. Same (corridor, seed, options) -> identical fleet (routes are planned
 /// with seeds derived from `seed`; OMPL is deterministic per seed). `display_name` prefixes
 /// errors. Throws ScenarioError when a vertiport-to-vertiport route cannot be planned (tubes: when

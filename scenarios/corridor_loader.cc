@@ -152,6 +152,7 @@ class Checker {
       const double z = layerAltitude(c_, l);
       for (std::size_t k = 0; k + 1 < cl.size(); ++k) {
         const utm::Vec3 a(cl[k].x(), cl[k].y(), z), b(cl[k + 1].x(), cl[k + 1].y(), z);
+        if (utm::segmentClear(a, b, obstacles_, margin)) continue;
         for (const utm::Obstacle& o : obstacles_) {
           const double d = utm::segmentObstacleDistance(a, b, o);
           if (d >= margin) continue;

@@ -136,9 +136,7 @@ bool EncounterGenerator::tryDraw(std::uint64_t key, std::uint64_t attempt, World
   const auto clear = [&](const AgentSpec& spec) {
     utm::Vec3 prev = spec.start;
     for (const utm::Vec3& p : spec.route) {
-      for (const utm::Obstacle& o : w.obstacles) {
-        if (segmentObstacleDistance(prev, p, o) < clearance_margin_) return false;
-      }
+      if (!segmentClear(prev, p, w.obstacles, clearance_margin_)) return false;
       prev = p;
     }
     return true;

@@ -36,6 +36,11 @@ inline constexpr double kMaxAgentSteps = 1e6;
 /// Corridor runs: drones x steps <= 1e9 drone-steps (the work of one run).
 inline constexpr double kMaxFleetSteps = 1e9;
 
+/// Tube corridors: flights x (centreline points + 3)^2 / 2 <= 2e7, the most straight-segment
+/// tests the per-flight route shortcut along the centreline may make (each checks the tube and
+/// every obstacle). About 5 s of building at the worst, 200 points and 1,000 flights.
+inline constexpr double kMaxTubeRouteTests = 2e7;
+
 /// Largest counts of repeated entries.
 inline constexpr int kMaxAgents = 1000;           ///< three-agent `agent`
 inline constexpr int kMaxObstacles = 10'000;      ///< `obstacle` (both schemas)

@@ -13,6 +13,7 @@
 #include "tools/commands.h"
 #include "tools/data_paths.h"
 #include "tools/experiments/decision_bench.h"
+#include "tools/experiments/json_text.h"
 
 namespace utm::tools {
 
@@ -56,7 +57,7 @@ void printJson(const experiments::DecisionBenchConfig& c,
       out[r.key]["torch"] = t;
     }
   }
-  std::cout << out.dump(2) << "\n";
+  std::cout << experiments::jsonText(out) << "\n";
 }
 
 void printTable(const experiments::DecisionBenchConfig& c,

@@ -17,6 +17,7 @@
 #include "scenarios/text_diagnostics.h"
 #include "tools/commands.h"
 #include "tools/corridor_flight_cli.h"
+#include "tools/experiments/json_text.h"
 #include "tools/kind_hint.h"
 #include "tools/loaded_corridor.h"
 
@@ -92,7 +93,7 @@ LockstepSummary summarize(const std::vector<cosim::LockstepRecord>& records) {
 int writeReport(const std::string& path, const nlohmann::ordered_json& report) {
   if (path.empty()) return kExitOk;
   std::ofstream out(path);
-  out << report.dump(1) << "\n";
+  out << experiments::jsonText(report, 1) << "\n";
   if (!out) {
     std::cerr << path << ": error: cannot write report\n";
     return kExitFailure;

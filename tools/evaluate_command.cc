@@ -11,6 +11,7 @@
 #include "scenarios/scenario_error.h"
 #include "tools/commands.h"
 #include "tools/data_paths.h"
+#include "tools/experiments/json_text.h"
 #include "tools/experiments/robust_protocol.h"
 #include "tools/experiments/table1.h"
 #include "tools/progress.h"
@@ -62,7 +63,7 @@ int runRobust(EvaluateOptions& o) {
                               {"timeout_rate", r.timeout.rate},
                               {"timeout_ci95", intervalJson(r.timeout)}};
     }
-    std::cout << out.dump(2) << "\n";
+    std::cout << experiments::jsonText(out) << "\n";
     return kExitOk;
   }
   std::cout << fmt::format(
@@ -115,7 +116,7 @@ void printJson(const experiments::Table1Config& c,
       out[s.key] = j;
     }
   }
-  std::cout << out.dump(2) << "\n";
+  std::cout << experiments::jsonText(out) << "\n";
 }
 
 void printTable(const experiments::Table1Config& c,

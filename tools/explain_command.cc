@@ -14,6 +14,7 @@
 #include "tools/data_paths.h"
 #include "tools/experiments/explain_robust.h"
 #include "tools/experiments/explain_run.h"
+#include "tools/experiments/json_text.h"
 #include "tools/progress.h"
 #include "xai/report_writer.h"
 
@@ -54,7 +55,7 @@ int runRobustExplain(const ExplainCliOptions& o) {
     return kExitFailure;
   }
   if (o.json) {
-    std::cout << experiments::robustExplainJson(r).dump(2) << "\n";
+    std::cout << experiments::jsonText(experiments::robustExplainJson(r)) << "\n";
   } else {
     std::cout << experiments::robustExplainText(r);
     if (!o.out.empty()) std::cout << "report: " << o.out << "/metrics.json\n";
@@ -105,7 +106,7 @@ int runExplain(const ExplainCliOptions& o) {
     return kExitFailure;
   }
   if (o.json) {
-    std::cout << xai::summaryJson(rep).dump(2) << "\n";
+    std::cout << experiments::jsonText(xai::summaryJson(rep)) << "\n";
   } else {
     std::cout << xai::tableThreeText({&rep});
     std::cout << "report: " << o.out << "/report.html\n";

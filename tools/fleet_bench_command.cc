@@ -11,6 +11,7 @@
 #include "tools/commands.h"
 #include "tools/data_paths.h"
 #include "tools/experiments/fleet_bench.h"
+#include "tools/experiments/json_text.h"
 
 namespace utm::tools {
 namespace {
@@ -68,7 +69,7 @@ int runFleetBench(const FleetBenchOptions& o) {
     j["fleet_policy_step_ms"] = r.fleet.step_ms;
     j["fleet_policy_decide_ms"] = r.fleet.decide_ms;
   }
-  std::cout << out.dump(2) << "\n";
+  std::cout << experiments::jsonText(out) << "\n";
   return kExitOk;
 }
 

@@ -17,6 +17,7 @@
 #include "scenarios/scenario_error.h"
 #include "scenarios/text_diagnostics.h"
 #include "tools/commands.h"
+#include "tools/experiments/json_text.h"
 #include "tools/fcd_explainer.h"
 #include "tools/loaded_scenario.h"
 #include "tools/progress.h"
@@ -31,6 +32,9 @@ namespace {
 // kFcdBytesPerLine per drone and step (a vehicle line is ~140 bytes; the bound is an upper one).
 constexpr double kMaxFcdBytes = 1024.0 * 1024.0 * 1024.0;
 constexpr double kFcdBytesPerLine = 200.0;
+// The work of one `utm run`, FCD or not: episodes x max_steps x drones <= 1e9 drone-steps (about
+// an hour of policy decisions at the worst).
+constexpr double kMaxRunDroneSteps = 1e9;
 
 struct RunOptions {
   std::string file;
@@ -85,6 +89,16 @@ int runScenario(const RunOptions& opt) {
   std::vector<std::unique_ptr<policy::Controller>>& controllers = loaded->controllers;
   if (opt.episodes < 1) {
     std::cerr << "--episodes must be >= 1 (got " << opt.episodes << ")\n";
+    return kExitBadInput;
+  }
+  const double drone_steps = double(opt.episodes) * world.sim.max_steps * world.size();
+  if (drone_steps > kMaxRunDroneSteps) {
+    std::cerr << fmt::format(
+        "--episodes = {}: {} episodes x {} steps (simulation.max_steps) x {} drones is up to "
+        "{:.3g} drone-steps, more than the limit of {:.0g} (fewer --episodes, or run them in "
+        "several invocations with different --seed)\n",
+        opt.episodes, opt.episodes, world.sim.max_steps, world.size(), drone_steps,
+        kMaxRunDroneSteps);
     return kExitBadInput;
   }
   const std::string fcd_path = !opt.fcd_output.empty() ? opt.fcd_output : s.outputs().fcd_output();
@@ -158,15 +172,14 @@ int runScenario(const RunOptions& opt) {
   const nlohmann::ordered_json summary = runSummaryJson(world, seed, stats);
   if (!json_path.empty()) {
     std::ofstream out(json_path);
-    out << summary.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) << "\n";
+    out << experiments::jsonText(summary) << "\n";
     if (!out) {
       std::cerr << json_path << ": error: cannot write summary\n";
       return kExitFailure;
     }
   }
   if (opt.json) {
-    std::cout << summary.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace)
-              << "\n";
+    std::cout << experiments::jsonText(summary) << "\n";
   } else {
     printSummary(world, seed, stats);
   }

@@ -30,6 +30,7 @@
 #include "tools/commands.h"
 #include "tools/data_paths.h"
 #include "tools/experiments/atomic_file.h"
+#include "tools/experiments/json_text.h"
 #include "tools/experiments/sweep.h"
 #include "tools/experiments/sweep_journal.h"
 #include "tools/experiments/sweep_report.h"
@@ -126,11 +127,12 @@ int runSweep(SweepOptions& o) {
   writeOutput(dir / "report.md",
               [&](std::ostream& f) { experiments::writeSweepReport(result, f); });
   const nlohmann::json table = experiments::sweepJson(result);
-  writeOutput(dir / "sweep.json", [&](std::ostream& f) { f << table.dump(2) << "\n"; });
+  writeOutput(dir / "sweep.json",
+              [&](std::ostream& f) { f << experiments::jsonText(table) << "\n"; });
   journal.remove();
   if (o.plots) plot(csv, o.out);
   if (o.json)
-    std::cout << table.dump(2) << "\n";
+    std::cout << experiments::jsonText(table) << "\n";
   else
     std::cout << "wrote " << csv.string()
               << ", sweep_runs.csv, sweep_parameters.csv, sweep.json and report.md\n";

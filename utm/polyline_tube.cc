@@ -76,7 +76,8 @@ bool PolylineTube::containsSegment(const Vec3& a, const Vec3& b) const {
     }
   }
   const double length = (b - a).head<2>().norm();
-  const int n = std::max(1, static_cast<int>(std::ceil(length / kSegmentCheckStep)));
+  const int n = static_cast<int>(
+      std::clamp(std::ceil(length / kSegmentCheckStep), 1.0, double(kMaxSegmentSamples)));
   const double slack = 0.5 * length / n;  // every point is within this of a sample
   for (int k = 0; k <= n; ++k) {
     const Vec3 p = a + (b - a) * (static_cast<double>(k) / n);

@@ -44,15 +44,19 @@ class PolylineTube {
   bool contains(const Vec3& p) const;
   /// True when every point of segment [a, b] is inside the tube. Never true for a segment that
   /// leaves it: exact when both ends lie in one capsule (capsules are convex); otherwise the
-  /// segment is sampled every <= kSegmentCheckStep metres and each sample must lie half the
-  /// spacing inside the wall, which bounds every point in between because the distance is
-  /// 1-Lipschitz (so a segment spanning capsules within 0.25 m of the wall may be rejected).
+  /// segment is sampled every <= kSegmentCheckStep metres (at most kMaxSegmentSamples samples,
+  /// so longer segments get a wider spacing) and each sample must lie half the spacing inside
+  /// the wall, which bounds every point in between because the distance is 1-Lipschitz (so a
+  /// segment spanning capsules within half the spacing of the wall may be rejected). Costs at
+  /// most kMaxSegmentSamples x centreline segments distance evaluations.
   bool containsSegment(const Vec3& a, const Vec3& b) const;
   /// Axis-aligned bounding box of the tube [m] (x, y of the capsules; z floor..ceiling).
   Aabb bounds() const;
 
   /// Sample spacing of containsSegment [m].
   static constexpr double kSegmentCheckStep = 0.5;
+  /// Most samples of one containsSegment call (segments up to 2,048 m keep the 0.5 m spacing).
+  static constexpr int kMaxSegmentSamples = 4096;
 
  private:
   std::vector<Vec2> centreline_;

@@ -78,20 +78,6 @@ Nearest nearestObstacle(const Vec3& a, const Vec3& b, const std::vector<Obstacle
   return n;
 }
 
-// True when segment [a, b] keeps at least `clearance` from every obstacle.
-bool segmentClear(const Vec3& a, const Vec3& b, const std::vector<Obstacle>& obstacles,
-                  double clearance) {
-  for (const Obstacle& ob : obstacles) {
-    // Cheap reject on the bounding boxes first.
-    const Aabb bb = ob.bounds();
-    const Vec3 lo = a.cwiseMin(b), hi = a.cwiseMax(b);
-    const Vec3 gap = (bb.lo - hi).cwiseMax(lo - bb.hi).cwiseMax(0.0);
-    if (gap.norm() >= clearance) continue;
-    if (segmentObstacleDistance(a, b, ob) < clearance) return false;
-  }
-  return true;
-}
-
 std::string describe(const Nearest& n) {
   std::ostringstream s;
   s << "obstacle '" << (n.obstacle ? n.obstacle->id : std::string("?")) << "' at " << n.distance
@@ -277,6 +263,20 @@ double segmentObstacleDistance(const Vec3& a, const Vec3& b, const Obstacle& obs
     }
   }
   return std::min({f1, f2, f(0.0), f(1.0)});
+}
+
+bool segmentClear(const Vec3& a, const Vec3& b, const std::vector<Obstacle>& obstacles,
+                  double clearance) {
+  const Vec3 lo = a.cwiseMin(b), hi = a.cwiseMax(b);
+  for (const Obstacle& ob : obstacles) {
+    // Cheap reject on the bounding boxes first: the obstacle lies inside its box, so the gap
+    // between the boxes bounds the exact distance from below.
+    const Aabb bb = ob.bounds();
+    const Vec3 gap = (bb.lo - hi).cwiseMax(lo - bb.hi).cwiseMax(0.0);
+    if (gap.norm() >= clearance) continue;
+    if (segmentObstacleDistance(a, b, ob) < clearance) return false;
+  }
+  return true;
 }
 
 RouteResult planNominalRoute(const RouteRequest& request) {

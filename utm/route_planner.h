@@ -67,4 +67,11 @@ RouteResult planNominalRoute(const RouteRequest& request);
 /// intersect). Used to verify routes; exposed for tests and other checks.
 double segmentObstacleDistance(const Vec3& a, const Vec3& b, const Obstacle& obstacle);
 
+/// True when segment [a, b] [m] keeps at least `clearance` [m] (>= 0) from every obstacle, by
+/// segmentObstacleDistance. Obstacles whose bounding box is at least `clearance` from the
+/// segment's bounding box are rejected first, without the exact distance, so a check against
+/// many distant obstacles costs a few nanoseconds per obstacle.
+bool segmentClear(const Vec3& a, const Vec3& b, const std::vector<Obstacle>& obstacles,
+                  double clearance);
+
 }  // namespace utm

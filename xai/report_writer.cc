@@ -428,7 +428,7 @@ void writeReportData(const ExplainReport& report, const std::string& dir) {
   writeCsvs(report, dir);
   std::ofstream out(fs::path(dir) / "metrics.json");
   if (!out) throw std::runtime_error("cannot write " + (fs::path(dir) / "metrics.json").string());
-  out << reportJson(report).dump(2) << '\n';
+  out << reportJson(report).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
   if (!out) throw std::runtime_error("error writing metrics.json in " + dir);
 }
 

@@ -5,10 +5,13 @@
 #include <algorithm>
 #include <cstdint>
 #include <set>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "scenarios/corridor_loader.h"
+#include "scenarios/input_limits.h"
+#include "scenarios/scenario_error.h"
 #include "utm/route_planner.h"
 
 namespace utm::scenario {
@@ -201,6 +204,34 @@ demand { concurrent { flights: 40 departure_window_s: 15 } }
 mix { cooperative: 2 noncooperative: 1 interceptor_rate: 0.3 }
 planning { octree_resolution_m: 1 }
 )";
+
+TEST(CorridorBuilderTest, BudgetBoundsTheFlightsAndTheTubeRouteTests) {
+  const CorridorScenario box = parseCorridor(kCorridor, "t.pbtxt");
+  CorridorOptions o;
+  o.flights = kMaxFlights;
+  EXPECT_NO_THROW(checkFleetBudget(box, o));
+  o.flights = kMaxFlights + 1;
+  EXPECT_THROW(checkFleetBudget(box, o), std::invalid_argument);  // a sweep's --densities
+  EXPECT_THROW(buildCorridorFleet(box, 1, o), std::invalid_argument);
+
+  // Tube of 44 points: (44 + 3)^2 / 2 = 1104.5 route tests per flight.
+  CorridorScenario tube = parseCorridor(kTube, "z.pbtxt");
+  for (int k = 0; k < 40; ++k) {
+    *tube.mutable_tube()->add_centreline() = tube.tube().centreline(k % 4);
+  }
+  o.flights = static_cast<int>(kMaxTubeRouteTests / 1104.5);
+  EXPECT_NO_THROW(checkFleetBudget(tube, o));
+  o.flights += 1;
+  EXPECT_THROW(checkFleetBudget(tube, o), std::invalid_argument);
+  // The file's own demand over the bound: a ScenarioError at the demand.
+  tube.mutable_demand()->mutable_concurrent()->set_flights(o.flights);
+  try {
+    checkFleetBudget(tube, {}, "z.pbtxt");
+    ADD_FAILURE() << "a 44-point tube with " << o.flights << " flights passed";
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(e.field_path(), "demand.concurrent.flights") << e.what();
+  }
+}
 
 // Largest horizontal distance from the centreline over the drone's whole polyline (sampled
 // every 0.1 m), in metres.

@@ -160,6 +160,9 @@ const BadCase kBadCases[] = {
     {"tail_too_many_steps", 8, 36, "demand.tail_s", "demand.tail_s = 5e+05: that is 5000000 steps"},
     {"tube_too_many_points", 204, 3, "tube.centreline[200]",
      "tube.centreline[200]: beyond the limit of 200 entries (the file has 201"},
+    {"tube_route_tests_too_many", 211, 23, "demand.concurrent.flights",
+     "demand.concurrent.flights: 2000 flights along a tube of 200 centreline points need up to "
+     "4.12e+07 route tests"},
     {"vertiport_id_invalid_utf8", 8, 13, "vertiport[2].id",
      "vertiport[2].id = \"C\\xc3\": must be valid UTF-8"},
     {"volume_key_range", 8, 12, "planning.octree_resolution_m",

@@ -277,6 +277,38 @@ TEST_F(CliTest, RunOnABadFileExitsTwoAndWritesNothing) {
   EXPECT_TRUE(r.out.empty()) << r.out;
 }
 
+TEST_F(CliTest, RunRefusesMoreEpisodesThanItsWorkBound) {
+  const fs::path good = writeScenario("good.pbtxt", kGoodScenario);
+  // 1 drone x 200 steps (the default step limit) x 1e7 episodes = 2e9 drone-steps.
+  const Result r = utm("run " + quote(good.string()) + " --episodes 10000000");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--episodes = 10000000"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("drone-steps, more than the limit of 1e+09"), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+}
+
+TEST_F(CliTest, SweepRefusesADensityOverTheFlightBoundBeforeAnyRun) {
+  const std::string corridor =
+      std::string(UTM_SOURCE_DIR) + "/scenarios/corridors/corridor_tube.pbtxt";
+  const Result r = utm("sweep " + quote(corridor) + " --densities 10,100001 --out " +
+                       quote(path("out").string()));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("density 100001 flights: more than 100000 flights"), std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(path("out/sweep.json")));
+}
+
+TEST_F(CliTest, JsonOutputsEscapeAPathThatIsNotUtf8) {
+  // The Hero's checkpoint under a name with a 0xFF byte: the robust protocol's JSON names it.
+  const fs::path hero = path("hero\xff.ckpt");
+  fs::copy_file(fs::path(UTM_SOURCE_DIR) / "policy/hero_robust.ckpt", hero);
+  const Result r = utm("evaluate --protocol robust --hero " + quote(hero.string()) +
+                       " --encounters 2 --no-sampled --no-reference --json");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);  // valid UTF-8 JSON
+  EXPECT_NE(j.dump().find("hero\xef\xbf\xbd.ckpt"), std::string::npos) << r.out;  // U+FFFD
+}
+
 TEST_F(CliTest, TrainDistillRejectsBadSettingsAndWritesNothing) {
   for (const char* args : {"--distill --distill-iterations 0", "--distill --distill-episodes 0",
                            "--distill --distill-iterations 1 --distill-blame-window 0",

@@ -46,6 +46,17 @@ TEST(PolylineTubeTest, SegmentsCuttingTheInnerCornerAreRejected) {
   EXPECT_FALSE(t.containsSegment(Vec3(50, 0, 20), Vec3(50, 11, 20)));
 }
 
+TEST(PolylineTubeTest, LongSegmentsAcrossCapsulesAreSampledWithinTheBound) {
+  // Two collinear 10 km legs: a segment between them spans both capsules (no single capsule
+  // holds both ends), so it is sampled: 20 km would be 40,000 samples at 0.5 m, capped at
+  // kMaxSegmentSamples with a 4.9 m spacing that is still inside the 20 m half-width.
+  const PolylineTube t({Vec2(0, 0), Vec2(10000, 0), Vec2(20000, 0)}, 40.0, 0, 50);
+  EXPECT_TRUE(t.containsSegment(Vec3(0, 0, 20), Vec3(20000, 0, 20)));
+  EXPECT_TRUE(t.containsSegment(Vec3(0, 15, 20), Vec3(20000, -15, 20)));
+  EXPECT_FALSE(t.containsSegment(Vec3(0, 18, 20), Vec3(20000, 18, 20)));  // too near the wall
+  EXPECT_FALSE(t.containsSegment(Vec3(0, 0, 20), Vec3(20000, 25, 20)));   // leaves the tube
+}
+
 TEST(PolylineTubeTest, BoundsCoverTheCapsules) {
   const Aabb b = lTube().bounds();
   EXPECT_TRUE(b.lo.isApprox(Vec3(-10, -10, 0)));

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -230,6 +231,27 @@ TEST(RoutePlannerTest, SegmentObstacleDistanceIsExact) {
   // passes 1.4 / sqrt(1.01) from it.
   EXPECT_NEAR(segmentObstacleDistance(Vec3(-5, 0, 4), Vec3(5, 0, 5), c), 1.4 / std::sqrt(1.01),
               1e-9);
+}
+
+TEST(RoutePlannerTest, SegmentClearAgreesWithTheExactDistance) {
+  std::mt19937 gen(7);
+  std::uniform_real_distribution<double> u(-20.0, 20.0);
+  std::vector<Obstacle> obstacles;
+  for (int k = 0; k < 20; ++k) {
+    const Vec3 c(u(gen), u(gen), 0.0);
+    obstacles.push_back(k % 2 ? box("b", c, c + Vec3(2, 3, 10)) : cylinder("c", c, 1.5, 10));
+  }
+  int blocked = 0;
+  for (int n = 0; n < 500; ++n) {
+    const Vec3 a(u(gen), u(gen), 5.0), b(u(gen), u(gen), 5.0);
+    const double margin = 0.5 + 0.01 * n;
+    bool exact = true;
+    for (const Obstacle& o : obstacles) exact = exact && segmentObstacleDistance(a, b, o) >= margin;
+    EXPECT_EQ(segmentClear(a, b, obstacles, margin), exact) << n;
+    blocked += exact ? 0 : 1;
+  }
+  EXPECT_GT(blocked, 50);  // both outcomes occur
+  EXPECT_LT(blocked, 450);
 }
 
 }  // namespace

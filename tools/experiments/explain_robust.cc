@@ -10,6 +10,7 @@
 
 #include "policy/checkpoint.h"
 #include "tools/experiments/decision_recorder.h"
+#include "tools/experiments/json_text.h"
 #include "utm/rng.h"
 #include "xai/csv.h"
 #include "xai/data_attribution.h"
@@ -271,7 +272,7 @@ void writeRobustExplain(const RobustExplainResult& r, const std::string& dir) {
   {
     std::ofstream f(dir + "/metrics.json");
     if (!f) throw std::runtime_error("cannot write " + dir + "/metrics.json");
-    f << robustExplainJson(r).dump(2) << "\n";
+    f << jsonText(robustExplainJson(r)) << "\n";
   }
   xai::CsvWriter t3(dir + "/table3.csv",
                     "row,consistency_rho,consistency_sd,transparency,confident_ratio,"

@@ -11,6 +11,7 @@
 
 #include "tools/experiments/atomic_file.h"
 #include "tools/experiments/json_format_version.h"
+#include "tools/experiments/json_text.h"
 
 namespace utm::experiments {
 
@@ -97,7 +98,7 @@ void writeGolden(const fs::path& file, const Golden& golden) {
                        {"commit", golden.provenance->commit},
                        {"command", golden.provenance->command}};
   }
-  writeFileAtomically(file, j.dump(2) + "\n");
+  writeFileAtomically(file, jsonText(j) + "\n");
 }
 
 MetricComparison compareMetrics(const Golden& golden, const Metrics& actual) {

@@ -30,6 +30,14 @@ std::string regressJournalParameters(const std::vector<fs::path>& files, bool up
   for (const fs::path& file : files) {
     const std::string name = file.filename().string();
     s += fmt::format("case {}={}\n", name, checksumOr(file, "none"));
+    // The checkpoints and OctoMap it flies: a retrained policy invalidates its journaled run.
+    try {
+      for (const auto& [path, sum] : caseInputs(file)) {
+        s += fmt::format("input {} {}={}\n", name, path, sum);
+      }
+    } catch (const std::exception&) {
+      s += fmt::format("input {}=(does not load)\n", name);
+    }
     if (!update) {
       const fs::path golden =
           file.parent_path() / (name.substr(0, name.size() - 6) + ".golden.json");

@@ -143,6 +143,16 @@ std::map<std::string, std::string> caseCheckpoints(const fs::path& file) {
   return checkpointsOf(scenario::loadScenario(file), file);
 }
 
+std::map<std::string, std::string> caseInputs(const fs::path& file) {
+  if (isCorridorCase(file)) return {};
+  const scenario::Scenario s = scenario::loadScenario(file);
+  std::map<std::string, std::string> out = checkpointsOf(s, file);
+  if (!s.octomap_file().empty()) {
+    out.emplace(goldenPath(s.octomap_file(), file), fileChecksum(s.octomap_file()));
+  }
+  return out;
+}
+
 CaseRun runCase(const fs::path& file) {
   return isCorridorCase(file) ? runCorridor(file) : runThreeAgent(file);
 }

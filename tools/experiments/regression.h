@@ -43,6 +43,11 @@ bool isCorridorCase(const std::filesystem::path& file);
 /// cases. Throws scenario::ScenarioError when the file does not load.
 std::map<std::string, std::string> caseCheckpoints(const std::filesystem::path& file);
 
+/// Checksums of every file `file` (a three-agent case) reads besides itself: its policy
+/// checkpoints (as caseCheckpoints) and its OctoMap file, keyed by path; empty for corridor
+/// cases, which read no other file. Throws scenario::ScenarioError when the file does not load.
+std::map<std::string, std::string> caseInputs(const std::filesystem::path& file);
+
 /// Runs one case (three-agent or corridor, by file name). Same file -> identical result.
 /// Throws scenario::ScenarioError for a bad case file, std::runtime_error for a checkpoint that
 /// cannot be loaded.

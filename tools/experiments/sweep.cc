@@ -221,6 +221,15 @@ SweepResult runSweep(const SweepConfig& config,
                policy::AvoidanceMode::kNone};
   }
   const scenario::CorridorScenario corridor = scenario::loadCorridor(o.corridor);
+  for (const int d : o.densities) {
+    try {
+      scenario::CorridorOptions co;
+      co.flights = d;
+      scenario::checkFleetBudget(corridor, co, o.corridor);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(fmt::format("density {}", e.what()));
+    }
+  }
   std::unique_ptr<policy::Actor> hero;
   std::unique_ptr<xai::MlpPolicyModel> hero_model;
   if (std::find(o.modes.begin(), o.modes.end(), policy::AvoidanceMode::kHero) != o.modes.end()) {

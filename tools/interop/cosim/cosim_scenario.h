@@ -24,9 +24,15 @@ struct CosimSetup {
   std::vector<DeliverySpec> deliveries;                          ///< resolved deliveries
 };
 
-/// Parses `file`. Throws std::invalid_argument naming the file and the offending value when it
-/// cannot be read or parsed (with line:column), names an unknown or non-Friend drone, or has a
-/// negative launch time or dwell; scenario::ScenarioError for errors in the UTM scenario.
+/// Most `delivery` entries of one co-simulation file.
+inline constexpr int kMaxDeliveries = 1000;
+
+/// Reads and checks `file` with the scenario loaders' rules (scenarios/text_diagnostics.h: size
+/// cap, devices refused, clean UTF-8 names, finite numbers within +-1e6), then loads and builds
+/// the UTM scenario it names. Throws scenario::ScenarioError, located at `FILE:LINE:COL` of the
+/// offending field: a syntax error; more than kMaxDeliveries deliveries; a missing utm_scenario,
+/// vehicle or drone; a negative launch_time_s or dwell_s; a drone that is not a FRIEND agent of
+/// the UTM scenario; and the UTM scenario's own errors (located in that file).
 CosimSetup loadCosimScenario(const std::filesystem::path& file);
 
 }  // namespace utm::cosim
