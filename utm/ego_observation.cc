@@ -8,6 +8,7 @@
 #include "utm/observation.h"
 #include "utm/rng.h"
 #include "utm/route_progress.h"
+#include "utm/sim_state.h"
 #include "utm/step.h"
 
 namespace utm {
@@ -63,6 +64,7 @@ bool cameraSees(const World& world, const SimState& s, int self, int other) noex
 
 std::vector<Feature> egoHeroFeatureSchema(const World& w) {
   const double span = w.airspace.size().norm();
+  const double gps = gpsErrorBound(w);
   const double speed = w.sim.move_delta / w.sim.dt;
   const double range = std::min(span, w.sensors.camera_range);
   const double horizon = w.sim.max_steps * w.sim.dt;
@@ -70,8 +72,8 @@ std::vector<Feature> egoHeroFeatureSchema(const World& w) {
   f.reserve(kEgoHeroObsDim);
   addVec(f, "own_vel", "own", "m/s", -speed, speed);
   f.push_back({"leg_slope", "own", "1", -1, 1});
-  addVec(f, "waypoint", "goal", "m", -span, span);
-  addVec(f, "goal", "goal", "m", -span, span);
+  addVec(f, "waypoint", "goal", "m", -span - gps, span + gps);
+  addVec(f, "goal", "goal", "m", -span - gps, span + gps);
   f.push_back({"route_remaining", "goal", "m", 0, 2 * span});
   f.push_back({"time_to_go", "own", "s", 0, horizon});
   f.push_back({"adv_visible", "adversary", "1", 0, 1});
@@ -89,12 +91,13 @@ std::vector<Feature> egoHeroFeatureSchema(const World& w) {
   for (const char* name : {"cl_forward", "cl_back", "cl_left", "cl_right", "cl_up", "cl_down"}) {
     f.push_back({name, "clearance", "m", 0, w.sensors.lidar_range});
   }
-  f.push_back({"altitude", "own", "m", 0, w.airspace.size().z()});
+  f.push_back({"altitude", "own", "m", -gps, w.airspace.size().z() + gps});
   return f;
 }
 
 std::vector<Feature> egoAdversaryFeatureSchema(const World& w) {
   const double span = w.airspace.size().norm();
+  const double gps = gpsErrorBound(w);
   const double speed = w.sim.move_delta / w.sim.dt;
   const double range = std::min(span, w.sensors.camera_range);
   std::vector<Feature> f;
@@ -112,7 +115,7 @@ std::vector<Feature> egoAdversaryFeatureSchema(const World& w) {
   f.push_back({"hero_miss_distance", "threat", "m", 0, w.sensors.camera_range});
   f.push_back({"hero_in_cruise_zone", "threat", "1", 0, 1});
   addVec(f, "hero_waypoint", "hero", "m", -span, span);
-  f.push_back({"altitude", "own", "m", 0, w.airspace.size().z()});
+  f.push_back({"altitude", "own", "m", -gps, w.airspace.size().z() + gps});
   return f;
 }
 

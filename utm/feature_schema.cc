@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "utm/sim_state.h"
+
 namespace utm {
 
 namespace {
@@ -13,6 +15,7 @@ struct Bounds {
   double range;  // camera range [m]
   double lidar;  // LiDAR range [m]
   double ttc;    // TTC cap [s]
+  double gps;    // largest GPS error of one axis [m] (gpsErrorBound)
 };
 
 Bounds boundsOf(const World& w) {
@@ -24,6 +27,7 @@ Bounds boundsOf(const World& w) {
   b.range = w.sensors.camera_range;
   b.lidar = w.sensors.lidar_range;
   b.ttc = w.sensors.ttc_cap;
+  b.gps = gpsErrorBound(w);
   return b;
 }
 
@@ -42,7 +46,7 @@ std::vector<Feature> heroFeatureSchema(const World& world) {
   const double rel = std::min(b.span, b.range);
   std::vector<Feature> f;
   f.reserve(kHeroObsDim);
-  addVec(f, "own_pos", "own", "m", b.lo, b.hi);
+  addVec(f, "own_pos", "own", "m", b.lo - all(b.gps), b.hi + all(b.gps));
   addVec(f, "own_vel", "own", "m/s", all(-b.speed), all(b.speed));
   f.push_back({"heading_sin", "own", "1", -1, 1});
   f.push_back({"heading_cos", "own", "1", -1, 1});
@@ -55,7 +59,7 @@ std::vector<Feature> heroFeatureSchema(const World& world) {
   f.push_back({"adv_risk", "threat", "1", 0, 1});
   addVec(f, "friend_rel_pos", "friend", "m", all(-b.span), all(b.span));
   addVec(f, "friend_rel_vel", "friend", "m/s", all(-2 * b.speed), all(2 * b.speed));
-  addVec(f, "waypoint_rel", "goal", "m", all(-b.span), all(b.span));
+  addVec(f, "waypoint_rel", "goal", "m", all(-b.span - b.gps), all(b.span + b.gps));
   for (const char* name : {"cl_forward", "cl_back", "cl_left", "cl_right", "cl_up", "cl_down"}) {
     f.push_back({name, "clearance", "m", 0, b.lidar});
   }
@@ -69,7 +73,7 @@ std::vector<Feature> adversaryFeatureSchema(const World& world) {
   const double rel = std::min(b.span, b.range);
   std::vector<Feature> f;
   f.reserve(kAdversaryObsDim);
-  addVec(f, "own_pos", "own", "m", b.lo, b.hi);
+  addVec(f, "own_pos", "own", "m", b.lo - all(b.gps), b.hi + all(b.gps));
   addVec(f, "own_vel", "own", "m/s", all(-b.speed), all(b.speed));
   addVec(f, "hero_rel_pos", "hero", "m", all(-rel), all(rel));
   addVec(f, "hero_rel_vel", "hero", "m/s", all(-2 * b.speed), all(2 * b.speed));

@@ -39,6 +39,12 @@ double zoneMargin(double horizontal, double vertical, double r, double h) {
   return std::max(horizontal - r, (vertical - h) * (r / h));
 }
 
+/// Largest zoneMargin of an intruder within `range` [m] (horizontal and vertical <= range): the
+/// vertical term is scaled by r / h, so it can exceed the range when the zone is flat.
+double zoneMarginMax(double range, double r, double h) {
+  return std::max(range - r, (range - h) * (r / h));
+}
+
 /// Closest point of the current leg (previous waypoint, or the start, to the next waypoint).
 Vec3 closestOnLeg(const AgentSpec& spec, int next, const Vec3& p) {
   if (spec.route.empty()) return p;
@@ -138,8 +144,11 @@ std::vector<Feature> intruderFeatureSchema(const World& w, const IntruderObserva
     addVec(f, s + "rel", g, "m", -range, range);
     addVec(f, s + "rel_vel", g, "m/s", -2 * speed, 2 * speed);
     f.push_back({s + "distance", g, "m", 0, range});
-    f.push_back({s + "protected_margin", g, "m", -p.zones.protected_radius_m, range});
-    f.push_back({s + "nmac_margin", g, "m", -p.zones.nmac_radius_m, range});
+    f.push_back(
+        {s + "protected_margin", g, "m", -p.zones.protected_radius_m,
+         zoneMarginMax(range, p.zones.protected_radius_m, p.zones.protected_half_height_m)});
+    f.push_back({s + "nmac_margin", g, "m", -p.zones.nmac_radius_m,
+                 zoneMarginMax(range, p.zones.nmac_radius_m, p.zones.nmac_half_height_m)});
     f.push_back({s + "bearing_sin", g, "1", -1, 1});
     f.push_back({s + "bearing_cos", g, "1", -1, 1});
     f.push_back({s + "tcpa", g, "s", -p.horizon_s, p.horizon_s});

@@ -42,8 +42,13 @@ std::uint64_t deriveSeed(std::uint64_t base, std::uint64_t stream);
 /// can be read in any order and streams of different keys are independent.
 /// Uniform double in [0, 1) with 53 random bits.
 double counterUniform(std::uint64_t key, std::uint64_t counter);
-/// Standard normal draw (Box-Muller over two counter draws).
+/// Standard normal draw (Box-Muller over two counter draws); its magnitude is at most
+/// kCounterNormalMax.
 double counterNormal(std::uint64_t key, std::uint64_t counter);
+
+/// Largest |counterNormal|: its radius sqrt(-2 ln u) with u >= 2^-53 (the smallest non-zero
+/// counterUniform) is at most sqrt(106 ln 2) = 8.5717 (rounded up).
+inline constexpr double kCounterNormalMax = 8.571674348652906;
 
 /// 64-bit FNV-1a hash of a string: a stable stream index for named things (drone ids).
 std::uint64_t hashName(std::string_view name);

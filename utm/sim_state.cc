@@ -80,4 +80,8 @@ void drawGpsErrors(const World& world, SimState& s) {
   }
 }
 
+double gpsErrorBound(const World& world) {
+  return world.sensors.gps_sigma > 0.0 ? kCounterNormalMax * world.sensors.gps_sigma : 0.0;
+}
+
 }  // namespace utm

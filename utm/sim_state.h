@@ -99,4 +99,9 @@ SimState resetState(const World& world, std::uint64_t seed);
 /// the end of every utm::step.
 void drawGpsErrors(const World& world, SimState& state);
 
+/// Largest magnitude [m] of one component of a GPS error drawGpsErrors gives in `world`:
+/// kCounterNormalMax x world.sensors.gps_sigma (0 without noise). Observation schemas widen the
+/// bounds of features built from the noisy own position by it, so the bounds hold.
+double gpsErrorBound(const World& world);
+
 }  // namespace utm

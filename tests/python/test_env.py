@@ -73,8 +73,7 @@ def test_random_rollout_of_1000_steps_stays_valid(source_dir):
     episodes, outcomes = 0, set()
     for _ in range(1000):
         assert obs.shape == space.shape and obs.dtype == np.float32 and np.all(np.isfinite(obs))
-        # Inside the schema's bounds but for the GPS noise on the own position (sigma 5 cm).
-        assert np.all(obs >= space.low - 0.5) and np.all(obs <= space.high + 0.5)
+        assert space.contains(obs), env.features[np.argmax((obs < space.low) | (obs > space.high))]
         action = env.action_space.sample()
         assert env.action_space.contains(action)
         obs, reward, terminated, truncated, info = env.step(action)
@@ -91,6 +90,20 @@ def test_random_rollout_of_1000_steps_stays_valid(source_dir):
     summary = env.summary()
     assert summary["episodes"] == episodes
     assert summary["goals"] + summary["collisions"] + summary["timeouts"] == episodes
+
+
+@pytest.mark.parametrize("layout", ["paper", "ego"])
+def test_every_observation_lies_in_the_space(source_dir, layout):
+    # The bounds hold with the GPS noise on the own position (widened by its largest draw).
+    env = utmsim.Env(source_dir / SCENARIO, layout=layout)
+    rng = np.random.default_rng(5)
+    obs, _ = env.reset(seed=2)
+    for _ in range(1500):
+        bad = (obs < env.observation_space.low) | (obs > env.observation_space.high)
+        assert not bad.any(), [env.features[k] for k in np.nonzero(bad)[0]]
+        obs, _, terminated, truncated, _ = env.step(int(rng.integers(6)))
+        if terminated or truncated:
+            obs, _ = env.reset()
 
 
 def test_same_seed_same_episode(source_dir):

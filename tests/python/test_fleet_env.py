@@ -54,6 +54,23 @@ def test_reset_and_step_on_a_stock_corridor(source_dir):
     assert m["flights"] >= 40 and 0.0 <= m["goal_rate"] <= 1.0
 
 
+def test_every_observation_lies_in_the_space(source_dir):
+    # The zone margins of an intruder at the edge of the sensing range included (the vertical
+    # margin is scaled by radius / half-height).
+    env = utmsim.FleetEnv(source_dir / "scenarios/corridors/corridor_tube.pbtxt")
+    policy = utmsim.Policy(source_dir / "policy/hero_fleet.ckpt")
+    obs, _ = env.reset(seed=1)
+    checked = 0
+    for _ in range(300):
+        for a, o in obs.items():
+            space = env.observation_space(a)
+            bad = (o < space.low) | (o > space.high)
+            assert not bad.any(), (a, np.nonzero(bad)[0])
+            checked += 1
+        obs, *_ = env.step(policy.act(obs) if obs else {})
+    assert checked > 3000
+
+
 def test_array_actions_equal_dict_actions_and_seeds_repeat(source_dir):
     a = utmsim.FleetEnv(source_dir / CORRIDOR, seed=3)
     b = utmsim.FleetEnv(source_dir / CORRIDOR)

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <set>
@@ -98,6 +99,18 @@ TEST(RngTest, DerivedSeedsAreDistinct) {
   }
   EXPECT_EQ(seen.size(), 4u * 256u);
   EXPECT_EQ(deriveSeed(9, 3), deriveSeed(9, 3));
+}
+
+TEST(RngTest, CounterNormalStaysWithinItsBound) {
+  // The bound is the Box-Muller radius at the smallest non-zero uniform, 2^-53.
+  EXPECT_GE(kCounterNormalMax, std::sqrt(-2.0 * std::log(std::ldexp(1.0, -53))));
+  EXPECT_LT(kCounterNormalMax, 8.5717 + 1e-4);
+  double largest = 0.0;
+  for (std::uint64_t c = 0; c < 1'000'000; ++c) {
+    largest = std::max(largest, std::abs(counterNormal(12345, c)));
+  }
+  EXPECT_LE(largest, kCounterNormalMax);
+  EXPECT_GT(largest, 4.0);  // a million draws reach the tails
 }
 
 }  // namespace
