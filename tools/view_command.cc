@@ -17,6 +17,7 @@
 #include "tools/viewer/replay_conflicts.h"
 #include "tools/viewer/replay_scene.h"
 #include "tools/viewer/sweep_replay.h"
+#include "tools/viewer/swept_contacts.h"
 #include "tools/viewer/view_page.h"
 
 namespace utm::tools {
@@ -52,6 +53,7 @@ int view(const ViewOptions& o) {
     } else {
       replay = viewer::readFcd(o.input);
       if (!scene.empty()) viewer::attachScene(replay, scene);
+      viewer::addSweptContacts(replay);  // with the scene's collision radius
     }
   } catch (const scenario::ScenarioError& e) {
     std::cerr << loadErrorMessage(e) << "\n";

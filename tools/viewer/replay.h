@@ -29,8 +29,9 @@ struct ReplayDecision {
   std::vector<int> features;  ///< up to three indices into explain_features, most salient first
 };
 
-/// A collision the engine found in the step that ended at a frame (utm::Contact: the swept test
-/// of utm::step, which can catch pairs whose end-of-step positions are apart).
+/// A collision found in the step that ended at a frame by the swept test of utm::step, which can
+/// catch pairs whose end-of-step positions are apart: the engine's utm::Contact for re-flown
+/// runs, swept_contacts.h between consecutive records for FCD input.
 struct ReplayContact {
   int i = 0;  ///< drone indices, i < j
   int j = 0;
@@ -43,7 +44,7 @@ struct ReplayFrame {
   std::vector<int> drone;                 ///< indices into Replay::drones, ascending
   std::vector<Vec3> pos;                  ///< world position of each, x east / y north / z up [m]
   std::vector<ReplayDecision> decisions;  ///< explained decisions at this time (may be empty)
-  std::vector<ReplayContact> contacts;    ///< engine collisions (re-flown runs only)
+  std::vector<ReplayContact> contacts;    ///< collisions inside the step that ended here
 };
 
 /// The whole run.

@@ -81,12 +81,6 @@ Replay replaySweepRun(const std::string& dir, const SweepRunChoice& choice) {
         fmt::format("--controller {}: the sweep ran {}", controller, fmt::join(controllers, ", ")));
   }
   const policy::AvoidanceMode mode = policy::parseAvoidanceMode(controller);
-  if (policy::fleetPolicyMode(mode)) {
-    throw ViewInputError(json_path, 0, 0,
-                         fmt::format("--controller {}: fleet-policy runs are not replayed by utm "
-                                     "view (pick another controller of the sweep)",
-                                     controller));
-  }
 
   const std::string corridor_path = sweep["corridor"].get<std::string>();
   if (!fs::exists(corridor_path)) {
@@ -104,6 +98,12 @@ Replay replaySweepRun(const std::string& dir, const SweepRunChoice& choice) {
     const policy::Checkpoint ck = experiments::loadRoleCheckpoint(
         hero_path, policy::PolicyRole::kHero, "Hero", "the sweep's --policy");
     hero = std::make_unique<policy::Actor>(ck.policy, ck.normalizer);
+  }
+  std::unique_ptr<policy::FleetActor> fleet_policy;
+  if (policy::fleetPolicyMode(mode)) {
+    const policy::Checkpoint ck = experiments::loadFleetCheckpoint(sweep.value("fleet_policy", ""),
+                                                                   "the sweep's --fleet-policy");
+    fleet_policy = std::make_unique<policy::FleetActor>(*ck.set_policy, ck.normalizer);
   }
   std::unique_ptr<policy::Actor> adversary;
   if (interceptors == policy::InterceptorMode::kPolicy) {
@@ -145,7 +145,7 @@ Replay replaySweepRun(const std::string& dir, const SweepRunChoice& choice) {
     r.frames.push_back(std::move(f));
   };
   policy::runFleet(fleet, mode, hero.get(), deriveSeed(corridor.seed(), choice.seed), hook,
-                   DetectionMode::kGrid, interceptors, adversary.get());
+                   DetectionMode::kGrid, interceptors, adversary.get(), fleet_policy.get());
   if (r.frames.empty()) throw ViewInputError(json_path, 0, 0, "the re-flown run has no steps");
   return r;
 }

@@ -20,9 +20,9 @@ struct SweepRunChoice {
 
 /// Reads DIR/sweep.json and flies the chosen run, recording every step. Drone kinds are the
 /// fleet's flight kinds. Throws ViewInputError (fcd_reader.h) when DIR has no readable
-/// sweep.json, the choice names a density, seed or controller the sweep did not run, or the
-/// controller flies the fleet policy (fleet, hybrid: not replayed); scenario::ScenarioError and
-/// std::exception from loading the corridor and its policies.
+/// sweep.json or the choice names a density, seed or controller the sweep did not run;
+/// scenario::ScenarioError and std::exception from loading the corridor and its policies (the
+/// Hero, fleet and Adversary checkpoints the sweep names, as the controller needs them).
 Replay replaySweepRun(const std::string& dir, const SweepRunChoice& choice);
 
 }  // namespace utm::viewer

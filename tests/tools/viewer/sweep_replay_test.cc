@@ -25,14 +25,17 @@ double metric(const experiments::SweepRun& run, const std::string& name) {
   return -1;
 }
 
-// A small sweep of the low-density stock corridor, written to a folder as `utm sweep` does.
+// A small sweep of the low-density stock corridor (rule-based and fleet-policy controllers),
+// written to a folder as `utm sweep` does.
 class SweepReplayTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     experiments::SweepConfig c;
     c.corridor = std::string(UTM_SOURCE_DIR) + "/scenarios/corridors/corridor_low.pbtxt";
     c.densities = {8};
-    c.modes = {policy::AvoidanceMode::kNone, policy::AvoidanceMode::kMvp};
+    c.modes = {policy::AvoidanceMode::kNone, policy::AvoidanceMode::kMvp,
+               policy::AvoidanceMode::kFleet, policy::AvoidanceMode::kHybrid};
+    c.fleet_policy = std::string(UTM_SOURCE_DIR) + "/policy/hero_fleet.ckpt";
     c.interceptors = policy::InterceptorMode::kPursuit;
     c.xai_samples = 0;
     result_ = new experiments::SweepResult(experiments::runSweep(c));
