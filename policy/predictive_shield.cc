@@ -5,16 +5,28 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "policy/checkpoint.h"
 #include "policy/clairvoyant_planner.h"
+#include "policy/policy_controller.h"
 
 namespace utm::policy {
 
 void checkPredictiveShieldParams(const PredictiveShieldParams& params) {
-  const auto models = static_cast<int>(params.pursuit_leads_s.size());
+  const auto models =
+      static_cast<int>(params.pursuit_leads_s.size() + params.opponent_checkpoints.size());
   if (models < 1 || models > PredictiveShieldParams::kMaxModels) {
-    throw std::invalid_argument(
-        fmt::format("predictive shield: {} pursuit lead times, need 1 to {}", models,
-                    PredictiveShieldParams::kMaxModels));
+    throw std::invalid_argument(fmt::format(
+        "predictive shield: {} opponent models ({} pursuit lead times, {} learned), need 1 to {}",
+        models, params.pursuit_leads_s.size(), params.opponent_checkpoints.size(),
+        PredictiveShieldParams::kMaxModels));
+  }
+  for (std::size_t k = 0; k < params.opponent_checkpoints.size(); ++k) {
+    const std::string origin = fmt::format("predictive shield: opponent model {}", k);
+    const Checkpoint ck = parseCheckpoint(params.opponent_checkpoints[k], origin);
+    if (ck.role != PolicyRole::kAdversary || ck.isSetNetwork() || ck.shield ||
+        ck.predictive_shield) {
+      throw std::invalid_argument(origin + " is not an unshielded Adversary MLP policy");
+    }
   }
   for (const double lead : params.pursuit_leads_s) {
     if (!(lead >= 0.0 && lead <= 5.0)) {
@@ -37,9 +49,13 @@ PredictiveShield::PredictiveShield(const PredictiveShieldParams& params, Control
     : params_(params), policy_(policy) {
   checkPredictiveShieldParams(params_);
   for (const double lead : params_.pursuit_leads_s) {
-    pursuers_.push_back(std::make_unique<PursuitInterceptor>(lead));
+    owned_.push_back(std::make_unique<PursuitInterceptor>(lead));
   }
-  hits_.resize(pursuers_.size());
+  for (const std::string& bytes : params_.opponent_checkpoints) {
+    owned_.push_back(std::make_unique<PolicyController>(parseCheckpoint(bytes), true));
+  }
+  for (const auto& c : owned_) models_.push_back(c.get());
+  hits_.resize(models_.size());
 }
 
 void PredictiveShield::observe(const World& world, const SimState& state) {
@@ -52,8 +68,8 @@ void PredictiveShield::observe(const World& world, const SimState& state) {
     for (int i = 0; i < world.size(); ++i) {
       if (world.agents[i].role != Role::kAdversary || !previous_.flying(i)) continue;
       const int flown = closestAction(world, previous_, i, state.pos[i]);
-      for (std::size_t m = 0; m < pursuers_.size(); ++m) {
-        hits_[m].push_back(pursuers_[m]->act(world, previous_, i, unused) == flown ? 1 : 0);
+      for (std::size_t m = 0; m < models_.size(); ++m) {
+        hits_[m].push_back(models_[m]->act(world, previous_, i, unused) == flown ? 1 : 0);
         if (static_cast<int>(hits_[m].size()) > params_.fit_window) hits_[m].pop_front();
       }
     }
@@ -71,14 +87,14 @@ int PredictiveShield::act(const World& world, const SimState& state, int self, i
   }
   if (!threatened) return own;
   std::vector<std::vector<Controller*>> models;
-  for (std::size_t m = 0; m < pursuers_.size(); ++m) {
-    PursuitInterceptor* pursuer = pursuers_[m].get();
+  for (std::size_t m = 0; m < models_.size(); ++m) {
+    Controller* opponent = models_[m];
     int hits = 0;
     for (const std::uint8_t h : hits_[m]) hits += h;
     if (hits < params_.min_fit * static_cast<double>(hits_[m].size())) continue;
     std::vector<Controller*> model;
     for (const AgentSpec& a : world.agents) {
-      model.push_back(a.role == Role::kAdversary ? static_cast<Controller*>(pursuer) : &policy_);
+      model.push_back(a.role == Role::kAdversary ? opponent : &policy_);
     }
     models.push_back(std::move(model));
   }

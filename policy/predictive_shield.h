@@ -2,7 +2,8 @@
 // (policy/clairvoyant_planner.h) with the drone's own network as its base policy, planning not
 // against the opponents' real controllers (which a deployed drone does not know) but against a
 // set of opponent models: every Adversary flying the scripted pursuit
-// (policy/scripted_controllers.h) with one of several lead times.
+// (policy/scripted_controllers.h) with one of several lead times, or one of the learned
+// Adversary policies the checkpoint carries (known threat models, e.g. the paper's Adversary).
 //
 // Before each decision, while an Adversary flies, the shield copies the episode state and
 // simulates, through the engine and to the episode's end, the network flying the drone and its
@@ -15,8 +16,8 @@
 //
 // What it assumes: the drone sees the true state of the encounter (cooperative surveillance, as
 // network Remote ID gives a UTM client), and its simulated futures draw the engine's own
-// counter-based noise. What it does not assume: the opponents' controllers; a learned Adversary
-// is only approximated by the pursuit models.
+// counter-based noise. What it does not assume: the opponents' controllers; an Adversary that is
+// none of the models is only approximated by them.
 //
 // Cost: (1 + 6) x models rollouts of the rest of the episode per threatened decision, each step
 // two network decisions; about 0.1-0.2 s of CPU per generated encounter with three models
@@ -26,6 +27,7 @@
 #include <cstdint>
 #include <deque>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "policy/controller.h"
@@ -35,9 +37,13 @@ namespace utm::policy {
 
 /// A Hero checkpoint's predictive shield (policy/checkpoint.h; `utm shield --predictive`).
 struct PredictiveShieldParams {
-  /// Opponent models: lead times of the pursuit every Adversary flies in one model [s]; 1 to
-  /// kMaxModels values, each in [0, 5].
+  /// Opponent models: lead times of the pursuit every Adversary flies in one model [s]; each in
+  /// [0, 5].
   std::vector<double> pursuit_leads_s = {0.0, 0.5, 1.0};
+  /// More opponent models: learned Adversary policies (serializeCheckpoint bytes of Adversary MLP
+  /// checkpoints without shields), each flown greedy by every Adversary in one model. Pursuit
+  /// and learned models together: 1 to kMaxModels.
+  std::vector<std::string> opponent_checkpoints;
   int macro_steps = 10;  ///< steps an escape action is held before the network resumes, [1, 50]
   /// Model fit gate, [0, 1]: a model is planned against only when it predicted at least this
   /// share of the Adversaries' observed moves, the last `fit_window` of them (0: every model,
@@ -72,7 +78,8 @@ class PredictiveShield {
 
   PredictiveShieldParams params_;
   Controller& policy_;
-  std::vector<std::unique_ptr<PursuitInterceptor>> pursuers_;  // one per model
+  std::vector<std::unique_ptr<Controller>> owned_;  // the models' controllers
+  std::vector<Controller*> models_;                 // pursuits, then learned policies
   SimState previous_;
   bool has_previous_ = false;
   std::vector<std::deque<std::uint8_t>> hits_;  // per model: 1 = predicted, newest last

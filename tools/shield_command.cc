@@ -1,5 +1,6 @@
 // `utm shield --hero IN --out OUT [--slack 2] [--depth 3] [--safety-margin 4]
-// [--separation-weight 0.5] | --predictive [--leads 0,0.5,1] [--macro-steps 10] | --remove`:
+// [--separation-weight 0.5] | --predictive [--leads 0,0.5,1] [--opponent-model CKPT]...
+// [--macro-steps 10] | --remove`:
 // attaches a worst-case evasion shield (policy/evasion_shield.h) or a predictive shield
 // (policy/predictive_shield.h) to a Hero checkpoint, or removes both. The shield then flies
 // wherever the checkpoint does (scenario files, utm evaluate / exploit, frozen opponents in
@@ -9,6 +10,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "policy/checkpoint.h"
 #include "tools/commands.h"
@@ -23,6 +25,7 @@ struct Options {
   policy::EvasionShieldParams shield;
   bool predictive = false;
   policy::PredictiveShieldParams predictive_shield;
+  std::vector<std::string> opponent_models;  // Adversary checkpoint paths
   bool remove = false;
 };
 
@@ -31,8 +34,13 @@ int runShield(const Options& o) {
   ckpt.shield.reset();
   ckpt.predictive_shield.reset();
   if (o.predictive) {
-    policy::checkPredictiveShieldParams(o.predictive_shield);
-    ckpt.predictive_shield = o.predictive_shield;
+    policy::PredictiveShieldParams params = o.predictive_shield;
+    for (const std::string& path : o.opponent_models) {
+      params.opponent_checkpoints.push_back(
+          policy::serializeCheckpoint(policy::loadCheckpoint(path)));
+    }
+    policy::checkPredictiveShieldParams(params);
+    ckpt.predictive_shield = params;
   } else if (!o.remove) {
     policy::checkShieldParams(o.shield);
     ckpt.shield = o.shield;
@@ -44,7 +52,8 @@ int runShield(const Options& o) {
               << ckpt.shield->slack << "\n";
   } else if (ckpt.predictive_shield) {
     std::cout << o.out << ": predictive shield, " << ckpt.predictive_shield->pursuit_leads_s.size()
-              << " pursuit models, escapes held " << ckpt.predictive_shield->macro_steps
+              << " pursuit models, " << ckpt.predictive_shield->opponent_checkpoints.size()
+              << " learned models, escapes held " << ckpt.predictive_shield->macro_steps
               << " steps\n";
   } else {
     std::cout << o.out << ": unshielded\n";
@@ -81,6 +90,9 @@ void addShieldCommand(CLI::App& app, int& exit_code) {
                   "predictive: the opponent models' pursuit lead times [s], 1-8 values in [0, 5]")
       ->delimiter(',')
       ->capture_default_str();
+  cmd->add_option("--opponent-model", o->opponent_models,
+                  "predictive: an Adversary checkpoint embedded as one more opponent model, flown "
+                  "greedy (repeatable; pursuit and learned models 1-8 in all)");
   cmd->add_option("--macro-steps", o->predictive_shield.macro_steps,
                   "predictive: steps an escape action is held, [1, 50]")
       ->capture_default_str();

@@ -126,7 +126,18 @@ TEST_F(CheckpointTest, RoundTripsAPredictiveShieldAloneOnAHero) {
   EXPECT_EQ(d.predictive_shield->macro_steps, 7);
   EXPECT_EQ(d.predictive_shield->min_fit, 0.75);
   EXPECT_EQ(d.predictive_shield->fit_window, 12);
+  EXPECT_TRUE(d.predictive_shield->opponent_checkpoints.empty());
   EXPECT_FALSE(d.shield.has_value());
+  // A learned opponent model (an Adversary checkpoint's bytes) rides along, byte for byte.
+  Checkpoint adversary = sample();
+  Checkpoint with_model = c;
+  with_model.predictive_shield->opponent_checkpoints = {serializeCheckpoint(adversary)};
+  const Checkpoint e = parseCheckpoint(serializeCheckpoint(with_model));
+  ASSERT_TRUE(e.predictive_shield.has_value());
+  EXPECT_EQ(e.predictive_shield->opponent_checkpoints,
+            with_model.predictive_shield->opponent_checkpoints);
+  with_model.predictive_shield->opponent_checkpoints = {serializeCheckpoint(c)};  // a Hero
+  EXPECT_THROW(serializeCheckpoint(with_model), std::invalid_argument);
   Checkpoint both = c;
   both.shield = EvasionShieldParams{};
   EXPECT_THROW(serializeCheckpoint(both), std::invalid_argument);

@@ -8,13 +8,20 @@
 #include <utility>
 #include <vector>
 
+#include "policy/checkpoint.h"
 #include "policy/episode_runner.h"
+#include "policy/policy_controller.h"
 #include "policy/scripted_controllers.h"
 #include "scenarios/loader.h"
 #include "scenarios/world_builder.h"
 
 namespace utm::policy {
 namespace {
+
+// The file bytes of a shipped checkpoint, as `utm shield --opponent-model` embeds them.
+std::string shippedBytes(const std::string& name) {
+  return serializeCheckpoint(loadCheckpoint(std::string(UTM_SOURCE_DIR) + "/policy/" + name));
+}
 
 World stockWorld(const std::string& name) {
   const std::string file = std::string(UTM_SOURCE_DIR) + "/scenarios/stock/" + name + ".pbtxt";
@@ -58,6 +65,43 @@ TEST(PredictiveShieldTest, RejectsParametersOutOfRange) {
   EXPECT_THROW(PredictiveShield({.fit_window = 0}, f), std::invalid_argument);
   EXPECT_THROW(PredictiveShield({.fit_window = 1001}, f), std::invalid_argument);
   EXPECT_NO_THROW(leads(std::vector<double>(8, 5.0)));
+  // Learned models count towards the 8 and must be unshielded Adversary policies.
+  const std::string adversary = shippedBytes("adversary_phase2.ckpt");
+  const auto learned = [&](std::vector<double> l, std::vector<std::string> ck) {
+    return PredictiveShield(
+        PredictiveShieldParams{.pursuit_leads_s = std::move(l), .opponent_checkpoints = ck}, f);
+  };
+  EXPECT_NO_THROW(learned({}, {adversary}));
+  EXPECT_THROW(learned(std::vector<double>(8, 0.5), {adversary}), std::invalid_argument);
+  EXPECT_THROW(learned({}, {shippedBytes("hero_robust.ckpt")}), std::invalid_argument);
+  EXPECT_THROW(learned({}, {"not a checkpoint"}), std::runtime_error);
+}
+
+// The paper's learned Adversary catches the route follower in Scenario 1; a shield that carries
+// that policy as its one opponent model (no pursuit models) reaches the goal in at least 3 of 4
+// episodes, ungated and behind a fit gate the model passes (it predicts every move).
+TEST(PredictiveShieldTest, EscapesTheLearnedAdversaryItCarries) {
+  const World w = stockWorld("scenario1");
+  const std::string bytes = shippedBytes("adversary_phase2.ckpt");
+  PolicyController adversary(parseCheckpoint(bytes), true);
+  RouteFollower follower;
+  for (const double min_fit : {0.0, 1.0}) {
+    int base_goals = 0;
+    int shielded_goals = 0;
+    const int episodes = 4;
+    for (int k = 0; k < episodes; ++k) {
+      std::vector<Controller*> c(w.size(), &follower);
+      c[w.adversary] = &adversary;
+      base_goals += runEpisode(w, c, 60 + k).outcome == EpisodeStatus::kGoalReached ? 1 : 0;
+      Shielded hero({.pursuit_leads_s = {}, .opponent_checkpoints = {bytes}, .min_fit = min_fit},
+                    follower);
+      c[w.hero] = &hero;
+      shielded_goals += runEpisode(w, c, 60 + k).outcome == EpisodeStatus::kGoalReached ? 1 : 0;
+      EXPECT_GT(hero.overruled, 0) << "min_fit " << min_fit;
+    }
+    EXPECT_EQ(base_goals, 0);
+    EXPECT_GE(4 * shielded_goals, 3 * episodes) << "min_fit " << min_fit << ": " << shielded_goals;
+  }
 }
 
 // Without an Adversary the shield never searches: the drone flies its policy action for action.

@@ -599,7 +599,8 @@ TEST_F(CliTest, ShieldAttachesAPredictiveShield) {
   r = utm("shield --hero " + quote(evasion.string()) + " --out " + quote(out.string()) +
           " --predictive --leads 0,0.5 --macro-steps 8 --min-fit 0.8 --fit-window 5");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.out.find("predictive shield, 2 pursuit models, escapes held 8 steps"),
+  EXPECT_NE(r.out.find("predictive shield, 2 pursuit models, 0 learned models, escapes held 8 "
+                       "steps"),
             std::string::npos)
       << r.out;
   const utm::policy::Checkpoint c = utm::policy::loadCheckpoint(out.string());
@@ -608,6 +609,19 @@ TEST_F(CliTest, ShieldAttachesAPredictiveShield) {
   EXPECT_EQ(c.predictive_shield->pursuit_leads_s, (std::vector<double>{0.0, 0.5}));
   EXPECT_EQ(c.predictive_shield->min_fit, 0.8);
   EXPECT_EQ(c.predictive_shield->fit_window, 5);
+  // The paper's Adversary embedded as a learned opponent model; a Hero is refused as one.
+  const std::string adversary = std::string(UTM_SOURCE_DIR) + "/policy/adversary_phase2.ckpt";
+  r = utm(args + " --predictive --opponent-model " + quote(adversary));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("3 pursuit models, 1 learned models"), std::string::npos) << r.out;
+  EXPECT_EQ(utm::policy::loadCheckpoint(out.string()).predictive_shield->opponent_checkpoints,
+            std::vector<std::string>{
+                utm::policy::serializeCheckpoint(utm::policy::loadCheckpoint(adversary))});
+  fs::remove(out);
+  r = utm(args + " --predictive --opponent-model " + quote(hero));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("not an unshielded Adversary MLP policy"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
 }
 
 }  // namespace
