@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "policy/avx2_tanh.h"
+
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #include <immintrin.h>
 #define UTM_DENSE_HAVE_AVX2 1
@@ -16,13 +18,14 @@ namespace utm::policy {
 namespace {
 
 void affinePortable(const float* w, const float* b, int out, int in, const float* x, int batch,
-                    float* y) {
+                    float* y, bool tanh_out) {
   const Eigen::Map<const Eigen::MatrixXf> wm(w, out, in);
   const Eigen::Map<const Eigen::VectorXf> bm(b, out);
   const Eigen::Map<const Eigen::MatrixXf> xm(x, in, batch);
   Eigen::Map<Eigen::MatrixXf> ym(y, out, batch);
   ym.noalias() = wm * xm;
   ym.colwise() += bm;
+  if (tanh_out) ym = ym.array().tanh();
 }
 
 #ifdef UTM_DENSE_HAVE_AVX2
@@ -31,7 +34,8 @@ constexpr int kRows = 16;  // rows per full block: two 8-float registers
 constexpr int kCols = 6;   // columns per block: 12 accumulators + 2 weights + 1 broadcast <= 16
 
 // Rows [0, 16) of NC columns: w, b, y point at the block's first row, x at its first column.
-template <int NC>
+// kTanh: y = tanh(w x + b).
+template <int NC, bool kTanh>
 __attribute__((target("avx2,fma"))) void block16(const float* w, const float* b, int out, int in,
                                                  const float* x, float* y) {
   __m256 lo[NC], hi[NC];
@@ -53,13 +57,13 @@ __attribute__((target("avx2,fma"))) void block16(const float* w, const float* b,
   }
 #pragma GCC unroll 6
   for (int c = 0; c < NC; ++c) {
-    _mm256_storeu_ps(y + static_cast<long>(c) * out, lo[c]);
-    _mm256_storeu_ps(y + static_cast<long>(c) * out + 8, hi[c]);
+    _mm256_storeu_ps(y + static_cast<long>(c) * out, kTanh ? tanh8(lo[c]) : lo[c]);
+    _mm256_storeu_ps(y + static_cast<long>(c) * out + 8, kTanh ? tanh8(hi[c]) : hi[c]);
   }
 }
 
 // Rows [0, rows) (1 <= rows <= 8) of NC columns, through masked loads and stores.
-template <int NC>
+template <int NC, bool kTanh>
 __attribute__((target("avx2,fma"))) void block8Masked(const float* w, const float* b, int out,
                                                       int in, const float* x, float* y, int rows) {
   alignas(32) int lanes[8];
@@ -77,20 +81,23 @@ __attribute__((target("avx2,fma"))) void block8Masked(const float* w, const floa
     }
   }
 #pragma GCC unroll 6
-  for (int c = 0; c < NC; ++c) _mm256_maskstore_ps(y + static_cast<long>(c) * out, mask, acc[c]);
-}
-
-// All rows of NC columns.
-template <int NC>
-__attribute__((target("avx2,fma"))) void columns(const float* w, const float* b, int out, int in,
-                                                 const float* x, float* y) {
-  int r = 0;
-  for (; r + kRows <= out; r += kRows) block16<NC>(w + r, b + r, out, in, x, y + r);
-  for (; r < out; r += 8) {
-    block8Masked<NC>(w + r, b + r, out, in, x, y + r, std::min(8, out - r));
+  for (int c = 0; c < NC; ++c) {
+    _mm256_maskstore_ps(y + static_cast<long>(c) * out, mask, kTanh ? tanh8(acc[c]) : acc[c]);
   }
 }
 
+// All rows of NC columns.
+template <int NC, bool kTanh>
+__attribute__((target("avx2,fma"))) void columns(const float* w, const float* b, int out, int in,
+                                                 const float* x, float* y) {
+  int r = 0;
+  for (; r + kRows <= out; r += kRows) block16<NC, kTanh>(w + r, b + r, out, in, x, y + r);
+  for (; r < out; r += 8) {
+    block8Masked<NC, kTanh>(w + r, b + r, out, in, x, y + r, std::min(8, out - r));
+  }
+}
+
+template <bool kTanh>
 void affineAvx2(const float* w, const float* b, int out, int in, const float* x, int batch,
                 float* y) {
   for (int j = 0; j < batch; j += kCols) {
@@ -98,22 +105,22 @@ void affineAvx2(const float* w, const float* b, int out, int in, const float* x,
     float* yj = y + static_cast<long>(j) * out;
     switch (std::min(kCols, batch - j)) {
       case 6:
-        columns<6>(w, b, out, in, xj, yj);
+        columns<6, kTanh>(w, b, out, in, xj, yj);
         break;
       case 5:
-        columns<5>(w, b, out, in, xj, yj);
+        columns<5, kTanh>(w, b, out, in, xj, yj);
         break;
       case 4:
-        columns<4>(w, b, out, in, xj, yj);
+        columns<4, kTanh>(w, b, out, in, xj, yj);
         break;
       case 3:
-        columns<3>(w, b, out, in, xj, yj);
+        columns<3, kTanh>(w, b, out, in, xj, yj);
         break;
       case 2:
-        columns<2>(w, b, out, in, xj, yj);
+        columns<2, kTanh>(w, b, out, in, xj, yj);
         break;
       default:
-        columns<1>(w, b, out, in, xj, yj);
+        columns<1, kTanh>(w, b, out, in, xj, yj);
         break;
     }
   }
@@ -157,8 +164,10 @@ const char* denseKernelName(DenseKernel kernel) {
   return kernel == DenseKernel::kAvx2 ? "avx2" : "portable";
 }
 
-void denseAffine(const float* w, const float* b, int out, int in, const float* x, int batch,
-                 float* y, DenseKernel kernel) {
+namespace {
+
+void checkedAffine(const float* w, const float* b, int out, int in, const float* x, int batch,
+                   float* y, DenseKernel kernel, bool tanh_out) {
   if (out < 1 || in < 1 || batch < 1) {
     throw std::invalid_argument("denseAffine: sizes must be >= 1");
   }
@@ -168,11 +177,27 @@ void denseAffine(const float* w, const float* b, int out, int in, const float* x
   }
 #ifdef UTM_DENSE_HAVE_AVX2
   if (kernel == DenseKernel::kAvx2) {
-    affineAvx2(w, b, out, in, x, batch, y);
+    if (tanh_out) {
+      affineAvx2<true>(w, b, out, in, x, batch, y);
+    } else {
+      affineAvx2<false>(w, b, out, in, x, batch, y);
+    }
     return;
   }
 #endif
-  affinePortable(w, b, out, in, x, batch, y);
+  affinePortable(w, b, out, in, x, batch, y, tanh_out);
+}
+
+}  // namespace
+
+void denseAffine(const float* w, const float* b, int out, int in, const float* x, int batch,
+                 float* y, DenseKernel kernel) {
+  checkedAffine(w, b, out, in, x, batch, y, kernel, false);
+}
+
+void denseAffineTanh(const float* w, const float* b, int out, int in, const float* x, int batch,
+                     float* y, DenseKernel kernel) {
+  checkedAffine(w, b, out, in, x, batch, y, kernel, true);
 }
 
 }  // namespace utm::policy

@@ -35,4 +35,10 @@ const char* denseKernelName(DenseKernel kernel);
 void denseAffine(const float* w, const float* b, int out, int in, const float* x, int batch,
                  float* y, DenseKernel kernel = bestDenseKernel());
 
+/// y = tanh(w x + b), as denseAffine followed by an elementwise tanh: the kAvx2 kernel applies
+/// policy::tanh8 (policy/avx2_tanh.h) before storing, kPortable Eigen's tanh afterwards (the
+/// two agree to float rounding).
+void denseAffineTanh(const float* w, const float* b, int out, int in, const float* x, int batch,
+                     float* y, DenseKernel kernel = bestDenseKernel());
+
 }  // namespace utm::policy

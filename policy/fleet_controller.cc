@@ -9,6 +9,7 @@
 #include "utm/encounter.h"
 #include "utm/feature_schema.h"
 #include "utm/observation.h"
+#include "utm/parallel_chunks.h"
 #include "utm/template_frame.h"
 
 namespace utm::policy {
@@ -145,6 +146,7 @@ FleetController::FleetController(const Fleet& fleet, AvoidanceMode mode,
           std::to_string(fleet_params_.dim()) + " and 6");
     }
   }
+  fleet_scratch_.resize(1);
   const int n = fleet.size();
   coop_mask_.assign(n, 0);
   shielded_.assign(n, 0);
@@ -159,6 +161,12 @@ FleetController::FleetController(const Fleet& fleet, AvoidanceMode mode,
                                   " (use policy::configureFleet)");
     }
   }
+}
+
+void FleetController::setThreads(int threads) {
+  threads_ = checkedThreads(threads, "FleetController");
+  fleet_scratch_.resize(static_cast<std::size_t>(threads));
+  if (fleet_policy_) fleet_policy_->setThreads(threads);
 }
 
 Fleet configureFleet(const Fleet& fleet, AvoidanceMode mode) {
@@ -251,13 +259,18 @@ void FleetController::decideFleet(const FleetSim& sim, std::span<int> actions) {
     fleet_obs_.resize(d, cols);
     fleet_mask_.resize(k, cols);
   }
-  for (Eigen::Index c = 0; c < m; ++c) {
-    const int i = coop_[c];
-    buildIntruderObservation(w, s, grid_, coop_mask_, i, fleet_.partner[i], fleet_params_,
-                             {fleet_obs_.col(c).data(), static_cast<std::size_t>(d)},
-                             {fleet_mask_.col(c).data(), static_cast<std::size_t>(k)},
-                             fleet_scratch_);
-  }
+  forEachChunk(coop_.size(), FleetActor::kChunk, threads_,
+               [&](int worker, std::size_t begin, std::size_t end) {
+                 IntruderScratch& scratch = fleet_scratch_[static_cast<std::size_t>(worker)];
+                 for (std::size_t c = begin; c < end; ++c) {
+                   const int i = coop_[c];
+                   const auto col = static_cast<Eigen::Index>(c);
+                   buildIntruderObservation(
+                       w, s, grid_, coop_mask_, i, fleet_.partner[i], fleet_params_,
+                       {fleet_obs_.col(col).data(), static_cast<std::size_t>(d)},
+                       {fleet_mask_.col(col).data(), static_cast<std::size_t>(k)}, scratch);
+                 }
+               });
   batch_actions_.resize(coop_.size());
   fleet_policy_->greedyBatch(fleet_obs_.leftCols(m), fleet_mask_.leftCols(m), batch_actions_);
   for (Eigen::Index c = 0; c < m; ++c) actions[coop_[c]] = batch_actions_[c];

@@ -116,6 +116,12 @@ class FleetController {
   /// some drone is velocity-commanded, i.e. kMvp or kOrca) for the others.
   void decide(const FleetSim& sim, std::span<int> actions, std::span<Vec3> velocities = {});
 
+  /// Threads decide() may use for the fleet policy's observations and forward pass (kFleet,
+  /// kHybrid; >= 1, default 1). Decisions are identical at any thread count (fixed chunks,
+  /// utm::forEachChunk). Throws std::invalid_argument for < 1.
+  void setThreads(int threads);
+  int threads() const { return threads_; }
+
   AvoidanceMode mode() const { return mode_; }
   /// kHero: the observations of the last decide() (kHeroObsDim x count, one column per
   /// cooperative flying drone, in slot order) and their slots.
@@ -177,7 +183,8 @@ class FleetController {
   std::unique_ptr<FleetActor> fleet_policy_;
   FleetShield shield_;
   IntruderObservationParams fleet_params_;
-  IntruderScratch fleet_scratch_;
+  int threads_ = 1;
+  std::vector<IntruderScratch> fleet_scratch_;  // one per thread
   Eigen::MatrixXf fleet_obs_, fleet_mask_;
   std::vector<std::uint8_t> shielded_;
   std::vector<int> shield_actions_;

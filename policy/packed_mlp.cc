@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "policy/avx2_tanh.h"
 #include "policy/dense_kernel.h"
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
@@ -20,30 +21,6 @@ constexpr std::size_t kAlign = 8;  // floats: every offset is 32-byte aligned
 std::size_t roundUp(std::size_t n, std::size_t m) { return (n + m - 1) / m * m; }
 
 #ifdef UTM_PACKED_HAVE_AVX2
-
-// Eigen 3.4's generic_fast_tanh_float as Eigen evaluates it with FMA (clamp at +-7.9988),
-// eight lanes at once.
-__attribute__((target("avx2,fma"))) inline __m256 tanh8(__m256 a) {
-  const __m256 clamp = _mm256_set1_ps(7.99881172180175781f);
-  const __m256 x =
-      _mm256_max_ps(_mm256_min_ps(a, clamp), _mm256_sub_ps(_mm256_setzero_ps(), clamp));
-  const __m256 abs_a = _mm256_andnot_ps(_mm256_set1_ps(-0.0f), a);
-  const __m256 tiny = _mm256_cmp_ps(abs_a, _mm256_set1_ps(0.0004f), _CMP_LT_OQ);
-  const __m256 x2 = _mm256_mul_ps(x, x);
-  __m256 p = _mm256_fmadd_ps(x2, _mm256_set1_ps(-2.76076847742355e-16f),
-                             _mm256_set1_ps(2.00018790482477e-13f));
-  p = _mm256_fmadd_ps(x2, p, _mm256_set1_ps(-8.60467152213735e-11f));
-  p = _mm256_fmadd_ps(x2, p, _mm256_set1_ps(5.12229709037114e-08f));
-  p = _mm256_fmadd_ps(x2, p, _mm256_set1_ps(1.48572235717979e-05f));
-  p = _mm256_fmadd_ps(x2, p, _mm256_set1_ps(6.37261928875436e-04f));
-  p = _mm256_fmadd_ps(x2, p, _mm256_set1_ps(4.89352455891786e-03f));
-  p = _mm256_mul_ps(x, p);
-  __m256 q = _mm256_fmadd_ps(x2, _mm256_set1_ps(1.19825839466702e-06f),
-                             _mm256_set1_ps(1.18534705686654e-04f));
-  q = _mm256_fmadd_ps(x2, q, _mm256_set1_ps(2.26843463243900e-03f));
-  q = _mm256_fmadd_ps(x2, q, _mm256_set1_ps(4.89352518554385e-03f));
-  return _mm256_blendv_ps(_mm256_div_ps(p, q), x, tiny);
-}
 
 // One panel of R registers (8 R rows): y = act(w x + b), w packed k-major (8 R floats per k).
 // Fewer than 8 registers would leave the FMA latency exposed, so the inputs are dealt

@@ -28,12 +28,12 @@ int runFleetBench(const FleetBenchOptions& o) {
     if (o.json) return;
     if (res.rows.size() == 1) {
       std::cout << fmt::format(
-          "Fleet step at {} drones/km^2 ({:.0f} % interceptors), single thread, policy: {}, "
-          "adversary policy: {}, fleet policy: {}, dense kernel: {}\n"
+          "Fleet step at {} drones/km^2 ({:.0f} % interceptors), single thread ({} for "
+          "fleet_ms), policy: {}, adversary policy: {}, fleet policy: {}, dense kernel: {}\n"
           "{:>7} {:>10} {:>10} {:>10} {:>12} {:>12} {:>12} {:>8} {:>10}\n",
-          c.density_per_km2, 100.0 * c.interceptor_share, res.policy_source, res.adversary_source,
-          res.fleet_source, res.dense_kernel, "drones", "step_ms", "decide", "advance", "us/drone",
-          "candidates", "brute_ms", "ratio", "fleet_ms");
+          c.density_per_km2, 100.0 * c.interceptor_share, c.threads, res.policy_source,
+          res.adversary_source, res.fleet_source, res.dense_kernel, "drones", "step_ms", "decide",
+          "advance", "us/drone", "candidates", "brute_ms", "ratio", "fleet_ms");
     }
     const experiments::FleetBenchRow& r = res.rows.back();
     const experiments::FleetStepTiming& g = r.grid;
@@ -52,7 +52,8 @@ int runFleetBench(const FleetBenchOptions& o) {
   out["fleet"]["adversary_policy"] = res.adversary_source;
   out["fleet"]["fleet_policy"] = res.fleet_source;
   out["fleet"]["interceptor_share"] = c.interceptor_share;
-  out["fleet"]["threads"] = 1;
+  out["fleet"]["threads"] = 1;  // the Hero and brute-force rows
+  out["fleet"]["fleet_policy_threads"] = c.threads;
   out["fleet"]["dense_kernel"] = res.dense_kernel;
   for (const experiments::FleetBenchRow& r : res.rows) {
     nlohmann::json& j = out["fleet"][std::to_string(r.drones)];
@@ -100,6 +101,10 @@ void addFleetBenchCommand(CLI::App& app, int& exit_code) {
                   "Adversary checkpoint for the interceptors (fresh net when missing)");
   cmd->add_option("--interceptors", c.interceptor_share,
                   "share of the drones that are interceptors, [0, 1)")
+      ->capture_default_str();
+  cmd->add_option("--threads", c.threads,
+                  "threads of the fleet-policy step (fleet_ms; results identical at any count)")
+      ->check(CLI::PositiveNumber)
       ->capture_default_str();
   cmd->callback([o, &exit_code] {
     try {

@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "utm/parallel_chunks.h"
+
 namespace utm {
 namespace {
 
@@ -19,6 +21,8 @@ constexpr double kReachAbsMargin = 1e-6;
 // Grid cell edge = reach * (1 + kCellMargin) so that the reach query scans 27 cells exactly
 // (see SpatialGrid::FindPairs).
 constexpr double kCellMargin = 2e-9;
+// Hash buckets per chunk of the threaded candidate search and evaluation.
+constexpr std::size_t kBucketChunk = 512;
 
 void Require(bool ok, const char* field, double value, const char* rule) {
   if (!ok) {
@@ -155,6 +159,11 @@ double ConflictDetector::ReachFor(double max_speed_mps) const {
   return reach * (1.0 + kReachRelMargin) + kReachAbsMargin;
 }
 
+void ConflictDetector::set_threads(int threads) {
+  threads_ = checkedThreads(threads, "ConflictDetector");
+  workers_.resize(static_cast<std::size_t>(threads));
+}
+
 std::span<const PairEncounter> ConflictDetector::Detect(std::span<const Vec3> positions,
                                                         std::span<const Vec3> velocities,
                                                         std::span<const std::uint8_t> active) {
@@ -193,7 +202,6 @@ std::span<const PairEncounter> ConflictDetector::Detect(std::span<const Vec3> po
   if (mode_ == DetectionMode::kGrid) {
     grid_.Build(positions.first(n), all_active ? active : active.first(std::min(n, active.size())),
                 reach * (1.0 + kCellMargin));
-    grid_.FindSlotPairs(reach, &candidates_);
     // Per-slot copies (slots are grouped by cell) so that the pair loop reads nearby memory.
     const std::span<const std::int32_t> index = grid_.slot_indices();
     slot_velocity_.resize(index.size());
@@ -202,18 +210,46 @@ std::span<const PairEncounter> ConflictDetector::Detect(std::span<const Vec3> po
       slot_velocity_[s] = velocities[index[s]];
       slot_live_[s] = Finite(velocities[index[s]]) ? 1 : 0;  // the grid checked positions
     }
-    for (const IndexPair& c : candidates_) {
-      const auto a = static_cast<std::size_t>(c.i), b = static_cast<std::size_t>(c.j);
-      if (slot_live_[a] == 0 || slot_live_[b] == 0) continue;
-      ++stats_.candidates;
-      PairEncounter e = EvaluatePair(params_, grid_.slot_position(a), slot_velocity_[a],
-                                     grid_.slot_position(b), slot_velocity_[b]);
-      if (e.flags == 0) continue;
-      e.i = index[a];
-      e.j = index[b];
-      encounters_.push_back(e);
+    // Candidate pairs into `out`; returns how many had live slots.
+    const auto evaluate_slots = [&](std::span<const IndexPair> candidates,
+                                    std::vector<PairEncounter>& out) {
+      std::size_t evaluated = 0;
+      for (const IndexPair& c : candidates) {
+        const auto a = static_cast<std::size_t>(c.i), b = static_cast<std::size_t>(c.j);
+        if (slot_live_[a] == 0 || slot_live_[b] == 0) continue;
+        ++evaluated;
+        PairEncounter e = EvaluatePair(params_, grid_.slot_position(a), slot_velocity_[a],
+                                       grid_.slot_position(b), slot_velocity_[b]);
+        if (e.flags == 0) continue;
+        e.i = index[a];
+        e.j = index[b];
+        out.push_back(e);
+      }
+      return evaluated;
+    };
+    if (threads_ == 1) {
+      grid_.FindSlotPairs(reach, &candidates_);
+      stats_.candidates = evaluate_slots(candidates_, encounters_);
+    } else {
+      // Chunks of hash buckets: each worker finds its chunks' candidates and evaluates them.
+      for (Worker& w : workers_) {
+        w.encounters.clear();
+        w.candidates = 0;
+      }
+      forEachChunk(grid_.num_buckets(), kBucketChunk, threads_,
+                   [&](int worker, std::size_t begin, std::size_t end) {
+                     Worker& w = workers_[static_cast<std::size_t>(worker)];
+                     w.pairs.clear();
+                     grid_.FindSlotPairsIn(reach, begin, end, w.members, &w.pairs);
+                     w.candidates += evaluate_slots(w.pairs, w.encounters);
+                   });
+      for (const Worker& w : workers_) {
+        stats_.candidates += w.candidates;
+        encounters_.insert(encounters_.end(), w.encounters.begin(), w.encounters.end());
+      }
     }
-    // Candidates come in cell order; the output is in (i, j) order (keys are unique).
+    // Candidates come in cell order (split among workers); the output is in (i, j) order, which
+    // is unique because the keys are.
     std::sort(encounters_.begin(), encounters_.end(),
               [](const PairEncounter& x, const PairEncounter& y) {
                 return x.i != y.i ? x.i < y.i : x.j < y.j;

@@ -93,7 +93,8 @@ struct DetectionStats {
 
 /// Per-step fleet conflict detector. Holds its buffers between steps: after warm-up (the
 /// largest fleet and encounter count seen so far) Detect does not allocate.
-/// Not thread-safe; use one detector per thread.
+/// Not thread-safe; use one detector per thread (it may run worker threads inside Detect, see
+/// set_threads).
 class ConflictDetector {
  public:
   /// Throws std::invalid_argument when params.Validate() does.
@@ -102,6 +103,10 @@ class ConflictDetector {
 
   /// Switches the candidate search; outputs are identical in both modes.
   void set_mode(DetectionMode mode) { mode_ = mode; }
+  /// Threads of the grid mode's pair evaluation (>= 1, default 1; the calling thread is one of
+  /// them). Outputs are identical at any thread count. Throws std::invalid_argument for < 1.
+  void set_threads(int threads);
+  int threads() const { return threads_; }
   DetectionMode mode() const { return mode_; }
   const ConflictParams& params() const { return params_; }
 
@@ -137,6 +142,15 @@ class ConflictDetector {
   std::vector<std::int32_t> live_;       // brute force: active drones with finite state, ascending
   std::vector<PairEncounter> encounters_;
   DetectionStats stats_;
+  int threads_ = 1;
+  /// Grid mode with threads_ > 1: one per worker.
+  struct Worker {
+    std::vector<std::uint32_t> members;     // SpatialGrid::FindSlotPairsIn scratch
+    std::vector<IndexPair> pairs;           // candidates of the current chunk
+    std::vector<PairEncounter> encounters;  // found by this worker
+    std::size_t candidates = 0;             // evaluated by this worker
+  };
+  std::vector<Worker> workers_;
 };
 
 }  // namespace utm

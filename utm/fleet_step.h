@@ -108,6 +108,10 @@ class FleetSim {
   /// drones; a drone that is not held moves on from there with the next step.
   void place(int i, const Vec3& pos, const Vec3& heading);
 
+  /// Threads of the conflict detection (ConflictDetector::set_threads; >= 1, default 1).
+  /// Results are identical at any thread count.
+  void setThreads(int threads) { detector_.set_threads(threads); }
+
   const Fleet& fleet() const { return fleet_; }
   const SimState& state() const { return state_; }
   /// Encounters of the last sense() (formation pairs included), sorted by (i, j): the

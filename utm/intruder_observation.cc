@@ -61,6 +61,7 @@ struct Ranked {
   double time_to_loss;
   double distance;
   std::int32_t index;
+  bool loss;  // in LoS (not part of the key: implied by time_to_loss == 0)
   bool operator<(const Ranked& o) const {
     return std::tie(time_to_loss, distance, index) < std::tie(o.time_to_loss, o.distance, o.index);
   }
@@ -70,12 +71,21 @@ struct Ranked {
 struct PairGeometry {
   double distance = 0, horizontal = 0, vertical = 0;
   double t_cpa = 0, dcpa_h = 0, dcpa_v = 0;
-  double time_to_loss = 0;  // [0, horizon]
-  bool loss = false;
 };
 
-PairGeometry measure(const IntruderObservationParams& p, const Vec3& pa, const Vec3& va,
-                     const Vec3& pb, const Vec3& vb) {
+/// Time to loss of separation of the pair [s] in [0, horizon] (0 in LoS), from the detector's
+/// LoS interval looking ahead as far as the horizon; `loss` is set when in LoS.
+double timeToLoss(const IntruderObservationParams& p, const Vec3& pa, const Vec3& va,
+                  const Vec3& pb, const Vec3& vb, bool& loss) {
+  ConflictParams zones = p.zones;
+  zones.lookahead_s = p.horizon_s;
+  const PairEncounter e = EvaluatePair(zones, pa, va, pb, vb);
+  loss = e.loss();
+  return loss ? 0.0 : e.conflict() ? std::clamp(e.t_in_s, 0.0, p.horizon_s) : p.horizon_s;
+}
+
+/// The pair's geometry; time_to_loss and loss are the caller's (timeToLoss, from the ranking).
+PairGeometry measure(const Vec3& pa, const Vec3& va, const Vec3& pb, const Vec3& vb) {
   PairGeometry g;
   const Vec3 d = pb - pa, v = vb - va;
   g.horizontal = std::hypot(d.x(), d.y());
@@ -85,14 +95,6 @@ PairGeometry measure(const IntruderObservationParams& p, const Vec3& pa, const V
   g.t_cpa = vh2 >= 1e-18 ? -(d.x() * v.x() + d.y() * v.y()) / vh2 : 0.0;
   g.dcpa_h = std::hypot(d.x() + v.x() * g.t_cpa, d.y() + v.y() * g.t_cpa);
   g.dcpa_v = std::abs(d.z() + v.z() * g.t_cpa);
-  // The detector's LoS interval, looking ahead as far as the horizon.
-  ConflictParams zones = p.zones;
-  zones.lookahead_s = p.horizon_s;
-  const PairEncounter e = EvaluatePair(zones, pa, va, pb, vb);
-  g.loss = e.loss();
-  g.time_to_loss = g.loss         ? 0.0
-                   : e.conflict() ? std::clamp(e.t_in_s, 0.0, p.horizon_s)
-                                  : p.horizon_s;
   return g;
 }
 
@@ -176,8 +178,10 @@ void rankIntruders(const SimState& s, const SpatialGrid& grid, int self, int par
   int n = 0;
   for (const std::int32_t j : scratch.neighbours) {
     if (j == self || j == partner || !s.flying(j)) continue;
-    const PairGeometry g = measure(p, s.pos[self], s.vel[self], s.pos[j], s.vel[j]);
-    const Ranked r{g.time_to_loss, g.distance, j};
+    // Only the ranking key: the slots' full geometry is measured for the K kept.
+    bool loss = false;
+    const double t = timeToLoss(p, s.pos[self], s.vel[self], s.pos[j], s.vel[j], loss);
+    const Ranked r{t, (s.pos[j] - s.pos[self]).norm(), j, loss};
     if (n == p.max_intruders && !(r < best[n - 1])) continue;
     int at = n;
     while (at > 0 && r < best[at - 1]) {
@@ -188,7 +192,13 @@ void rankIntruders(const SimState& s, const SpatialGrid& grid, int self, int par
     n = std::min(n + 1, p.max_intruders);
   }
   scratch.ranked.clear();
-  for (int k = 0; k < n; ++k) scratch.ranked.push_back(best[k].index);
+  scratch.time_to_loss.clear();
+  scratch.loss.clear();
+  for (int k = 0; k < n; ++k) {
+    scratch.ranked.push_back(best[k].index);
+    scratch.time_to_loss.push_back(best[k].time_to_loss);
+    scratch.loss.push_back(best[k].loss ? 1 : 0);
+  }
 }
 
 void buildIntruderObservation(const World& w, const SimState& s, const SpatialGrid& grid,
@@ -232,7 +242,7 @@ void buildIntruderObservation(const World& w, const SimState& s, const SpatialGr
   const double range = p.sensing_range_m;
   for (std::size_t k = 0; k < ranked.size(); ++k) {
     const int j = ranked[k];
-    const PairGeometry g = measure(p, pos, s.vel[self], s.pos[j], s.vel[j]);
+    const PairGeometry g = measure(pos, s.vel[self], s.pos[j], s.vel[j]);
     const std::span<float> slot =
         out.subspan(kFleetOwnDim + k * kFleetIntruderDim, kFleetIntruderDim);
     const Vec3 rel = view(s.pos[j] - pos);
@@ -249,8 +259,8 @@ void buildIntruderObservation(const World& w, const SimState& s, const SpatialGr
     slot[kFiTcpa] = static_cast<float>(std::clamp(g.t_cpa, -p.horizon_s, p.horizon_s));
     slot[kFiDcpaHorizontal] = static_cast<float>(std::min(g.dcpa_h, range));
     slot[kFiDcpaVertical] = static_cast<float>(std::min(g.dcpa_v, range));
-    slot[kFiTimeToLoss] = static_cast<float>(g.time_to_loss);
-    slot[kFiLoss] = g.loss ? 1.0f : 0.0f;
+    slot[kFiTimeToLoss] = static_cast<float>(scratch.time_to_loss[k]);
+    slot[kFiLoss] = scratch.loss[k] != 0 ? 1.0f : 0.0f;
     slot[kFiCooperative] =
         (static_cast<std::size_t>(j) < cooperative.size() && cooperative[j] != 0) ? 1.0f : 0.0f;
     mask[k] = 1.0f;

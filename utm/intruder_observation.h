@@ -90,6 +90,8 @@ std::vector<Feature> intruderFeatureSchema(const World& world,
 struct IntruderScratch {
   std::vector<std::int32_t> neighbours;  ///< grid query result
   std::vector<std::int32_t> ranked;      ///< slot k -> drone index, at most K entries
+  std::vector<double> time_to_loss;      ///< slot k -> its time to loss [s] (the ranking key)
+  std::vector<std::uint8_t> loss;        ///< slot k -> 1 when in LoS
 };
 
 /// Fills `out` (size params.dim()) and `mask` (size params.max_intruders) for flying drone

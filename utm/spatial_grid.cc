@@ -123,26 +123,29 @@ void SpatialGrid::VisitCell(std::uint64_t key, Visit&& visit) const {
 
 void SpatialGrid::FindSlotPairs(double radius_m, std::vector<IndexPair>* slot_pairs) {
   slot_pairs->clear();
-  const std::size_t n = sorted_index_.size();
-  if (n < 2) return;
-  std::vector<std::uint32_t>& members_ = members_scratch_;
+  FindSlotPairsIn(radius_m, 0, num_buckets(), members_scratch_, slot_pairs);
+}
+
+void SpatialGrid::FindSlotPairsIn(double radius_m, std::size_t bucket_begin, std::size_t bucket_end,
+                                  std::vector<std::uint32_t>& members,
+                                  std::vector<IndexPair>* slot_pairs) const {
+  if (sorted_index_.size() < 2) return;
   const int k = ReachCells(radius_m);
   const double r = std::min(std::max(radius_m, 0.0), kMaxReachCells * cell_size_);
   const double r2 = r * r;
-  const std::size_t num_buckets = bucket_start_.size() - 1;
 
   // Cell by cell: the members of a cell are tested against the members of each of its
   // (2k+1)^3 neighbour cells (itself included); the rank test keeps each pair once.
-  for (std::size_t b = 0; b < num_buckets; ++b) {
+  for (std::size_t b = bucket_begin; b < std::min(bucket_end, num_buckets()); ++b) {
     const std::uint32_t begin = bucket_start_[b], end = bucket_start_[b + 1];
     for (std::uint32_t s = begin; s < end; ++s) {
       const std::uint64_t key = sorted_key_[s];
       bool seen = false;  // cells sharing a bucket: handle each key at its first slot only
       for (std::uint32_t t = begin; t < s && !seen; ++t) seen = sorted_key_[t] == key;
       if (seen) continue;
-      members_.clear();
+      members.clear();
       for (std::uint32_t t = s; t < end; ++t) {
-        if (sorted_key_[t] == key) members_.push_back(t);
+        if (sorted_key_[t] == key) members.push_back(t);
       }
       const std::int64_t cx = static_cast<std::int64_t>(key & kAxisMask) - kCellBias;
       const std::int64_t cy = static_cast<std::int64_t>((key >> 21) & kAxisMask) - kCellBias;
@@ -158,7 +161,7 @@ void SpatialGrid::FindSlotPairs(double radius_m, std::vector<IndexPair>* slot_pa
               const std::uint32_t rw = sorted_rank_[w];
               const Vec3& pw = sorted_pos_[w];
               const double xw = pw.x(), yw = pw.y(), zw = pw.z();
-              for (const std::uint32_t u : members_) {
+              for (const std::uint32_t u : members) {
                 const std::uint32_t ru = sorted_rank_[u];
                 if (ru >= rw) continue;
                 const Vec3& pu = sorted_pos_[u];

@@ -56,6 +56,16 @@ class SpatialGrid {
   /// per-slot data in this order is cache friendlier than by drone index.
   void FindSlotPairs(double radius_m, std::vector<IndexPair>* slot_pairs);
 
+  /// Buckets of the cell hash table, the unit of work of FindSlotPairsIn.
+  std::size_t num_buckets() const { return bucket_start_.empty() ? 0 : bucket_start_.size() - 1; }
+  /// The part of FindSlotPairs' output whose first slot lies in buckets [bucket_begin,
+  /// bucket_end), in the same order, APPENDED to *slot_pairs; the ranges of a partition of
+  /// [0, num_buckets()) together give exactly FindSlotPairs' pairs. `members` is the caller's
+  /// scratch, so concurrent calls (e.g. one range per thread) are safe.
+  void FindSlotPairsIn(double radius_m, std::size_t bucket_begin, std::size_t bucket_end,
+                       std::vector<std::uint32_t>& members,
+                       std::vector<IndexPair>* slot_pairs) const;
+
   /// Drone index held by slot s, s < size().
   std::int32_t slot_index(std::size_t s) const { return sorted_index_[s]; }
   /// Position [m] of the drone in slot s (an exact copy of the Build input), s < size().

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
+#include <cmath>
 #include <stdexcept>
 #include <vector>
 
@@ -50,6 +51,33 @@ TEST(DenseKernelTest, MatchesTheDoubleReferenceAtEveryBlockShape) {
         }
       }
     }
+  }
+}
+
+TEST(DenseKernelTest, TanhVariantIsTheTanhOfTheAffineLayer) {
+  Rng rng(22);
+  for (const DenseKernel kernel : availableKernels()) {
+    for (const int out : {1, 7, 8, 16, 17, 64}) {
+      for (const int batch : {1, 5, 6, 13}) {
+        const int in = 18;
+        const Eigen::MatrixXf w = 3.0f * random(out, in, rng), x = random(in, batch, rng);
+        const Eigen::VectorXf b = random(out, 1, rng);
+        Eigen::MatrixXf y(out, batch);
+        denseAffineTanh(w.data(), b.data(), out, in, x.data(), batch, y.data(), kernel);
+        const Eigen::MatrixXd want = reference(w, b, x).array().tanh();
+        ASSERT_LT((y.cast<double>() - want).cwiseAbs().maxCoeff(), 1e-5)
+            << denseKernelName(kernel) << " " << out << "x" << in << " batch " << batch;
+      }
+    }
+  }
+  // Saturation, the clamp and the tiny-argument identity.
+  const Eigen::VectorXf bias =
+      (Eigen::VectorXf(8) << -50, -8, -1, -1e-5f, 0, 3e-4f, 9, 50).finished();
+  const Eigen::MatrixXf w = Eigen::MatrixXf::Zero(8, 1), x = Eigen::MatrixXf::Ones(1, 1);
+  for (const DenseKernel kernel : availableKernels()) {
+    Eigen::VectorXf y(8);
+    denseAffineTanh(w.data(), bias.data(), 8, 1, x.data(), 1, y.data(), kernel);
+    for (int r = 0; r < 8; ++r) EXPECT_NEAR(y(r), std::tanh(bias(r)), 1e-6f) << bias(r);
   }
 }
 

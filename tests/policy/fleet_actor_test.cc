@@ -46,8 +46,9 @@ TEST(FleetActorTest, NormalisesThenRunsTheSetNetwork) {
     norm.normalize({raw.col(j).data(), 10}, {normalized.col(j).data(), 10});
   }
   IntruderSetNet<float>::BatchCache cache;
-  EXPECT_EQ(logits, net.forwardBatch(normalized, mask, cache));
-  EXPECT_EQ(actor.attention(), net.attention(cache));
+  const Eigen::MatrixXf expected = net.forwardBatch(normalized, mask, cache);
+  EXPECT_LT((logits - expected).cwiseAbs().maxCoeff(), 1e-5f);
+  EXPECT_LT((actor.attention() - net.attention(cache)).cwiseAbs().maxCoeff(), 1e-6f);
   EXPECT_EQ(actor.attention()(0, 1) + actor.attention()(1, 1) + actor.attention()(2, 1), 0.0f);
 
   std::vector<int> actions(6);
@@ -61,6 +62,32 @@ TEST(FleetActorTest, NormalisesThenRunsTheSetNetwork) {
   std::vector<int> one(1);
   actor.greedyBatch(raw.col(4), mask.col(4), one);
   EXPECT_EQ(one[0], actions[4]);
+}
+
+TEST(FleetActorTest, GivesIdenticalOutputsAtAnyThreadCount) {
+  const auto net = IntruderSetNet<float>::orthogonal(kShape, 1.4, 1.0, 3);
+  const Normalizer norm = fittedNormalizer();
+  // Several chunks, the last one short, and a mix of full, partial and empty masks.
+  const int n = 3 * FleetActor::kChunk + 17;
+  const Eigen::MatrixXf raw = 3.0f * Eigen::MatrixXf::Random(10, n);
+  Eigen::MatrixXf mask(3, n);
+  for (int j = 0; j < n; ++j) {
+    for (int k = 0; k < 3; ++k) mask(k, j) = ((j >> k) & 1) != 0 ? 1.0f : 0.0f;
+  }
+  FleetActor one(net, norm);
+  Eigen::MatrixXf reference;
+  one.logitsBatch(raw, mask, reference);
+  const Eigen::MatrixXf reference_attention = one.attention();
+  for (const int threads : {2, 3, 8}) {
+    FleetActor actor(net, norm);
+    actor.setThreads(threads);
+    EXPECT_EQ(actor.threads(), threads);
+    Eigen::MatrixXf logits;
+    actor.logitsBatch(raw, mask, logits);
+    EXPECT_EQ(logits, reference) << threads << " threads";
+    EXPECT_EQ(Eigen::MatrixXf(actor.attention()), reference_attention) << threads << " threads";
+  }
+  EXPECT_THROW(one.setThreads(0), std::invalid_argument);
 }
 
 TEST(FleetActorTest, RejectsMismatchedSizes) {

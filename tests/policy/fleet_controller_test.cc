@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -146,6 +149,53 @@ TEST(FleetControllerTest, ShippedCorridorHeroHalvesCollisionsOfNoAvoidance) {
   EXPECT_GT(collisions[1], 0);
   EXPECT_LE(collisions[0], 0.7 * static_cast<double>(collisions[1]));
   EXPECT_GT(goal_rate[0], goal_rate[1] + 0.1);
+}
+
+// Threads change nothing: the shipped fleet policy on a dense corridor, decided and detected on
+// 1 and on 3 threads in lockstep, gives the same actions at every step and the same metrics.
+TEST(FleetControllerTest, FleetPolicyStepsAreIdenticalAtAnyThreadCount) {
+  const std::string src(UTM_SOURCE_DIR);
+  const std::string file = src + "/scenarios/corridors/corridor_high.pbtxt";
+  const Checkpoint ck = loadCheckpoint(src + "/policy/hero_fleet.ckpt");
+  ASSERT_TRUE(ck.isSetNetwork());
+  const FleetActor prototype(*ck.set_policy, ck.normalizer);
+  const scenario::CorridorScenario c = scenario::loadCorridor(file);
+  scenario::CorridorOptions o;
+  o.flights = 700;
+  const Fleet f =
+      configureFleet(scenario::buildCorridorFleet(c, c.seed(), o, file), AvoidanceMode::kFleet);
+  FleetSim one(f, 5), three(f, 5);
+  three.setThreads(3);
+  FleetController c1(f, AvoidanceMode::kFleet, nullptr, {}, InterceptorMode::kPursuit, nullptr, {},
+                     std::make_unique<FleetActor>(prototype));
+  FleetController c3(f, AvoidanceMode::kFleet, nullptr, {}, InterceptorMode::kPursuit, nullptr, {},
+                     std::make_unique<FleetActor>(prototype));
+  c3.setThreads(3);
+  EXPECT_EQ(c3.threads(), 3);
+  EXPECT_EQ(c3.fleetPolicy()->threads(), 3);
+  std::vector<int> a1(f.size(), 0), a3(f.size(), 0);
+  std::size_t most = 0;
+  for (int step = 0; step < 400 && !one.done(); ++step) {
+    one.sense();
+    three.sense();
+    c1.decide(one, a1);
+    c3.decide(three, a3);
+    most = std::max(most, c1.lastCooperative().size());
+    ASSERT_EQ(a1, a3) << "step " << step;
+    one.advance(a1);
+    three.advance(a3);
+  }
+  EXPECT_GT(most, 2u * FleetActor::kChunk) << "too few drones to split the work";
+  one.finish();
+  three.finish();
+  const RunMetrics m1 = one.metrics().Summary(), m3 = three.metrics().Summary();
+  EXPECT_EQ(m1.conflicts, m3.conflicts);
+  EXPECT_EQ(m1.loss_events, m3.loss_events);
+  EXPECT_EQ(m1.los_pair_time_s, m3.los_pair_time_s);
+  EXPECT_EQ(m1.collisions, m3.collisions);
+  EXPECT_EQ(m1.goals_reached, m3.goals_reached);
+  EXPECT_GT(m1.conflicts, 0);
+  EXPECT_THROW(c1.setThreads(0), std::invalid_argument);
 }
 
 TEST(FleetControllerTest, HeroModeNeedsAPolicyAndParsesNames) {

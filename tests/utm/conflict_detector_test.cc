@@ -211,6 +211,31 @@ TEST(ConflictDetectorTest, GridEqualsBruteForceOnRandomConfigurations) {
   EXPECT_GT(total, 1000u);  // the configurations do exercise encounters
 }
 
+TEST(ConflictDetectorTest, ThreadedGridGivesIdenticalOutput) {
+  const ConflictParams params;
+  for (const bool cluster : {false, true}) {
+    const Fleet f = RandomFleet(3000, 77, cluster);
+    ConflictDetector one(params);
+    const auto detected = one.Detect(f.p, f.v, f.active);
+    const std::vector<PairEncounter> expected(detected.begin(), detected.end());
+    ASSERT_FALSE(expected.empty());
+    for (const int threads : {2, 3, 8}) {
+      ConflictDetector many(params);
+      many.set_threads(threads);
+      EXPECT_EQ(many.threads(), threads);
+      for (int repeat = 0; repeat < 2; ++repeat) {  // the workers' buffers are reused
+        const auto got = many.Detect(f.p, f.v, f.active);
+        ASSERT_EQ(got.size(), expected.size()) << threads << " threads";
+        for (std::size_t k = 0; k < got.size(); ++k) ExpectSameEncounter(got[k], expected[k]);
+        EXPECT_EQ(many.stats().candidates, one.stats().candidates);
+        EXPECT_EQ(many.stats().active, one.stats().active);
+      }
+    }
+  }
+  ConflictDetector d(params);
+  EXPECT_THROW(d.set_threads(0), std::invalid_argument);
+}
+
 TEST(ConflictDetectorTest, GridEqualsBruteForceWithDronesOnCellBoundaries) {
   ConflictParams params;
   params.lookahead_s = 2.0;

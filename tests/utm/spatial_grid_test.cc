@@ -196,6 +196,29 @@ TEST(SpatialGridTest, SlotPairsAreThePairsInCellOrder) {
   EXPECT_EQ(pairs, BrutePairs(p, {}, 8.9));
 }
 
+TEST(SpatialGridTest, SlotPairsOfBucketRangesConcatenateToAllSlotPairs) {
+  const std::vector<Vec3> p = Clustered(900, 52);
+  SpatialGrid grid;
+  grid.Build(p, {}, 9.0);
+  std::vector<IndexPair> all;
+  grid.FindSlotPairs(8.9, &all);
+  ASSERT_FALSE(all.empty());
+  const std::size_t buckets = grid.num_buckets();
+  ASSERT_GT(buckets, 3u);
+  for (const std::size_t step : {std::size_t{1}, std::size_t{7}, buckets / 3, buckets}) {
+    std::vector<IndexPair> parts;
+    std::vector<std::uint32_t> members;
+    for (std::size_t b = 0; b < buckets; b += step) {
+      grid.FindSlotPairsIn(8.9, b, b + step, members, &parts);  // appends
+    }
+    EXPECT_EQ(parts, all) << "ranges of " << step << " buckets";
+  }
+  std::vector<IndexPair> none;
+  std::vector<std::uint32_t> members;
+  grid.FindSlotPairsIn(8.9, buckets, buckets + 4, members, &none);
+  EXPECT_TRUE(none.empty());
+}
+
 TEST(SpatialGridTest, EmptyAndSingleDrone) {
   SpatialGrid grid;
   std::vector<IndexPair> pairs{{0, 1}};

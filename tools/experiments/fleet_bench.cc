@@ -121,13 +121,15 @@ Fleet syntheticFleet(int n, double density_per_km2, double interceptor_share, st
 
 FleetStepTiming timeFleetSteps(const Fleet& f, const policy::Actor& hero,
                                const policy::Actor& adversary, DetectionMode mode, int steps,
-                               const policy::FleetActor* fleet_policy) {
+                               const policy::FleetActor* fleet_policy, int threads) {
   FleetSim sim(f, 1, mode);
   policy::FleetController c(
       f, fleet_policy ? policy::AvoidanceMode::kFleet : policy::AvoidanceMode::kHero,
       std::make_unique<policy::Actor>(hero), {}, policy::InterceptorMode::kPolicy,
       std::make_unique<policy::Actor>(adversary), {},
       fleet_policy ? std::make_unique<policy::FleetActor>(*fleet_policy) : nullptr);
+  sim.setThreads(threads);
+  c.setThreads(threads);
   std::vector<int> actions(f.size(), static_cast<int>(Action::kForwardLevel));
   for (int k = 0; k < 3; ++k) {  // warm-up: velocities set, buffers sized
     sim.sense();
@@ -160,6 +162,7 @@ FleetBenchResult runFleetBench(const FleetBenchConfig& o,
   if (!(o.interceptor_share >= 0.0 && o.interceptor_share < 1.0)) {
     throw std::invalid_argument("--interceptors must be in [0, 1)");
   }
+  if (o.threads < 1) throw std::invalid_argument("--threads must be >= 1");
   FleetBenchResult res;
   const auto hero = loadOrFresh(o.policy, kHeroObsDim, res.policy_source);
   const auto adversary = loadOrFresh(o.adversary_policy, kAdversaryObsDim, res.adversary_source);
@@ -173,8 +176,8 @@ FleetBenchResult runFleetBench(const FleetBenchConfig& o,
     row.grid = timeFleetSteps(f, *hero, *adversary, DetectionMode::kGrid, o.steps);
     row.brute = timeFleetSteps(f, *hero, *adversary, DetectionMode::kBruteForce,
                                n >= 10000 ? o.bruteforce_steps : o.steps);
-    row.fleet =
-        timeFleetSteps(f, *hero, *adversary, DetectionMode::kGrid, o.steps, fleet_policy.get());
+    row.fleet = timeFleetSteps(f, *hero, *adversary, DetectionMode::kGrid, o.steps,
+                               fleet_policy.get(), o.threads);
     res.rows.push_back(row);
     if (on_row) on_row(res);
   }

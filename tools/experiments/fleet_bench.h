@@ -2,7 +2,8 @@
 // fleet step (conflict detection + intruder selection + observations + one batched Hero
 // forward pass + one batched Adversary forward pass for the interceptors + kinematics) on
 // synthetic fleets at constant density, single-threaded, with the grid detector and with
-// brute-force all-pairs detection.
+// brute-force all-pairs detection; and the step with the fleet (set-network) policy, whose
+// observations and forward pass run on FleetBenchConfig::threads threads.
 #pragma once
 
 #include <cstddef>
@@ -28,6 +29,9 @@ struct FleetBenchConfig {
   double interceptor_share = 0.05;  ///< share of the drones that are interceptors, [0, 1)
   /// Fleet (set-network) policy, timed as a third mode (fresh K = 8 net if missing).
   std::string fleet_policy = "policy/hero_fleet.ckpt";
+  /// Threads of the fleet-policy step (FleetController::setThreads), >= 1; the Hero and
+  /// brute-force rows stay single-threaded.
+  int threads = 2;
 };
 
 /// `n` drones over a square whose side keeps `density_per_km2` drones per km^2:
@@ -51,10 +55,10 @@ struct FleetStepTiming {
 
 /// Times `steps` (>= 1) steps of `fleet` after 3 warm-up steps, all cooperative drones on the
 /// Hero policy, or on `fleet_policy` (AvoidanceMode::kFleet) when it is given, and interceptors
-/// on the Adversary policy.
+/// on the Adversary policy; `threads` (>= 1) as FleetController::setThreads.
 FleetStepTiming timeFleetSteps(const Fleet& fleet, const policy::Actor& hero,
                                const policy::Actor& adversary, DetectionMode mode, int steps,
-                               const policy::FleetActor* fleet_policy = nullptr);
+                               const policy::FleetActor* fleet_policy = nullptr, int threads = 1);
 
 /// One fleet size.
 struct FleetBenchRow {
