@@ -1,6 +1,10 @@
 #include "scenarios/build_helpers.h"
 
+#include <fmt/format.h>
+
 #include <utility>
+
+#include "scenarios/scenario_error.h"
 
 namespace utm::scenario {
 
@@ -58,6 +62,22 @@ utm::PolylineTube toTube(const CorridorScenario& c) {
   for (const Point2& p : c.tube().centreline()) centreline.emplace_back(p.x(), p.y());
   return utm::PolylineTube(std::move(centreline), c.tube().width_m(), 0.0,
                            c.altitude_max_m() + c.tube().headroom_m());
+}
+
+utm::RouteResult PlanningBudget::plan(utm::RouteRequest request, const std::string& display_name,
+                                      const std::string& whose, std::size_t obstacles) {
+  request.max_obstacle_checks = left_;
+  utm::RouteResult r = utm::planNominalRoute(request);
+  left_ -= r.obstacle_checks;
+  if (r.status == utm::RouteResult::Status::kOverBudget) {
+    throw ScenarioError(
+        display_name, 0, 0, "planning",
+        fmt::format("planning: {} need more than {:.0e} obstacle checks "
+                    "(scenarios/input_limits.h; {} obstacles): use fewer obstacles or routes, or "
+                    "a larger clearance margin",
+                    whose, static_cast<double>(kMaxRouteObstacleChecks), obstacles));
+  }
+  return r;
 }
 
 }  // namespace utm::scenario

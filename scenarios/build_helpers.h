@@ -2,11 +2,15 @@
 // the corridor loader, so that each conversion is written once. Not part of the public facade.
 #pragma once
 
+#include <cstdint>
+#include <string>
 #include <vector>
 
 #include "scenarios/corridor.pb.h"
+#include "scenarios/input_limits.h"
 #include "scenarios/scenario.pb.h"
 #include "utm/polyline_tube.h"
+#include "utm/route_planner.h"
 #include "utm/world.h"
 
 namespace utm::scenario {
@@ -28,5 +32,19 @@ double layerAltitude(const CorridorScenario& corridor, int layer);
 /// tube.headroom_m). Throws std::invalid_argument (utm::PolylineTube) on an invalid tube; call
 /// it on validated files or after checking the tube's fields (the loader does).
 utm::PolylineTube toTube(const CorridorScenario& corridor);
+
+/// One file's route-planning work: every plan of a build draws on kMaxRouteObstacleChecks
+/// (scenarios/input_limits.h) together.
+class PlanningBudget {
+ public:
+  /// utm::planNominalRoute(request) with what is left of the budget. Throws ScenarioError at
+  /// the file's `planning` block when the budget runs out (`whose`: e.g. "the agents' routes",
+  /// `obstacles`: the world's count, for the message); other results are returned as they are.
+  utm::RouteResult plan(utm::RouteRequest request, const std::string& display_name,
+                        const std::string& whose, std::size_t obstacles);
+
+ private:
+  std::int64_t left_ = kMaxRouteObstacleChecks;
+};
 
 }  // namespace utm::scenario

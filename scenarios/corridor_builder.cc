@@ -206,6 +206,10 @@ Fleet buildUnlocated(const CorridorScenario& c, std::uint64_t seed, const Corrid
   // centres and shared by every flight of that triple (offset to the flight's own pad points).
   // Tube corridors plan every flight along the centreline instead (tubeRoute, no cache).
   const int layers = c.altitude_layers();
+  PlanningBudget budget;
+  auto plan = [&](const RouteRequest& req) {
+    return budget.plan(req, display_name, "the corridor's routes", w.obstacles.size());
+  };
   std::map<std::tuple<int, int, int>, std::vector<utm::Vec3>> cruise_cache;
   auto cruise = [&](int o, int dst, int l) -> const std::vector<utm::Vec3>& {
     auto key = std::make_tuple(o, dst, l);
@@ -220,7 +224,7 @@ Fleet buildUnlocated(const CorridorScenario& c, std::uint64_t seed, const Corrid
     req.clearance_margin_m = c.planning().clearance_margin_m();
     req.max_evaluations = c.planning().max_evaluations();
     req.seed = deriveSeed(seed, 1000 + (o * 131 + dst) * 17 + l);
-    RouteResult r = planNominalRoute(req);
+    RouteResult r = plan(req);
     if (r.status != RouteResult::Status::kOk) {
       throw ScenarioError(
           display_name, 0, 0, fmt::format("vertiport[{}]", o),
@@ -292,7 +296,7 @@ Fleet buildUnlocated(const CorridorScenario& c, std::uint64_t seed, const Corrid
       req.clearance_margin_m = c.planning().clearance_margin_m();
       req.max_evaluations = c.planning().max_evaluations();
       req.seed = deriveSeed(seed, stream);
-      RouteResult r = planNominalRoute(req);
+      RouteResult r = plan(req);
       if (r.status != RouteResult::Status::kOk) {
         throw ScenarioError(
             display_name, 0, 0, fmt::format("vertiport[{}]", o),

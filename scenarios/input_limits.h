@@ -5,6 +5,8 @@
 // regression and generated scenarios use.
 #pragma once
 
+#include <cstdint>
+
 namespace utm::scenario {
 
 /// Largest magnitude of any number in a scenario file (coordinates [m], lengths [m], durations
@@ -40,6 +42,14 @@ inline constexpr double kMaxFleetSteps = 1e9;
 /// tests the per-flight route shortcut along the centreline may make (each checks the tube and
 /// every obstacle). About 5 s of building at the worst, 200 points and 1,000 flights.
 inline constexpr double kMaxTubeRouteTests = 2e7;
+
+/// Route planning of one file (every OMPL plan of a three-agent world or a corridor build
+/// together): at most 2e8 obstacle checks (utm::RouteRequest::max_obstacle_checks), 4-20 ns
+/// each (a sampled state against one box, or a shortcut segment's bounding-box test; a file of
+/// 10,000 buildings across a 2 km airspace hits the bound in 0.9 s). Many obstacles, a large
+/// airspace with a small clearance margin, and many routes that need the sampling planner are
+/// what consume it; the stock and regression files use at most 1.3e6 (corridor_high).
+inline constexpr std::int64_t kMaxRouteObstacleChecks = 200'000'000;
 
 /// Largest counts of repeated entries.
 inline constexpr int kMaxAgents = 1000;           ///< three-agent `agent`

@@ -64,6 +64,14 @@ std::uint_fast32_t fold(std::uint64_t seed) {
   return static_cast<std::uint_fast32_t>((z ^ (z >> 32)) & 0xFFFFFFFFULL);
 }
 
+// Obstacle checks made by one planNominalRoute call, against RouteRequest::max_obstacle_checks.
+struct Work {
+  std::int64_t used = 0;
+  std::int64_t limit = 0;
+  bool over() const { return used > limit; }
+  void add(std::size_t checks) { used += static_cast<std::int64_t>(checks); }
+};
+
 struct Nearest {
   double distance = std::numeric_limits<double>::infinity();
   const Obstacle* obstacle = nullptr;
@@ -91,6 +99,9 @@ void validate(const RouteRequest& r) {
   };
   if (!std::isfinite(r.clearance_margin_m) || r.clearance_margin_m <= 0.0) {
     fail("clearance_margin_m must be > 0, got " + std::to_string(r.clearance_margin_m));
+  }
+  if (r.max_obstacle_checks < 1) {
+    fail("max_obstacle_checks must be >= 1, got " + std::to_string(r.max_obstacle_checks));
   }
   if (r.max_evaluations < 1) {
     fail("max_evaluations must be >= 1, got " + std::to_string(r.max_evaluations));
@@ -133,13 +144,18 @@ std::vector<Vec3> densify(const std::vector<Vec3>& pts, double spacing) {
 
 // Greedy shortcutting: from each kept point jump to the farthest later point reachable by a
 // straight segment that keeps `clearance`. Deterministic (no random shortcuts).
+// Stops early (leaving the rest of the path out) once `work` is over its budget.
 std::vector<Vec3> shortcut(const std::vector<Vec3>& pts, const std::vector<Obstacle>& obstacles,
-                           double clearance) {
+                           double clearance, Work& work) {
   std::vector<Vec3> out{pts.front()};
   std::size_t i = 0;
-  while (i + 1 < pts.size()) {
+  const auto clear = [&](const Vec3& a, const Vec3& b) {
+    work.add(obstacles.size());
+    return segmentClear(a, b, obstacles, clearance);
+  };
+  while (i + 1 < pts.size() && !work.over()) {
     std::size_t j = pts.size() - 1;
-    while (j > i + 1 && !segmentClear(pts[i], pts[j], obstacles, clearance)) --j;
+    while (j > i + 1 && !work.over() && !clear(pts[i], pts[j])) --j;
     out.push_back(pts[j]);
     i = j;
   }
@@ -148,7 +164,7 @@ std::vector<Vec3> shortcut(const std::vector<Vec3>& pts, const std::vector<Obsta
 
 // Plans the cruise from a to b with RRTConnect; dims = 2 keeps z = a.z(), dims = 3 is free 3D.
 std::optional<std::vector<Vec3>> planCruise(const RouteRequest& r, const Vec3& a, const Vec3& b,
-                                            int dims, std::string& why) {
+                                            int dims, Work& work, std::string& why) {
   const std::vector<Obstacle>& obstacles = *r.obstacles;
   const double margin = r.clearance_margin_m;
   const double step = kStepFraction * margin;
@@ -178,7 +194,8 @@ std::optional<std::vector<Vec3>> planCruise(const RouteRequest& r, const Vec3& a
   };
   auto si = std::make_shared<ob::SpaceInformation>(space);
   si->setStateValidityChecker([&](const ob::State* s) {
-    if (!si->satisfiesBounds(s)) return false;
+    if (work.over() || !si->satisfiesBounds(s)) return false;
+    work.add(obstacles.size());
     const Vec3 p = toVec(s);
     for (const Obstacle& ob : obstacles) {
       if (ob.distance(p) < plan_clearance) return false;
@@ -205,8 +222,13 @@ std::optional<std::vector<Vec3>> planCruise(const RouteRequest& r, const Vec3& a
   planner->setup();
 
   long evaluations = 0;
-  ob::PlannerTerminationCondition ptc([&] { return ++evaluations > r.max_evaluations; });
+  ob::PlannerTerminationCondition ptc(
+      [&] { return ++evaluations > r.max_evaluations || work.over(); });
   const ob::PlannerStatus status = planner->solve(ptc);
+  if (work.over()) {
+    why = "work budget exhausted";
+    return std::nullopt;
+  }
   if (status != ob::PlannerStatus::EXACT_SOLUTION) {
     why = "planner budget of " + std::to_string(r.max_evaluations) + " evaluations exhausted";
     return std::nullopt;
@@ -224,7 +246,11 @@ std::optional<std::vector<Vec3>> planCruise(const RouteRequest& r, const Vec3& a
     // a backward pass can.
     std::vector<Vec3> dense = densify(pts, kDensifySpacing);
     if (round % 2 == 1) std::reverse(dense.begin(), dense.end());
-    std::vector<Vec3> next = shortcut(dense, obstacles, margin + kShortcutSlack);
+    std::vector<Vec3> next = shortcut(dense, obstacles, margin + kShortcutSlack, work);
+    if (work.over()) {
+      why = "work budget exhausted";
+      return std::nullopt;
+    }
     if (round % 2 == 1) std::reverse(next.begin(), next.end());
     const double next_length = polylineLength(next);
     if (next_length > length - 1e-3 && round > 0) {
@@ -312,14 +338,23 @@ RouteResult planNominalRoute(const RouteRequest& request) {
 
   std::optional<std::vector<Vec3>> cruise;
   std::string why2d, why3d;
+  Work work{0, r.max_obstacle_checks};
   {
     std::lock_guard<std::mutex> lock(plannerMutex());
     ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
     // Process-global and effective only before OMPL's first random draw in this process;
     // determinism comes from the per-call SeededSampler, this only pins OMPL's other RNGs.
     ompl::RNG::setSeed(std::max<std::uint_fast32_t>(1, fold(r.seed)));
-    cruise = planCruise(r, top, end, 2, why2d);
-    if (!cruise) cruise = planCruise(r, top, end, 3, why3d);
+    cruise = planCruise(r, top, end, 2, work, why2d);
+    if (!cruise && !work.over()) cruise = planCruise(r, top, end, 3, work, why3d);
+  }
+  result.obstacle_checks = work.used;
+  if (work.over()) {
+    result.status = RouteResult::Status::kOverBudget;
+    result.message = "route planning from " + vecText(top) + " to " + vecText(end) +
+                     " needs more than " + std::to_string(r.max_obstacle_checks) +
+                     " obstacle checks";
+    return result;
   }
   if (!cruise) {
     result.status = RouteResult::Status::kNoPath;

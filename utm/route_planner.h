@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,11 @@ struct RouteRequest {
   /// termination condition (RRTConnect checks it about once per extension), >= 1. Exhausting
   /// it reports kNoPath; no result depends on wall-clock time.
   long max_evaluations = 20000;
+  /// Deterministic work budget of the call [obstacle checks]: one per obstacle per sampled state
+  /// tested by the planner and per segment tested by the shortcut (an obstacle rejected by its
+  /// bounding box included), >= 1. Exhausting it reports kOverBudget. The default is unlimited;
+  /// loaders pass what is left of a file's budget (scenarios/input_limits.h).
+  std::int64_t max_obstacle_checks = std::numeric_limits<std::int64_t>::max();
   std::uint64_t seed = 1;  ///< planner seed: same request and seed -> identical waypoints
 };
 
@@ -36,8 +42,12 @@ struct RouteResult {
                     ///< closer than the margin to an obstacle
     kGoalBlocked,   ///< the vertical landing column (goal.x, goal.y, cruise) -> goal is blocked
     kNoPath,        ///< no collision-free cruise found within the budget
+    kOverBudget,    ///< RouteRequest::max_obstacle_checks ran out before a route was found
   };
   Status status = Status::kNoPath;
+  /// Obstacle checks the call made (RouteRequest::max_obstacle_checks; the last sampling step
+  /// may overshoot the budget by one motion's checks).
+  std::int64_t obstacle_checks = 0;
   /// Route points after the start: takeoff top (start.x, start.y, cruise), intermediate cruise
   /// waypoints, cruise end (goal.x, goal.y, cruise), goal [m]. Empty unless kOk.
   std::vector<Vec3> waypoints;

@@ -186,6 +186,38 @@ TEST(RoutePlannerTest, ABudgetTooSmallForTheDetourIsNoPathAndSaysSo) {
   EXPECT_EQ(planNominalRoute(r).status, RouteResult::Status::kOk);
 }
 
+TEST(RoutePlannerTest, CountsItsObstacleChecksAndStopsAtTheWorkBudget) {
+  const std::vector<Obstacle> obs = {box("tower", Vec3(7, 7, 0), Vec3(13, 13, 18)),
+                                     cylinder("mast", Vec3(-5, 20, 0), 1, 19)};
+  RouteRequest r = paperRequest(&obs);
+  const RouteResult free_run = planNominalRoute(r);
+  ASSERT_EQ(free_run.status, RouteResult::Status::kOk) << free_run.message;
+  ASSERT_GT(free_run.obstacle_checks, 0);
+  EXPECT_EQ(free_run.obstacle_checks % 2, 0);  // two obstacles per check
+  // Exactly the checks it needs: the same route.
+  r.max_obstacle_checks = free_run.obstacle_checks;
+  const RouteResult exact = planNominalRoute(r);
+  EXPECT_EQ(exact.status, RouteResult::Status::kOk);
+  EXPECT_EQ(exact.waypoints, free_run.waypoints);
+  EXPECT_EQ(exact.obstacle_checks, free_run.obstacle_checks);
+  // Fewer: over budget, deterministically, and it stops there.
+  r.max_obstacle_checks = free_run.obstacle_checks / 3;
+  for (int k = 0; k < 2; ++k) {
+    const RouteResult res = planNominalRoute(r);
+    EXPECT_EQ(res.status, RouteResult::Status::kOverBudget);
+    EXPECT_TRUE(res.waypoints.empty());
+    EXPECT_NE(res.message.find("obstacle checks"), std::string::npos) << res.message;
+    EXPECT_GT(res.obstacle_checks, r.max_obstacle_checks);
+    EXPECT_LT(res.obstacle_checks, free_run.obstacle_checks);
+  }
+  // A straight route needs none.
+  r = paperRequest(nullptr);
+  r.max_obstacle_checks = 1;
+  EXPECT_EQ(planNominalRoute(r).status, RouteResult::Status::kOk);
+  r.max_obstacle_checks = 0;
+  EXPECT_THROW(planNominalRoute(r), std::invalid_argument);
+}
+
 TEST(RoutePlannerTest, NoPathWhenWalledOff) {
   // A full-height wall across the airspace.
   const std::vector<Obstacle> obs = {box("wall", Vec3(-10, 9, 0), Vec3(30, 11, 20))};
