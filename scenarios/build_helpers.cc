@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <utility>
 
 #include "scenarios/scenario_error.h"
@@ -64,20 +65,29 @@ utm::PolylineTube toTube(const CorridorScenario& c) {
                            c.altitude_max_m() + c.tube().headroom_m());
 }
 
-utm::RouteResult PlanningBudget::plan(utm::RouteRequest request, const std::string& display_name,
-                                      const std::string& whose, std::size_t obstacles) {
-  request.max_obstacle_checks = left_;
+PlanningBudget::PlanningBudget(std::string display_name, std::string whose, std::size_t obstacles)
+    : display_name_(std::move(display_name)), whose_(std::move(whose)), obstacles_(obstacles) {}
+
+utm::RouteResult PlanningBudget::plan(utm::RouteRequest request) {
+  request.max_obstacle_checks = std::max<std::int64_t>(left_, 1);
   utm::RouteResult r = utm::planNominalRoute(request);
   left_ -= r.obstacle_checks;
-  if (r.status == utm::RouteResult::Status::kOverBudget) {
-    throw ScenarioError(
-        display_name, 0, 0, "planning",
-        fmt::format("planning: {} need more than {:.0e} obstacle checks "
-                    "(scenarios/input_limits.h; {} obstacles): use fewer obstacles or routes, or "
-                    "a larger clearance margin",
-                    whose, static_cast<double>(kMaxRouteObstacleChecks), obstacles));
-  }
+  if (r.status == utm::RouteResult::Status::kOverBudget || left_ < 0) exhausted();
   return r;
+}
+
+void PlanningBudget::charge(std::int64_t checks) {
+  left_ -= checks;
+  if (left_ < 0) exhausted();
+}
+
+void PlanningBudget::exhausted() const {
+  throw ScenarioError(
+      display_name_, 0, 0, "planning",
+      fmt::format("planning: {} need more than {:.0e} obstacle checks "
+                  "(scenarios/input_limits.h; {} obstacles): use fewer obstacles "
+                  "or routes, or a larger clearance margin",
+                  whose_, static_cast<double>(kMaxRouteObstacleChecks), obstacles_));
 }
 
 }  // namespace utm::scenario

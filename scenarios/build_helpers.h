@@ -33,17 +33,26 @@ double layerAltitude(const CorridorScenario& corridor, int layer);
 /// it on validated files or after checking the tube's fields (the loader does).
 utm::PolylineTube toTube(const CorridorScenario& corridor);
 
-/// One file's route-planning work: every plan of a build draws on kMaxRouteObstacleChecks
-/// (scenarios/input_limits.h) together.
+/// One file's route-planning work: every plan and route check of a build draws on
+/// kMaxRouteObstacleChecks (scenarios/input_limits.h) together. Running out throws
+/// ScenarioError at the file's `planning` block, naming `whose` work it was (e.g. "the agents'
+/// routes") and the file's `obstacles` count.
 class PlanningBudget {
  public:
-  /// utm::planNominalRoute(request) with what is left of the budget. Throws ScenarioError at
-  /// the file's `planning` block when the budget runs out (`whose`: e.g. "the agents' routes",
-  /// `obstacles`: the world's count, for the message); other results are returned as they are.
-  utm::RouteResult plan(utm::RouteRequest request, const std::string& display_name,
-                        const std::string& whose, std::size_t obstacles);
+  PlanningBudget(std::string display_name, std::string whose, std::size_t obstacles);
+
+  /// utm::planNominalRoute(request) with what is left of the budget; results other than
+  /// kOverBudget are returned as they are.
+  utm::RouteResult plan(utm::RouteRequest request);
+  /// Draws `checks` (>= 0) obstacle checks made by the caller (e.g. a route check).
+  void charge(std::int64_t checks);
 
  private:
+  [[noreturn]] void exhausted() const;
+
+  std::string display_name_;
+  std::string whose_;
+  std::size_t obstacles_;
   std::int64_t left_ = kMaxRouteObstacleChecks;
 };
 

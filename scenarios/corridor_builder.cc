@@ -30,7 +30,9 @@ utm::Vec3 padPoint(const Vertiport& v, Rng& rng) {
 
 // True when every segment of start -> route keeps `margin` from every obstacle.
 bool routeClear(const utm::Vec3& start, const std::vector<utm::Vec3>& route,
-                const std::vector<utm::Obstacle>& obstacles, double margin) {
+                const std::vector<utm::Obstacle>& obstacles, double margin,
+                PlanningBudget& budget) {
+  budget.charge(static_cast<std::int64_t>(route.size() * obstacles.size()));
   utm::Vec3 prev = start;
   for (const utm::Vec3& p : route) {
     if (!segmentClear(prev, p, obstacles, margin)) return false;
@@ -206,10 +208,7 @@ Fleet buildUnlocated(const CorridorScenario& c, std::uint64_t seed, const Corrid
   // centres and shared by every flight of that triple (offset to the flight's own pad points).
   // Tube corridors plan every flight along the centreline instead (tubeRoute, no cache).
   const int layers = c.altitude_layers();
-  PlanningBudget budget;
-  auto plan = [&](const RouteRequest& req) {
-    return budget.plan(req, display_name, "the corridor's routes", w.obstacles.size());
-  };
+  PlanningBudget budget(display_name, "the corridor's routes", w.obstacles.size());
   std::map<std::tuple<int, int, int>, std::vector<utm::Vec3>> cruise_cache;
   auto cruise = [&](int o, int dst, int l) -> const std::vector<utm::Vec3>& {
     auto key = std::make_tuple(o, dst, l);
@@ -224,7 +223,7 @@ Fleet buildUnlocated(const CorridorScenario& c, std::uint64_t seed, const Corrid
     req.clearance_margin_m = c.planning().clearance_margin_m();
     req.max_evaluations = c.planning().max_evaluations();
     req.seed = deriveSeed(seed, 1000 + (o * 131 + dst) * 17 + l);
-    RouteResult r = plan(req);
+    RouteResult r = budget.plan(req);
     if (r.status != RouteResult::Status::kOk) {
       throw ScenarioError(
           display_name, 0, 0, fmt::format("vertiport[{}]", o),
@@ -268,7 +267,7 @@ Fleet buildUnlocated(const CorridorScenario& c, std::uint64_t seed, const Corrid
     auto planTube = [&](AgentSpec& a) {
       a.route =
           tubeRoute(*tube, a.start, a.goal, alt, w.obstacles, c.planning().clearance_margin_m());
-      if (!routeClear(a.start, a.route, w.obstacles, margin)) {
+      if (!routeClear(a.start, a.route, w.obstacles, margin, budget)) {
         throw ScenarioError(display_name, 0, 0, fmt::format("vertiport[{}]", o),
                             fmt::format("vertiport[{}]: no route for flight '{}' inside the tube: "
                                         "it passes "
@@ -296,7 +295,7 @@ Fleet buildUnlocated(const CorridorScenario& c, std::uint64_t seed, const Corrid
       req.clearance_margin_m = c.planning().clearance_margin_m();
       req.max_evaluations = c.planning().max_evaluations();
       req.seed = deriveSeed(seed, stream);
-      RouteResult r = plan(req);
+      RouteResult r = budget.plan(req);
       if (r.status != RouteResult::Status::kOk) {
         throw ScenarioError(
             display_name, 0, 0, fmt::format("vertiport[{}]", o),
@@ -306,7 +305,7 @@ Fleet buildUnlocated(const CorridorScenario& c, std::uint64_t seed, const Corrid
     };
     // The shared cruise was planned from the pad centres: re-plan a flight whose own pad points
     // make it pass closer than half the margin to a building.
-    if (!tube && !routeClear(spec.start, spec.route, w.obstacles, margin)) {
+    if (!tube && !routeClear(spec.start, spec.route, w.obstacles, margin, budget)) {
       planOwn(spec, 5000000 + 2 * k);
     }
     const int depart = steps(departs[k]);
@@ -333,7 +332,7 @@ Fleet buildUnlocated(const CorridorScenario& c, std::uint64_t seed, const Corrid
         f.route.clear();
         for (std::size_t m = 1; m < shifted.size(); ++m) f.route.push_back(inside(shifted[m]));
         f.goal = f.route.back();
-        clear = routeClear(f.start, f.route, w.obstacles, margin) &&
+        clear = routeClear(f.start, f.route, w.obstacles, margin, budget) &&
                 (!tube || routeInside(f.start, f.route, *tube));
         if (clear) break;
       }

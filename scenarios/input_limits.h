@@ -43,8 +43,8 @@ inline constexpr double kMaxFleetSteps = 1e9;
 /// every obstacle). About 5 s of building at the worst, 200 points and 1,000 flights.
 inline constexpr double kMaxTubeRouteTests = 2e7;
 
-/// Route planning of one file (every OMPL plan of a three-agent world or a corridor build
-/// together): at most 2e8 obstacle checks (utm::RouteRequest::max_obstacle_checks), 4-20 ns
+/// Route planning of one file (every plan and route check of a three-agent world or a corridor
+/// build together): at most 2e8 obstacle checks (utm::RouteRequest::max_obstacle_checks), 3-20 ns
 /// each (a sampled state against one box, or a shortcut segment's bounding-box test; a file of
 /// 10,000 buildings across a 2 km airspace hits the bound in 0.9 s). Many obstacles, a large
 /// airspace with a small clearance margin, and many routes that need the sampling planner are

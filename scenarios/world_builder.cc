@@ -101,7 +101,7 @@ World buildUnlocated(const Scenario& s, const std::string& display_name) {
   }
   w.octomap_obstacles = !s.octomap_file().empty();
 
-  PlanningBudget budget;  // one for every agent's plan
+  PlanningBudget budget(display_name, "the agents' routes", w.obstacles.size());
   for (int i = 0; i < s.agent_size(); ++i) {
     const Agent& a = s.agent(i);
     AgentSpec spec;
@@ -122,7 +122,7 @@ World buildUnlocated(const Scenario& s, const std::string& display_name) {
       req.seed = deriveSeed(w.seed, static_cast<std::uint64_t>(i));
       RouteResult route;
       try {
-        route = budget.plan(req, display_name, "the agents' routes", w.obstacles.size());
+        route = budget.plan(req);
       } catch (const std::invalid_argument& e) {
         throw ScenarioError(
             display_name, 0, 0, fmt::format("agent[{}]", i),

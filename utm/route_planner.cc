@@ -77,9 +77,17 @@ struct Nearest {
   const Obstacle* obstacle = nullptr;
 };
 
-Nearest nearestObstacle(const Vec3& a, const Vec3& b, const std::vector<Obstacle>& obstacles) {
+// The obstacle nearest to segment [a, b] among those that may lie within `margin` of it (their
+// bounding box is closer than `margin` to the segment's); distance infinity when there is none.
+// So the result is exact whenever it is < margin, and >= margin otherwise.
+Nearest nearestWithin(const Vec3& a, const Vec3& b, const std::vector<Obstacle>& obstacles,
+                      double margin, Work& work) {
+  work.add(obstacles.size());
+  const Vec3 lo = a.cwiseMin(b), hi = a.cwiseMax(b);
   Nearest n;
   for (const Obstacle& ob : obstacles) {
+    const Aabb bb = ob.bounds();
+    if ((bb.lo - hi).cwiseMax(lo - bb.hi).cwiseMax(0.0).norm() >= margin) continue;
     const double d = segmentObstacleDistance(a, b, ob);
     if (d < n.distance) n = {d, &ob};
   }
@@ -316,21 +324,37 @@ RouteResult planNominalRoute(const RouteRequest& request) {
   const Vec3 end(r.goal.x(), r.goal.y(), r.cruise_altitude_m);
 
   RouteResult result;
-  const Nearest takeoff = nearestObstacle(r.start, top, obstacles);
+  Work work{0, r.max_obstacle_checks};
+  const auto over_budget = [&] {
+    result.status = RouteResult::Status::kOverBudget;
+    result.obstacle_checks = work.used;
+    result.message = "route planning from " + vecText(top) + " to " + vecText(end) +
+                     " needs more than " + std::to_string(r.max_obstacle_checks) +
+                     " obstacle checks";
+    return result;
+  };
+  const Nearest takeoff = nearestWithin(r.start, top, obstacles, margin, work);
+  if (work.over()) return over_budget();
+  result.obstacle_checks = work.used;
   if (takeoff.distance < margin) {
     result.status = RouteResult::Status::kStartBlocked;
     result.message = "takeoff column " + vecText(r.start) + " -> " + vecText(top) + " is within " +
                      std::to_string(margin) + " m of " + describe(takeoff);
     return result;
   }
-  const Nearest landing = nearestObstacle(end, r.goal, obstacles);
+  const Nearest landing = nearestWithin(end, r.goal, obstacles, margin, work);
+  if (work.over()) return over_budget();
+  result.obstacle_checks = work.used;
   if (landing.distance < margin) {
     result.status = RouteResult::Status::kGoalBlocked;
     result.message = "landing column " + vecText(end) + " -> " + vecText(r.goal) + " is within " +
                      std::to_string(margin) + " m of " + describe(landing);
     return result;
   }
-  if (nearestObstacle(top, end, obstacles).distance >= margin) {
+  const bool straight = nearestWithin(top, end, obstacles, margin, work).distance >= margin;
+  if (work.over()) return over_budget();
+  result.obstacle_checks = work.used;
+  if (straight) {
     result.status = RouteResult::Status::kOk;
     result.waypoints = {top, end, r.goal};
     return result;
@@ -338,7 +362,6 @@ RouteResult planNominalRoute(const RouteRequest& request) {
 
   std::optional<std::vector<Vec3>> cruise;
   std::string why2d, why3d;
-  Work work{0, r.max_obstacle_checks};
   {
     std::lock_guard<std::mutex> lock(plannerMutex());
     ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
@@ -349,13 +372,7 @@ RouteResult planNominalRoute(const RouteRequest& request) {
     if (!cruise && !work.over()) cruise = planCruise(r, top, end, 3, work, why3d);
   }
   result.obstacle_checks = work.used;
-  if (work.over()) {
-    result.status = RouteResult::Status::kOverBudget;
-    result.message = "route planning from " + vecText(top) + " to " + vecText(end) +
-                     " needs more than " + std::to_string(r.max_obstacle_checks) +
-                     " obstacle checks";
-    return result;
-  }
+  if (work.over()) return over_budget();
   if (!cruise) {
     result.status = RouteResult::Status::kNoPath;
     result.message = "no cruise path from " + vecText(top) + " to " + vecText(end) + " keeping " +
@@ -369,7 +386,7 @@ RouteResult planNominalRoute(const RouteRequest& request) {
   // Final analytic verification of every segment of the whole route.
   Vec3 prev = r.start;
   for (const Vec3& p : route) {
-    const Nearest n = nearestObstacle(prev, p, obstacles);
+    const Nearest n = nearestWithin(prev, p, obstacles, margin, work);
     if (n.distance < margin) {
       result.status = RouteResult::Status::kNoPath;
       result.message = "internal: planned segment " + vecText(prev) + " -> " + vecText(p) +
@@ -378,6 +395,8 @@ RouteResult planNominalRoute(const RouteRequest& request) {
     }
     prev = p;
   }
+  if (work.over()) return over_budget();
+  result.obstacle_checks = work.used;
   result.status = RouteResult::Status::kOk;
   result.waypoints = std::move(route);
   result.message = "planned around obstacles with OMPL RRTConnect" +

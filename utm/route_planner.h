@@ -27,9 +27,10 @@ struct RouteRequest {
   /// it reports kNoPath; no result depends on wall-clock time.
   long max_evaluations = 20000;
   /// Deterministic work budget of the call [obstacle checks]: one per obstacle per sampled state
-  /// tested by the planner and per segment tested by the shortcut (an obstacle rejected by its
-  /// bounding box included), >= 1. Exhausting it reports kOverBudget. The default is unlimited;
-  /// loaders pass what is left of a file's budget (scenarios/input_limits.h).
+  /// tested by the planner and per segment tested (takeoff, landing, straight cruise, shortcut,
+  /// final verification; an obstacle rejected by its bounding box included), >= 1. Exhausting it
+  /// reports kOverBudget. The default is unlimited; loaders pass what is left of a file's budget
+  /// (scenarios/input_limits.h).
   std::int64_t max_obstacle_checks = std::numeric_limits<std::int64_t>::max();
   std::uint64_t seed = 1;  ///< planner seed: same request and seed -> identical waypoints
 };

@@ -233,6 +233,50 @@ TEST(CorridorBuilderTest, BudgetBoundsTheFlightsAndTheTubeRouteTests) {
   }
 }
 
+// Many buildings and many vertiport pairs on many layers: every flight's plan and route checks
+// against 10,000 obstacles. The build stops at the planning work budget with an error at
+// `planning`, after about kMaxRouteObstacleChecks checks, instead of running for many minutes.
+TEST(CorridorBuilderTest, PlanningWorkBudgetStopsABuildOfManyRoutesAmongManyBuildings) {
+  CorridorScenario c = parseCorridor(kCorridor, "t.pbtxt");
+  c.clear_obstacle();
+  c.clear_vertiport();
+  c.mutable_volume()->mutable_max()->set_x(4000);
+  c.mutable_volume()->mutable_max()->set_y(4000);
+  c.set_altitude_layers(50);
+  c.mutable_planning()->set_octree_resolution_m(10);
+  for (int i = 0; i < kMaxObstacles; ++i) {  // a 100 x 100 grid of 2 m huts, 10 m high
+    Obstacle* o = c.add_obstacle();
+    o->set_id("hut" + std::to_string(i));
+    const double x = 20.0 + 40.0 * (i % 100), y = 20.0 + 40.0 * (i / 100);
+    Vec3* lo = o->mutable_box()->mutable_min();
+    lo->set_x(x);
+    lo->set_y(y);
+    Vec3* hi = o->mutable_box()->mutable_max();
+    hi->set_x(x + 2);
+    hi->set_y(y + 2);
+    hi->set_z(10);
+  }
+  for (int v = 0; v < 60; ++v) {  // pads between the huts
+    Vertiport* p = c.add_vertiport();
+    p->set_id("v" + std::to_string(v));
+    p->mutable_position()->set_x(40.0 + 40.0 * (7 * v % 97));
+    p->mutable_position()->set_y(40.0 + 40.0 * (13 * v % 97));
+    p->set_pad_radius_m(1);
+  }
+  CorridorOptions o;
+  o.flights = 20000;
+  try {
+    buildCorridorFleet(c, 1, o, "many.pbtxt");
+    ADD_FAILURE() << "built";
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(e.field_path(), "planning") << e.what();
+    EXPECT_NE(std::string(e.what()).find("obstacle checks"), std::string::npos) << e.what();
+  }
+  // The same corridor with fewer flights builds.
+  o.flights = 50;
+  EXPECT_GE(buildCorridorFleet(c, 1, o, "many.pbtxt").size(), 50);
+}
+
 // Largest horizontal distance from the centreline over the drone's whole polyline (sampled
 // every 0.1 m), in metres.
 double worstDistance(const PolylineTube& tube, const AgentSpec& a) {
