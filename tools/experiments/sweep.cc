@@ -220,6 +220,13 @@ SweepResult runSweep(const SweepConfig& config,
     o.modes = {policy::AvoidanceMode::kHero, policy::AvoidanceMode::kMvp,
                policy::AvoidanceMode::kNone};
   }
+  const double runs =
+      static_cast<double>(o.densities.size()) * o.seeds * static_cast<double>(o.modes.size());
+  if (runs > kMaxSweepRuns) {
+    throw std::invalid_argument(fmt::format(
+        "{} densities x {} seeds x {} controllers = {:.3g} runs, more than {:.0g}: sweep fewer",
+        o.densities.size(), o.seeds, o.modes.size(), runs, kMaxSweepRuns));
+  }
   const scenario::CorridorScenario corridor = scenario::loadCorridor(o.corridor);
   for (const int d : o.densities) {
     try {

@@ -143,9 +143,12 @@ struct SweepCellStore {
 
 /// Runs the sweep. `on_job` is called (serialised, from worker threads) after each run flown;
 /// runs that `store.find` returns are not flown and not reported (`done` starts after them).
-/// Throws std::invalid_argument for a density < 1, seeds or threads < 1, a steady fraction
-/// outside (0, 1], or a missing or wrong-role checkpoint; scenario::ScenarioError for a bad
-/// corridor file.
+/// Largest sweep: densities x seeds x controllers runs (each run is one fleet simulation).
+inline constexpr double kMaxSweepRuns = 1e6;
+
+/// Throws std::invalid_argument for a density < 1, seeds or threads < 1, more than
+/// kMaxSweepRuns runs, a steady fraction outside (0, 1], or a missing or wrong-role checkpoint;
+/// scenario::ScenarioError for a bad corridor file.
 SweepResult runSweep(const SweepConfig& config,
                      const std::function<void(const SweepJobReport&)>& on_job = {},
                      const SweepCellStore& store = {});

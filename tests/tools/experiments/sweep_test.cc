@@ -92,6 +92,15 @@ TEST(SweepTest, RejectsBadInput) {
   no_hero.modes = {policy::AvoidanceMode::kHero};
   no_hero.policy = "/nonexistent.ckpt";
   EXPECT_THROW(runSweep(no_hero), std::invalid_argument);
+  // Two billion seeds: refused before any work (it used to end in std::bad_alloc).
+  SweepConfig huge = c;
+  huge.seeds = 2'000'000'000;
+  try {
+    runSweep(huge);
+    ADD_FAILURE() << "accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("runs, more than"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
