@@ -50,7 +50,7 @@ def main():
     import utmsim
 
     out = subprocess.run([str(build / "tools/utm"), "bench-fleet", "--sizes", str(args.drones),
-                          "--steps", str(args.steps), "--json"],
+                          "--steps", str(args.steps), "--threads", "1", "--json"],
                          check=True, capture_output=True, text=True, cwd=ROOT)
     cpp_ms = json.loads(out.stdout)["fleet"][str(args.drones)]["fleet_policy_step_ms"]
     array_ms, agents = time_python(utmsim, args.drones, args.steps, as_dict=False)
