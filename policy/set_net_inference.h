@@ -6,8 +6,9 @@
 //   all K slots of every sample, padding included);
 // - the attention scorer's first layer is split, W [e ; own] = W_e e + W_o own, so the own-state
 //   part is computed once per sample instead of once per slot;
-// - every affine layer goes through policy::denseAffine (the AVX2 + FMA kernel where the CPU has
-//   it) into buffers kept in a SetNetWorkspace, so a warm call allocates nothing.
+// - every affine layer goes through policy::denseAffine, or denseAffineTanh for the tanh layers
+//   (the AVX2 + FMA kernel where the CPU has it, tanh fused before the store), into buffers kept
+//   in a SetNetWorkspace, so a warm call allocates nothing.
 //
 // Determinism: each output column depends on its own input column only, computed in the same
 // order whatever the batch size and the column's position in it, with the AVX2 kernel. With the
