@@ -1,5 +1,7 @@
 #include "policy/controller_parameters.h"
 
+#include "policy/collision_guard.h"
+
 namespace utm::policy {
 
 std::vector<NamedParameter> controllerParameters(const Fleet& fleet, AvoidanceMode mode,
@@ -54,10 +56,16 @@ std::vector<NamedParameter> controllerParameters(const Fleet& fleet, AvoidanceMo
       out.emplace_back("sensing_range_m", fleet_obs.sensing_range_m);
       out.emplace_back("max_intruders", fleet_obs.max_intruders);
       out.emplace_back("horizon_s", fleet_obs.horizon_s);
+      out.emplace_back("guard_keep_out_m", CollisionGuard(w, c).keepOut());
+      out.emplace_back("guard_reach_m", CollisionGuard(w, c).reach());
       if (mode == AvoidanceMode::kHybrid) {
         out.emplace_back("shield_time_to_loss_s", shield.time_to_loss_s);
         out.emplace_back("shield_resolution_factor", mvp.resolution_factor);
       }
+      break;
+    case AvoidanceMode::kGuard:
+      out.emplace_back("guard_keep_out_m", CollisionGuard(w, c).keepOut());
+      out.emplace_back("guard_reach_m", CollisionGuard(w, c).reach());
       break;
     case AvoidanceMode::kNone:
       break;

@@ -24,8 +24,10 @@ using NamedParameter = std::pair<std::string, double>;
 ///   resolution_factor, min_tcpa_s, vertical (0/1);
 /// * orca: the OrcaParameters (sensing_range_m, time_horizon_s, zone_radius_m,
 ///   zone_half_height_m, partner_radius_m, max_neighbors, control_step_s) and radius_factor;
-/// * fleet, hybrid: sensing_range_m, max_intruders (K of `fleet_obs`, the policy's), horizon_s;
+/// * fleet, hybrid: sensing_range_m, max_intruders (K of `fleet_obs`, the policy's), horizon_s,
+///   and the collision guard's (policy/collision_guard.h) guard_keep_out_m, guard_reach_m;
 ///   hybrid also shield_time_to_loss_s and the shield MVP's shield_resolution_factor;
+/// * guard: guard_keep_out_m, guard_reach_m;
 /// * none: nothing more.
 /// Throws std::invalid_argument as orcaParameters does (kOrca).
 std::vector<NamedParameter> controllerParameters(const Fleet& fleet, AvoidanceMode mode,

@@ -10,6 +10,7 @@
 #include "utm/feature_schema.h"
 #include "utm/observation.h"
 #include "utm/parallel_chunks.h"
+#include "utm/step.h"
 #include "utm/template_frame.h"
 
 namespace utm::policy {
@@ -30,6 +31,8 @@ const char* avoidanceModeName(AvoidanceMode m) {
       return "fleet";
     case AvoidanceMode::kHybrid:
       return "hybrid";
+    case AvoidanceMode::kGuard:
+      return "guard";
   }
   return "unknown";
 }
@@ -42,8 +45,10 @@ AvoidanceMode parseAvoidanceMode(const std::string& name) {
   if (name == "orca") return AvoidanceMode::kOrca;
   if (name == "fleet") return AvoidanceMode::kFleet;
   if (name == "hybrid") return AvoidanceMode::kHybrid;
-  throw std::invalid_argument("unknown controller '" + name +
-                              "' (expected hero, fleet, hybrid, mvp, mvp-moves, orca or none)");
+  if (name == "guard") return AvoidanceMode::kGuard;
+  throw std::invalid_argument(
+      "unknown controller '" + name +
+      "' (expected hero, fleet, hybrid, mvp, mvp-moves, orca, guard or none)");
 }
 
 bool fleetPolicyMode(AvoidanceMode m) {
@@ -108,7 +113,9 @@ FleetController::FleetController(const Fleet& fleet, AvoidanceMode mode,
       interceptor_mode_(interceptors),
       adversary_(std::move(adversary)),
       fleet_policy_(std::move(fleet_policy)),
-      shield_(shield) {
+      shield_(shield),
+      guard_(fleet.world, fleet.conflict),
+      guard_scratch_(1) {
   if (mode_ == AvoidanceMode::kOrca) orca_.emplace(fleet.world, fleet.conflict, orca);
   if (interceptor_mode_ == InterceptorMode::kPolicy) {
     if (!adversary_) {
@@ -166,6 +173,7 @@ FleetController::FleetController(const Fleet& fleet, AvoidanceMode mode,
 void FleetController::setThreads(int threads) {
   threads_ = checkedThreads(threads, "FleetController");
   fleet_scratch_.resize(static_cast<std::size_t>(threads));
+  guard_scratch_.resize(static_cast<std::size_t>(threads));
   if (fleet_policy_) fleet_policy_->setThreads(threads);
 }
 
@@ -214,6 +222,9 @@ void FleetController::decide(const FleetSim& sim, std::span<int> actions,
     case AvoidanceMode::kFleet:
     case AvoidanceMode::kHybrid:
       decideFleet(sim, actions);
+      return;
+    case AvoidanceMode::kGuard:
+      decideGuarded(sim, actions);
       return;
     case AvoidanceMode::kHero:
       break;
@@ -271,9 +282,8 @@ void FleetController::decideFleet(const FleetSim& sim, std::span<int> actions) {
                        {fleet_mask_.col(col).data(), static_cast<std::size_t>(k)}, scratch);
                  }
                });
-  batch_actions_.resize(coop_.size());
-  fleet_policy_->greedyBatch(fleet_obs_.leftCols(m), fleet_mask_.leftCols(m), batch_actions_);
-  for (Eigen::Index c = 0; c < m; ++c) actions[coop_[c]] = batch_actions_[c];
+  fleet_policy_->logitsBatch(fleet_obs_.leftCols(m), fleet_mask_.leftCols(m), fleet_logits_);
+  guardAll(sim, actions);
   if (mode_ != AvoidanceMode::kHybrid) return;
   // The shield: the six-move MVP's action where the first intruder is close in time.
   shield_actions_.assign(actions.begin(), actions.end());
@@ -286,6 +296,49 @@ void FleetController::decideFleet(const FleetSim& sim, std::span<int> actions) {
     actions[coop_[c]] = shield_actions_[coop_[c]];
     shielded_[coop_[c]] = 1;
   }
+}
+
+void FleetController::decideGuarded(const FleetSim& sim, std::span<int> actions) {
+  const SimState& s = sim.state();
+  coop_.clear();
+  for (int i = 0; i < fleet_.size(); ++i) {
+    if (coop_mask_[i] && s.flying(i)) coop_.push_back(i);
+  }
+  if (coop_.empty()) return;
+  const auto m = static_cast<Eigen::Index>(coop_.size());
+  if (fleet_logits_.cols() < m) {
+    fleet_logits_.resize(kNumActions, std::max<Eigen::Index>(m, 2 * fleet_logits_.cols()));
+  }
+  // The route follower's preference: moves ranked by how close they end to the next waypoint
+  // (its argmax is routeFollowAction's move).
+  const World& w = fleet_.world;
+  for (Eigen::Index c = 0; c < m; ++c) {
+    const int i = coop_[c];
+    const AgentSpec& a = w.agents[i];
+    const Vec3 target = a.route.empty() ? a.goal : a.route[s.waypoint[i]];
+    const auto moves = actionDisplacements(
+        makeActionFrame(referenceDirection(w, s, i), s.heading[i]), w.sim.move_delta);
+    for (int k = 0; k < kNumActions; ++k) {
+      fleet_logits_(k, c) = -static_cast<float>((s.pos[i] + moves[k] - target).norm());
+    }
+  }
+  guardAll(sim, actions);
+}
+
+void FleetController::guardAll(const FleetSim& sim, std::span<int> actions) {
+  const SimState& s = sim.state();
+  guard_.index(s, sim.activeMask());
+  const auto rows = static_cast<std::size_t>(fleet_logits_.rows());
+  forEachChunk(coop_.size(), FleetActor::kChunk, threads_,
+               [&](int worker, std::size_t begin, std::size_t end) {
+                 std::vector<std::int32_t>& scratch =
+                     guard_scratch_[static_cast<std::size_t>(worker)];
+                 for (std::size_t c = begin; c < end; ++c) {
+                   const auto col = static_cast<Eigen::Index>(c);
+                   actions[coop_[c]] = guard_.act(fleet_.world, s, coop_[c],
+                                                  {fleet_logits_.col(col).data(), rows}, scratch);
+                 }
+               });
 }
 
 void FleetController::decideInterceptors(const SimState& s, std::span<int> actions) {
@@ -340,6 +393,11 @@ FleetRunResult runFleet(const Fleet& fleet, AvoidanceMode mode, const Actor* her
   r.metrics = sim.metrics().Summary();
   r.drones = fleet.size();
   r.peak_airborne = sim.peakAirborne();
+  std::vector<std::uint8_t> cooperative(fleet.size(), 0);
+  for (int i = 0; i < fleet.size(); ++i) {
+    cooperative[i] = fleet.kind[i] == FlightKind::kCooperative ? 1 : 0;
+  }
+  r.cooperative = sim.metrics().GroupTotals(cooperative);
   return r;
 }
 

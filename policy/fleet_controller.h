@@ -11,12 +11,18 @@
 //   * kMvpMoves: the same resolution mapped onto the six discrete moves.
 //   * kOrca: ORCA-3D (policy/orca_controller.h) on velocity commands, like kMvp.
 //   * kNone: route follower without avoidance.
+//   * kGuard: the route follower through the one-step collision guard (policy/collision_guard.h):
+//     the rule-based floor of the guarded fleet policy, so a sweep shows what the learned part
+//     adds to the guard.
 //   * kFleet: the dense-traffic fleet policy (docs/fleet-policy.md): a set network
 //     (policy/fleet_actor.h) on each drone's multi-intruder observation
 //     (utm/intruder_observation.h: K most threatening neighbours by time to loss of separation),
-//     one batched forward pass per step for all cooperative drones, the six moves.
+//     one batched forward pass per step for all cooperative drones, the six moves, through the
+//     one-step collision guard (policy/collision_guard.h): moves ending next to another drone
+//     (the formation partner included) are masked and the policy's best remaining move flown.
 //   * kHybrid: kFleet with an MVP shield: a drone whose most threatening intruder is in LoS or
-//     will be within FleetShield::time_to_loss_s flies the six-move MVP's action instead.
+//     will be within FleetShield::time_to_loss_s flies the six-move MVP's action instead (the
+//     other drones fly the guarded policy).
 // - Non-cooperative drones follow their route.
 // - Interceptors (Role::kAdversary, chasing their own AgentSpec::target) fly the chosen
 //   InterceptorMode:
@@ -41,6 +47,7 @@
 #include <vector>
 
 #include "policy/actor.h"
+#include "policy/collision_guard.h"
 #include "policy/fleet_actor.h"
 #include "policy/mvp_controller.h"
 #include "policy/orca_controller.h"
@@ -52,9 +59,18 @@
 namespace utm::policy {
 
 /// Avoidance used by cooperative drones.
-enum class AvoidanceMode : std::uint8_t { kHero, kMvp, kMvpMoves, kNone, kOrca, kFleet, kHybrid };
+enum class AvoidanceMode : std::uint8_t {
+  kHero,
+  kMvp,
+  kMvpMoves,
+  kNone,
+  kOrca,
+  kFleet,
+  kHybrid,
+  kGuard
+};
 
-/// "hero", "mvp", "mvp-moves", "none", "orca", "fleet", "hybrid".
+/// "hero", "mvp", "mvp-moves", "none", "orca", "fleet", "hybrid", "guard".
 const char* avoidanceModeName(AvoidanceMode m);
 /// Parses a name of avoidanceModeName; throws std::invalid_argument naming the value.
 AvoidanceMode parseAvoidanceMode(const std::string& name);
@@ -144,6 +160,8 @@ class FleetController {
   FleetActor* fleetPolicy() { return fleet_policy_.get(); }
   const FleetActor* fleetPolicy() const { return fleet_policy_.get(); }
   const IntruderObservationParams& fleetObservation() const { return fleet_params_; }
+  /// The collision guard of kFleet, kHybrid and kGuard (policy/collision_guard.h).
+  const CollisionGuard& guard() const { return guard_; }
   Actor* hero() { return hero_.get(); }
   const Actor* hero() const { return hero_.get(); }
 
@@ -161,6 +179,10 @@ class FleetController {
   void decideInterceptors(const SimState& s, std::span<int> actions);
   /// kFleet / kHybrid: batched fleet-policy decisions of the cooperative drones.
   void decideFleet(const FleetSim& sim, std::span<int> actions);
+  /// kGuard: the route follower's move of every cooperative drone through the guard.
+  void decideGuarded(const FleetSim& sim, std::span<int> actions);
+  /// Every drone of coop_ flies guard_.act on its column of fleet_logits_ (into `actions`).
+  void guardAll(const FleetSim& sim, std::span<int> actions);
 
   const Fleet& fleet_;
   AvoidanceMode mode_;
@@ -182,10 +204,12 @@ class FleetController {
   Eigen::MatrixXf adv_obs_;
   std::unique_ptr<FleetActor> fleet_policy_;
   FleetShield shield_;
+  CollisionGuard guard_;
+  std::vector<std::vector<std::int32_t>> guard_scratch_;  // one per thread
   IntruderObservationParams fleet_params_;
   int threads_ = 1;
-  std::vector<IntruderScratch> fleet_scratch_;  // one per thread
-  Eigen::MatrixXf fleet_obs_, fleet_mask_;
+  std::vector<IntruderScratch> fleet_scratch_;             // one per thread
+  Eigen::MatrixXf fleet_obs_, fleet_mask_, fleet_logits_;  // logits: kFleet/kHybrid/kGuard
   std::vector<std::uint8_t> shielded_;
   std::vector<int> shield_actions_;
 };
@@ -200,6 +224,9 @@ struct FleetRunResult {
   int steps = 0;          ///< fleet steps run
   int drones = 0;         ///< fleet slots (flights, partners, interceptors)
   int peak_airborne = 0;  ///< largest number of drones flying at once
+  /// The cooperative flights' totals (the flights the avoidance controller flies):
+  /// SeparationMetrics::GroupTotals of FlightKind::kCooperative after finish().
+  FlightGroupTotals cooperative;
 };
 
 /// Called after every decide() with the sim and the controller (e.g. to sample decisions).

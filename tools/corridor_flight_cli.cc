@@ -9,9 +9,9 @@ void addCorridorFlightOptions(CLI::App& cmd, CorridorFlightCli& o) {
   o.flight.hero_policy = shippedPath(o.flight.hero_policy);
   o.flight.adversary_policy = shippedPath(o.flight.adversary_policy);
   cmd.add_option("--controller", o.controller,
-                 "Corridors: cooperative drones fly hero (learned policy), mvp, mvp-moves, orca "
-                 "or none")
-      ->check(CLI::IsMember({"hero", "mvp", "mvp-moves", "orca", "none"}))
+                 "Corridors: cooperative drones fly hero (learned policy), mvp, mvp-moves, orca, "
+                 "guard (route follower through a one-step collision guard) or none")
+      ->check(CLI::IsMember({"hero", "mvp", "mvp-moves", "orca", "guard", "none"}))
       ->capture_default_str();
   cmd.add_option("--policy", o.flight.hero_policy, "Corridors: Hero checkpoint (hero)")
       ->capture_default_str();

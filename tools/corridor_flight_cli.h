@@ -13,7 +13,7 @@ namespace utm::tools {
 /// The options as given (names; parsed by toFlightOptions).
 struct CorridorFlightCli {
   std::string controller =
-      "hero";  ///< policy::AvoidanceMode name: hero, mvp, mvp-moves, orca, none
+      "hero";  ///< policy::AvoidanceMode name: hero, mvp, mvp-moves, orca, guard, none
   std::string interceptor = "policy";  ///< policy::InterceptorMode name: policy, pursuit
   CorridorFlightOptions flight;        ///< checkpoint paths (and the seed, set by the caller)
 };

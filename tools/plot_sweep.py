@@ -17,7 +17,9 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 METRICS = [
     ("collisions_per_flight", "collisions per flight"),
+    ("coop_collisions_per_flight", "collisions per cooperative flight"),
     ("los_per_flight", "LoS events per flight"),
+    ("coop_los_per_flight", "LoS events per cooperative flight"),
     ("nmac_events", "NMAC events"),
     ("collisions_per_flight_hour", "collisions per flight hour"),
     ("los_per_flight_hour", "LoS events per flight hour"),
@@ -27,6 +29,7 @@ METRICS = [
     ("mean_severity", "mean intrusion severity"),
     ("multi_conflict_share", "share of conflicting drones in multi-aircraft conflicts"),
     ("goal_rate", "goal rate"),
+    ("coop_goal_rate", "goal rate of cooperative flights"),
     ("mean_path_efficiency", "path efficiency (flown / nominal)"),
     ("extra_path_pct", "extra path [%]"),
     ("mean_delay_s", "mean delay [s]"),

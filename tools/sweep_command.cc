@@ -1,5 +1,5 @@
 // `utm sweep CORRIDOR (--densities LIST | --protocol standard) [--seeds N]
-// [--controller hero|fleet|hybrid|mvp|mvp-moves|orca|none]... --out DIR [--json]
+// [--controller hero|fleet|hybrid|mvp|mvp-moves|orca|guard|none]... --out DIR [--json]
 // [--threads N] [--policy FILE] [--fleet-policy FILE] [--interceptor policy|pursuit]
 // [--adversary-policy FILE]
 // [--steady-fraction F] [--resume]`: runs every density x seed x controller of a corridor
@@ -162,7 +162,8 @@ void addSweepCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--controller", o->controllers,
                   "hero, fleet (the dense-traffic set-network policy), hybrid (fleet with an "
                   "MVP shield), mvp (velocity commands), mvp-moves (MVP on the six moves), orca "
-                  "(ORCA-3D, velocity commands), none (repeatable; default hero, mvp, none; "
+                  "(ORCA-3D, velocity commands), guard (the route follower through the fleet "
+                  "policy's one-step collision guard), none (repeatable; default hero, mvp, none; "
                   "'none' is the domino effect reference)");
   cmd->add_option("--steady-fraction", c.steady_fraction,
                   "steady-state window: from the first to the last step with at least this "

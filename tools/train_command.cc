@@ -355,6 +355,10 @@ void addTrainCommand(CLI::App& app, int& exit_code) {
                   "--phase fleet: K, intruder slots of the observation")
       ->capture_default_str()
       ->check(CLI::Range(1, 64));
+  cmd->add_flag(
+      "--no-guard", [o](std::int64_t) { o->fleet.ppo.guard = false; },
+      "--phase fleet: learners fly without the collision guard's action mask (ablation; the "
+      "fleet controller always flies through it)");
   cmd->add_flag("--resume", o->resume,
                 "Continue an interrupted phase from its last checkpoint (<output>.resume)");
   cmd->callback([o, &exit_code] { exit_code = runTrain(*o, commandLine()); });

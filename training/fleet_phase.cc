@@ -94,11 +94,12 @@ FleetPhaseResult trainFleetPhase(const FleetPhasePlan& plan, std::uint64_t seed,
   };
   std::ofstream log(plan.log_csv);
   if (!log) throw std::runtime_error("cannot write " + plan.log_csv);
-  log << "update,episodes,samples,learners,goal_rate,crash_rate,los_share,mean_reward,"
+  log << "update,episodes,samples,learners,goal_rate,crash_rate,los_share,guarded_share,"
+         "mean_reward,"
          "policy_loss,value_loss,entropy,approx_kl,clip_fraction,explained_variance,value_only,"
          "seconds\n";
   int learners = 0, goals = 0, crashes = 0;
-  double los = 0, reward = 0;
+  double los = 0, guarded = 0, reward = 0;
   int eps = 0;
   trainer.train(
       plan.updates,
@@ -107,6 +108,7 @@ FleetPhaseResult trainFleetPhase(const FleetPhasePlan& plan, std::uint64_t seed,
         goals += e.goals;
         crashes += e.crashes;
         los += e.los_share;
+        guarded += e.guarded_share;
         reward += e.mean_reward;
         ++eps;
       },
@@ -114,21 +116,22 @@ FleetPhaseResult trainFleetPhase(const FleetPhasePlan& plan, std::uint64_t seed,
         const double goal_rate = learners > 0 ? double(goals) / learners : 0.0;
         const double crash_rate = learners > 0 ? double(crashes) / learners : 0.0;
         log << fmt::format(
-            "{},{},{},{},{:.6f},{:.6f},{:.6f},{:.6f},{:.6g},{:.6g},{:.6g},{:.6g},"
+            "{},{},{},{},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6g},{:.6g},{:.6g},{:.6g},"
             "{:.6g},{:.6g},{},{:.3f}\n",
             u.update, trainer.episodesDone(), u.samples, learners, goal_rate, crash_rate,
-            los / std::max(eps, 1), reward / std::max(eps, 1), u.policy_loss, u.value_loss,
-            u.entropy, u.approx_kl, u.clip_fraction, u.explained_variance, u.value_only ? 1 : 0,
-            u.seconds);
+            los / std::max(eps, 1), guarded / std::max(eps, 1), reward / std::max(eps, 1),
+            u.policy_loss, u.value_loss, u.entropy, u.approx_kl, u.clip_fraction,
+            u.explained_variance, u.value_only ? 1 : 0, u.seconds);
         log.flush();
         res.last_goal_rate = goal_rate;
         res.last_crash_rate = crash_rate;
         report({"ppo", u.update + 1, plan.updates,
-                fmt::format("goal {:5.1f}%  crash {:5.2f}%  LoS {:5.2f}%  ent {:.3f}  kl {:.4f}",
+                fmt::format("goal {:5.1f}%  crash {:5.2f}%  LoS {:5.2f}%  guarded {:5.2f}%  ent "
+                            "{:.3f}  kl {:.4f}",
                             100 * goal_rate, 100 * crash_rate, 100 * los / std::max(eps, 1),
-                            u.entropy, u.approx_kl)});
+                            100 * guarded / std::max(eps, 1), u.entropy, u.approx_kl)});
         learners = goals = crashes = eps = 0;
-        los = reward = 0;
+        los = guarded = reward = 0;
         if (plan.checkpoint_every > 0 && (u.update + 1) % plan.checkpoint_every == 0) {
           save(fmt::format("mappo: {} of {} updates", u.update + 1, plan.updates));
         }

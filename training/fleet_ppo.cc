@@ -9,6 +9,7 @@
 #include <string>
 #include <thread>
 
+#include "policy/collision_guard.h"
 #include "training/gae.h"
 #include "training/ppo.h"
 #include "utm/actions.h"
@@ -44,6 +45,13 @@ void logSoftmax(const Matrix& logits, Eigen::Index b, std::vector<float>& out) {
   for (Eigen::Index k = 0; k < a; ++k) sum += std::exp(double(logits(k, b)) - mx);
   const float lse = mx + static_cast<float>(std::log(sum));
   for (Eigen::Index k = 0; k < a; ++k) out[k] = logits(k, b) - lse;
+}
+
+// Sets the logits of column b whose move `allowed` lacks to kMaskedLogit.
+void maskLogits(std::uint8_t allowed, Matrix& logits, Eigen::Index b) {
+  for (Eigen::Index a = 0; a < logits.rows(); ++a) {
+    if ((allowed >> a & 1u) == 0) logits(a, b) = kMaskedLogit;
+  }
 }
 
 // Gives every intruder slot the statistics of all K slots pooled (per feature), so that the
@@ -108,6 +116,7 @@ struct FleetPpoTrainer::Episode {
   std::vector<float> obs;   // normalised, D x N column-major
   std::vector<float> mask;  // K x N
   std::vector<int> actions;
+  std::vector<std::uint8_t> allowed;  // CollisionGuard::allowedMoves bits per sample
   std::vector<float> log_probs;
   std::vector<float> values;  // normalised-space value predictions
   std::vector<float> rewards;
@@ -125,9 +134,10 @@ struct FleetPpoTrainer::Episode {
 struct FleetPpoTrainer::Scratch {
   SpatialGrid grid;
   IntruderScratch intruders;
-  Matrix raw, norm, mask;
+  Matrix raw, norm, mask, masked_logits;
   policy::IntruderSetNet<float>::BatchCache pcache, vcache;
   std::vector<float> logp;
+  std::vector<std::int32_t> guard_scratch;
 };
 
 namespace {
@@ -215,6 +225,7 @@ void FleetPpoTrainer::collect(std::uint64_t k, Scratch& w, Episode& ep) const {
   const std::vector<std::uint8_t> coop = cooperativeMask(fleet);
   FleetSim sim(fleet, seed);
   policy::FleetController others(fleet, policy::AvoidanceMode::kNone);
+  policy::CollisionGuard guard(fleet.world, fleet.conflict);
   FleetRewardTracker tracker(fleet, c.rewards);
   std::mt19937_64 rng(deriveSeed(seed, kActionStream));
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
@@ -254,11 +265,16 @@ void FleetPpoTrainer::collect(std::uint64_t k, Scratch& w, Episode& ep) const {
     if (!learners.empty()) {
       w.grid.Build(s.pos, sim.activeMask(), c.observation.sensing_range_m);
       observe(fleet, sim, coop, learners, c.observation, normalizer_, w);
-      const Matrix& logits = policy_.forwardBatch(w.norm, w.mask, w.pcache);
+      w.masked_logits = policy_.forwardBatch(w.norm, w.mask, w.pcache);
       const Matrix& values = value_.forwardBatch(w.norm, w.mask, w.vcache);
+      if (c.guard) guard.index(s, sim.activeMask());
       for (Eigen::Index b = 0; b < static_cast<Eigen::Index>(learners.size()); ++b) {
         const int i = learners[b];
-        logSoftmax(logits, b, w.logp);
+        const std::uint8_t allowed = c.guard
+                                         ? guard.allowedMoves(fleet.world, s, i, w.guard_scratch)
+                                         : policy::CollisionGuard::kAllMoves;
+        maskLogits(allowed, w.masked_logits, b);
+        logSoftmax(w.masked_logits, b, w.logp);
         double u = uniform(rng), acc = 0.0;
         int a = kNumActions - 1;
         for (int j = 0; j < kNumActions; ++j) {
@@ -272,6 +288,7 @@ void FleetPpoTrainer::collect(std::uint64_t k, Scratch& w, Episode& ep) const {
         ep.obs.insert(ep.obs.end(), w.norm.col(b).data(), w.norm.col(b).data() + d);
         ep.mask.insert(ep.mask.end(), w.mask.col(b).data(), w.mask.col(b).data() + kk);
         ep.actions.push_back(a);
+        ep.allowed.push_back(allowed);
         ep.log_probs.push_back(w.logp[a]);
         ep.values.push_back(values(0, b));
         ep.rewards.push_back(0.0f);
@@ -318,6 +335,10 @@ void FleetPpoTrainer::collect(std::uint64_t k, Scratch& w, Episode& ep) const {
   for (const float r : ep.rewards) sum += r;
   ep.stats.mean_reward = ep.stats.samples > 0 ? sum / ep.stats.samples : 0.0;
   ep.stats.los_share = ep.stats.samples > 0 ? double(los_samples) / ep.stats.samples : 0.0;
+  const auto guarded = std::count_if(ep.allowed.begin(), ep.allowed.end(), [](std::uint8_t a) {
+    return a != policy::CollisionGuard::kAllMoves;
+  });
+  ep.stats.guarded_share = ep.stats.samples > 0 ? double(guarded) / ep.stats.samples : 0.0;
 }
 
 void FleetPpoTrainer::update(std::vector<Episode>& episodes, FleetUpdateStats& st,
@@ -401,9 +422,10 @@ void FleetPpoTrainer::update(std::vector<Episode>& episodes, FleetUpdateStats& s
   coefs.clip_eps = c.clip_eps;
   coefs.value_coef = c.value_coef;
   coefs.entropy_coef = c.entropy_coef;
-  Matrix obs, mask, gl, gv;
+  Matrix obs, mask, gl, gv, masked_logits;
   policy::IntruderSetNet<float>::BatchCache pcache, vcache;
   std::vector<int> mb_actions;
+  std::vector<std::uint8_t> mb_allowed;
   std::vector<float> mb_logp, mb_adv, mb_ret, mb_oldv;
   std::vector<float> pgrad(policy_.numParams()), vgrad(value_.numParams());
   int steps = 0;
@@ -415,6 +437,7 @@ void FleetPpoTrainer::update(std::vector<Episode>& episodes, FleetUpdateStats& s
       obs.resize(d, bsz);
       mask.resize(kk, bsz);
       mb_actions.resize(bsz);
+      mb_allowed.resize(bsz);
       mb_logp.resize(bsz);
       mb_adv.resize(bsz);
       mb_ret.resize(bsz);
@@ -427,6 +450,7 @@ void FleetPpoTrainer::update(std::vector<Episode>& episodes, FleetUpdateStats& s
         obs.col(b) = Eigen::Map<const Eigen::VectorXf>(e.obs.data() + std::size_t(idx) * d, d);
         mask.col(b) = Eigen::Map<const Eigen::VectorXf>(e.mask.data() + std::size_t(idx) * kk, kk);
         mb_actions[b] = e.actions[idx];
+        mb_allowed[b] = e.allowed[idx];
         mb_logp[b] = e.log_probs[idx];
         mb_adv[b] = adv[q];
         mb_ret[b] = target[q];
@@ -437,10 +461,12 @@ void FleetPpoTrainer::update(std::vector<Episode>& episodes, FleetUpdateStats& s
       for (const float x : mb_adv) as += (x - am) * (x - am);
       const double sd = std::sqrt(as / std::max<Eigen::Index>(bsz - 1, 1)) + 1e-8;
       for (float& x : mb_adv) x = static_cast<float>((x - am) / sd);
-      const Matrix& logits = policy_.forwardBatch(obs, mask, pcache);
+      masked_logits = policy_.forwardBatch(obs, mask, pcache);
+      for (Eigen::Index b = 0; b < bsz; ++b) maskLogits(mb_allowed[b], masked_logits, b);
       const Matrix& values = value_.forwardBatch(obs, mask, vcache);
-      const PpoLossTerms t = ppoLoss<float>(logits, values, mb_actions, mb_logp, mb_adv, mb_ret,
-                                            mb_oldv, coefs, &gl, &gv);
+      // A masked logit is a constant: its gradient (0 from the loss) does not reach the network.
+      const PpoLossTerms t = ppoLoss<float>(masked_logits, values, mb_actions, mb_logp, mb_adv,
+                                            mb_ret, mb_oldv, coefs, &gl, &gv);
       if (!value_only) {
         std::fill(pgrad.begin(), pgrad.end(), 0.0f);
         policy_.backward(pcache, gl, pgrad);

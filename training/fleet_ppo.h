@@ -13,6 +13,11 @@
 // an entropy bonus, per-network gradient-norm clipping, Adam; value normalisation: the value
 // network predicts returns standardised with running statistics of the return targets.
 //
+// Collision guard (FleetPpoConfig::guard): the moves the deployed controller's guard would not
+// allow get the logit kMaskedLogit, in sampling and in the loss, so the policy learns the
+// distribution it is flown with (Huang & Ontanon 2022, invalid-action masking); the stored
+// log-probabilities are those of the masked distribution.
+//
 // Warm start (clone()): behaviour cloning of a rule-based teacher (e.g. MVP on the six moves)
 // flying every cooperative drone, cross-entropy on the teacher's actions; it also fits the
 // observation normaliser. PPO then starts from the teacher's behaviour instead of from random
@@ -44,6 +49,9 @@
 
 namespace utm::training {
 
+/// Logit given to a move the collision guard does not allow (its probability underflows to 0).
+inline constexpr float kMaskedLogit = -1e9f;
+
 /// Every hyperparameter of the fleet phase (defaults: CleanRL / MAPPO standard values where they
 /// exist, our choice elsewhere).
 struct FleetPpoConfig {
@@ -71,6 +79,10 @@ struct FleetPpoConfig {
   int clone_epochs = 8;                 ///< clone(): passes over the data, >= 1
   int clone_minibatch = 512;            ///< clone(): samples per minibatch (target), >= 1
   double clone_learning_rate = 1e-3;    ///< clone(): Adam step, > 0
+  /// Learners fly through the collision guard (policy/collision_guard.h), as the deployed
+  /// fleet controller does: moves it does not allow are masked (logit -> kMaskedLogit) when an
+  /// action is sampled and in the update (invalid-action masking).
+  bool guard = true;
   std::uint64_t seed = 1;
 
   /// Throws std::invalid_argument naming the first out-of-range field.
@@ -88,6 +100,8 @@ struct FleetEpisodeStats {
   int goals = 0;              ///< learners that landed at their goal
   int crashes = 0;            ///< learners that crashed
   double los_share = 0.0;     ///< share of decisions taken in LoS
+  /// Share of decisions in which the collision guard masked at least one move (0 without it).
+  double guarded_share = 0.0;
 };
 
 /// One PPO update (means over the minibatches).

@@ -213,4 +213,21 @@ EventTotals SeparationMetrics::Totals() const {
           run_.loss_events, run_.conflicts,  run_.los_pair_time_s};
 }
 
+FlightGroupTotals SeparationMetrics::GroupTotals(std::span<const std::uint8_t> member) const {
+  FlightGroupTotals t;
+  const std::size_t n = std::min(member.size(), flights_.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    if (member[i] == 0) continue;
+    const FlightMetrics& f = flights_[i];
+    ++t.flights;
+    t.flights_ended += f.ended ? 1 : 0;
+    t.goals_reached += f.ended && f.reached_goal ? 1 : 0;
+    t.collisions += f.collisions;
+    t.nmac_events += f.nmac_events;
+    t.loss_events += f.loss_events;
+    t.los_time_s += f.los_time_s;
+  }
+  return t;
+}
+
 }  // namespace utm

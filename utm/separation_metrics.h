@@ -97,6 +97,19 @@ struct EventTotals {
   double los_pair_time_s = 0.0;  ///< sum over steps of (pairs in LoS) x dt [pair s]
 };
 
+/// Sums of the per-flight metrics over a group of flight slots (e.g. the flights a controller
+/// flies): a pair event between two members counts once for each, so the per-flight rates
+/// (x / flights_ended) are the mean over the group's ended flights of the events each was in.
+struct FlightGroupTotals {
+  std::int64_t flights = 0;        ///< member slots
+  std::int64_t flights_ended = 0;  ///< members with an EndFlight result
+  std::int64_t goals_reached = 0;  ///< ended members that reached their goal
+  std::int64_t collisions = 0;     ///< sum of FlightMetrics::collisions
+  std::int64_t nmac_events = 0;    ///< sum of FlightMetrics::nmac_events
+  std::int64_t loss_events = 0;    ///< sum of FlightMetrics::loss_events
+  double los_time_s = 0.0;         ///< sum of FlightMetrics::los_time_s [s]
+};
+
 /// Means over goal-reaching flights of path efficiency, delay and nominal flight time (NaN while
 /// no flight with a finite value was added); shared by the run metrics and windowed summaries.
 struct GoalFlightMeans {
@@ -139,6 +152,9 @@ class SeparationMetrics {
   RunMetrics Summary() const;
   /// Event totals so far (O(1), for per-step series; see EventTotals).
   EventTotals Totals() const;
+  /// Totals of the flights i < num_flights() with member[i] != 0 (slots past member.size() are
+  /// not members).
+  FlightGroupTotals GroupTotals(std::span<const std::uint8_t> member) const;
   /// Number of flight slots.
   std::size_t num_flights() const { return flights_.size(); }
   /// Per-flight metrics; flight < num_flights().

@@ -205,6 +205,8 @@ TEST(FleetControllerTest, HeroModeNeedsAPolicyAndParsesNames) {
   EXPECT_EQ(parseAvoidanceMode("mvp"), AvoidanceMode::kMvp);
   EXPECT_EQ(std::string(avoidanceModeName(parseAvoidanceMode("hero"))), "hero");
   EXPECT_EQ(parseAvoidanceMode("orca"), AvoidanceMode::kOrca);
+  EXPECT_EQ(parseAvoidanceMode("guard"), AvoidanceMode::kGuard);
+  EXPECT_EQ(std::string(avoidanceModeName(AvoidanceMode::kGuard)), "guard");
   EXPECT_THROW(parseAvoidanceMode("rvo"), std::invalid_argument);
 }
 

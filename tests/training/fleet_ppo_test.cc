@@ -67,6 +67,39 @@ TEST(FleetPpoTest, SameWeightsOnOneAndTwoThreads) {
   EXPECT_EQ(a, b);
 }
 
+// A formation pair 3 m apart (a strafe toward the partner ends inside the guard's keep-out)
+// beside the crossing traffic of smallPool.
+std::shared_ptr<const std::vector<Fleet>> formationPool() {
+  std::vector<Fleet> pool = *smallPool();
+  for (Fleet& f : pool) {
+    const int a =
+        addCruiser(f, "p", FlightKind::kCooperative, Vec3(-60, -30, 25), Vec3(80, -30, 25));
+    const int b =
+        addCruiser(f, "q", FlightKind::kCooperative, Vec3(-60, -27, 25), Vec3(80, -27, 25));
+    f.partner[a] = b;
+    f.partner[b] = a;
+  }
+  return std::make_shared<const std::vector<Fleet>>(std::move(pool));
+}
+
+// The learners fly through the collision guard: it masks moves next to the partner, and the
+// mask changes what is learned; without it nothing is ever masked.
+TEST(FleetPpoTest, CollisionGuardMasksTheLearnersMoves) {
+  double guarded[2] = {0, 0};
+  std::vector<float> weights[2];
+  for (int g = 0; g < 2; ++g) {
+    FleetPpoConfig c = tinyConfig(1);
+    c.guard = g == 0;
+    c.value_warmup_updates = 0;
+    FleetPpoTrainer t(formationPool(), c);
+    t.train(2, [&](const FleetEpisodeStats& e) { guarded[g] += e.guarded_share; });
+    weights[g].assign(t.policyNet().params().begin(), t.policyNet().params().end());
+  }
+  EXPECT_GT(guarded[0], 0.0);
+  EXPECT_EQ(guarded[1], 0.0);
+  EXPECT_NE(weights[0], weights[1]);
+}
+
 TEST(FleetPpoTest, UpdatesChangeThePolicyAndReportEveryEpisode) {
   FleetPpoConfig c = tinyConfig(1);
   c.value_warmup_updates = 0;

@@ -41,6 +41,36 @@ TEST(SeparationMetricsTest, EmptyRunDefaults) {
   EXPECT_TRUE(std::isnan(m.flight(0).path_efficiency));
 }
 
+// Flights 0 and 1 are the group; 2 and 3 are not. 0-1 collide (a member pair counts for both),
+// 1-2 lose separation, 2-3 collide (no member: not in the group's totals).
+TEST(SeparationMetricsTest, GroupTotalsSumTheMembersFlights) {
+  SeparationMetrics m(4);
+  const double dt = 0.5;
+  const std::vector<PairEncounter> a = {Enc(1, 2, kL, 0.4)};
+  m.Step(a, dt);
+  const std::vector<PairEncounter> b = {Enc(0, 1, kX, 1.0), Enc(2, 3, kX, 1.0)};
+  m.Step(b, dt);
+  m.EndFlight(0, {});
+  FlightResult goal;
+  goal.reached_goal = true;
+  m.EndFlight(1, goal);
+  m.EndFlight(3, goal);
+  const std::vector<std::uint8_t> member = {1, 1, 0};  // slot 3 lies past the mask
+  const FlightGroupTotals g = m.GroupTotals(member);
+  EXPECT_EQ(g.flights, 2);
+  EXPECT_EQ(g.flights_ended, 2);
+  EXPECT_EQ(g.goals_reached, 1);
+  EXPECT_EQ(g.collisions, 2);
+  EXPECT_EQ(g.nmac_events, 2);
+  EXPECT_EQ(g.loss_events, 3);  // 0: the collision; 1: the LoS with 2, then the collision
+  EXPECT_DOUBLE_EQ(g.los_time_s, 1.5);
+  const RunMetrics r = m.Summary();
+  EXPECT_EQ(r.collisions, 2);
+  const FlightGroupTotals none = m.GroupTotals({});
+  EXPECT_EQ(none.flights, 0);
+  EXPECT_EQ(none.collisions, 0);
+}
+
 TEST(SeparationMetricsTest, LossEnteringAndExitingCountsOneEventAndItsTime) {
   SeparationMetrics m;
   const double dt = 0.1;

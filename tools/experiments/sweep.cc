@@ -104,6 +104,8 @@ std::vector<std::pair<std::string, double>> metricList(const policy::FleetRunRes
   const double flights = double(m.flights_ended);
   const double fh = rec.flightHours();
   const SteadyWindowMetrics w = rec.window(steady_fraction);
+  const FlightGroupTotals& coop = r.cooperative;
+  const double coop_ended = double(coop.flights_ended);
   return {
       {"drones", double(r.drones)},
       {"peak_airborne", double(r.peak_airborne)},
@@ -158,7 +160,13 @@ std::vector<std::pair<std::string, double>> metricList(const policy::FleetRunRes
       {"steady_flights_ended", double(w.flights_ended)},
       {"steady_goal_rate", ratio(double(w.goals_reached), double(w.flights_ended))},
       {"steady_extra_path_pct", 100.0 * (w.mean_path_efficiency - 1.0)},
-      {"steady_delay_pct", 100.0 * ratio(w.mean_delay_s, w.mean_nominal_time_s)}};
+      {"steady_delay_pct", 100.0 * ratio(w.mean_delay_s, w.mean_nominal_time_s)},
+      {"coop_flights_ended", double(coop.flights_ended)},
+      {"coop_collisions_per_flight", ratio(double(coop.collisions), coop_ended)},
+      {"coop_nmac_per_flight", ratio(double(coop.nmac_events), coop_ended)},
+      {"coop_los_per_flight", ratio(double(coop.loss_events), coop_ended)},
+      {"coop_los_time_per_flight_s", ratio(coop.los_time_s, coop_ended)},
+      {"coop_goal_rate", ratio(double(coop.goals_reached), coop_ended)}};
 }
 
 // Index of the named metric in metricList's order.

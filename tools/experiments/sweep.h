@@ -8,7 +8,11 @@
 // conflicting drones in multi-aircraft conflicts, extra path and delay in %, the domino effect
 // parameter against the "none" run of the same density and seed (NaN without a "none"
 // controller), and the same counts and rates inside the steady-state window
-// (tools/experiments/sweep_window.h), prefixed "steady_".
+// (tools/experiments/sweep_window.h), prefixed "steady_"; then the rates of the flights the
+// controller flies, prefixed "coop_": per ended cooperative flight, the collisions, NMAC and LoS
+// events it was in (a pair of cooperative flights counts for both) and its LoS time, and the
+// cooperative goal rate. Non-cooperative traffic also collides among itself, which no controller
+// can prevent; the coop_ rates leave those events out.
 //
 // XAI scores (Hero only, on a deterministic sample of decisions: every 10th step, up to
 // xai_samples per run, drones in slot order), computed by the xai/ library as `utm explain`

@@ -43,7 +43,9 @@ std::string verdictText(const Verdict& v) {
 const std::vector<HeadlineMetric>& headlineMetrics() {
   static const std::vector<HeadlineMetric> metrics = {
       {"collisions_per_flight", "collisions / flight", true},
+      {"coop_collisions_per_flight", "collisions / coop. flight", true},
       {"los_per_flight", "LoS / flight", true},
+      {"coop_los_per_flight", "LoS / coop. flight", true},
       {"nmac_per_flight_hour", "NMAC / flight h", true},
       {"goal_rate", "goal rate", false},
       {"extra_path_pct", "extra path %", true},

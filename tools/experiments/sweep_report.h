@@ -19,8 +19,9 @@ struct HeadlineMetric {
   bool lower_is_better = true;
 };
 
-/// The report's headline metrics: collisions per flight, LoS events per flight, NMAC per flight
-/// hour, goal rate (higher is better), extra path %, delay %.
+/// The report's headline metrics: collisions per flight and per cooperative flight, LoS events
+/// per flight and per cooperative flight, NMAC per flight hour, goal rate (higher is better),
+/// extra path %, delay %.
 const std::vector<HeadlineMetric>& headlineMetrics();
 
 /// The verdict for one density and metric.

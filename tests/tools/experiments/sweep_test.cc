@@ -201,6 +201,19 @@ TEST(SweepTest, IntervalsSummariseThePerSeedRuns) {
     EXPECT_NEAR(m["collisions_per_flight_hour"] * m["flight_hours"], m["collisions"], 1e-9);
     EXPECT_GE(m["multi_conflict_share"], 0.0);
     EXPECT_LE(m["multi_conflict_share"], 1.0);
+    // The cooperative flights' rates: a subset of the flights, a pair event counted for each
+    // cooperative flight in it.
+    EXPECT_GT(m["coop_flights_ended"], 0.0);
+    EXPECT_LE(m["coop_flights_ended"], m["flights_ended"]);
+    EXPECT_LE(m["coop_collisions_per_flight"] * m["coop_flights_ended"],
+              2.0 * m["collisions"] + 1e-9);
+    EXPECT_LE(m["coop_los_per_flight"] * m["coop_flights_ended"], 2.0 * m["loss_events"] + 1e-9);
+    EXPECT_GE(m["coop_goal_rate"], 0.0);
+    EXPECT_LE(m["coop_goal_rate"], 1.0);
+    if (run.mode == policy::AvoidanceMode::kNone) {
+      EXPECT_GT(m["coop_los_per_flight"], 0.0)
+          << "no avoidance: cooperative flights lose separation";
+    }
     if (run.mode == policy::AvoidanceMode::kNone) {
       ASSERT_GT(m["conflicts"], 0.0);
       EXPECT_EQ(m["dep"], 0.0);
@@ -300,6 +313,9 @@ TEST(SweepTest, FleetAndHybridFlyTheSetNetworkPolicy) {
   EXPECT_EQ(j["fleet_policy"], c.fleet_policy);
   EXPECT_EQ(j["parameters"]["fleet"]["max_intruders"], 2.0);
   EXPECT_TRUE(j["parameters"]["hybrid"].contains("shield_time_to_loss_s"));
+  EXPECT_DOUBLE_EQ(j["parameters"]["fleet"]["guard_keep_out_m"].get<double>(),
+                   1.1 * j["parameters"]["fleet"]["collision_radius_m"].get<double>() +
+                       j["parameters"]["fleet"]["move_delta_m"].get<double>());
   for (const auto& row : j["rows"]) EXPECT_GT(row["flights_ended"].get<double>(), 0.0);
   // The hybrid differs from the fleet policy only through its shield: both must have flown.
   EXPECT_EQ(j["rows"][0]["controller"], "fleet");
