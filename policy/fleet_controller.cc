@@ -4,6 +4,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "policy/categorical.h"
 #include "policy/scripted_controllers.h"
 #include "utm/actions.h"
 #include "utm/encounter.h"
@@ -191,6 +192,7 @@ void FleetController::decide(const FleetSim& sim, std::span<int> actions,
   const World& w = fleet_.world;
   const SimState& s = sim.state();
   const int n = fleet_.size();
+  guard_overrides_.clear();
   // Non-cooperative flights and interceptors.
   interceptors_.clear();
   for (int i = 0; i < n; ++i) {
@@ -283,19 +285,27 @@ void FleetController::decideFleet(const FleetSim& sim, std::span<int> actions) {
                  }
                });
   fleet_policy_->logitsBatch(fleet_obs_.leftCols(m), fleet_mask_.leftCols(m), fleet_logits_);
-  guardAll(sim, actions);
-  if (mode_ != AvoidanceMode::kHybrid) return;
-  // The shield: the six-move MVP's action where the first intruder is close in time.
-  shield_actions_.assign(actions.begin(), actions.end());
-  mvp_.decide(w, s, sim.encounters(), coop_mask_, fleet_.partner, shield_actions_, {});
-  std::fill(shielded_.begin(), shielded_.end(), 0);
-  for (Eigen::Index c = 0; c < m; ++c) {
-    const bool near = fleet_mask_(0, c) > 0 &&
-                      fleet_obs_(int{kFleetOwnDim} + kFiTimeToLoss, c) < shield_.time_to_loss_s;
-    if (!near) continue;
-    actions[coop_[c]] = shield_actions_[coop_[c]];
-    shielded_[coop_[c]] = 1;
+  if (mode_ == AvoidanceMode::kHybrid) {
+    // The shield: the six-move MVP's action where the first intruder is close in time, as a
+    // preference (moves ranked by how close their displacement is to MVP's) for the guard.
+    shield_actions_.assign(actions.begin(), actions.end());
+    mvp_.decide(w, s, sim.encounters(), coop_mask_, fleet_.partner, shield_actions_, {});
+    std::fill(shielded_.begin(), shielded_.end(), 0);
+    for (Eigen::Index c = 0; c < m; ++c) {
+      const bool near = fleet_mask_(0, c) > 0 &&
+                        fleet_obs_(int{kFleetOwnDim} + kFiTimeToLoss, c) < shield_.time_to_loss_s;
+      if (!near) continue;
+      const int i = coop_[c];
+      const auto moves = actionDisplacements(
+          makeActionFrame(referenceDirection(w, s, i), s.heading[i]), w.sim.move_delta);
+      const Vec3& chosen = moves[static_cast<std::size_t>(shield_actions_[i])];
+      for (int a = 0; a < kNumActions; ++a) {
+        fleet_logits_(a, c) = -static_cast<float>((moves[a] - chosen).norm());
+      }
+      shielded_[i] = 1;
+    }
   }
+  guardAll(sim, actions);
 }
 
 void FleetController::decideGuarded(const FleetSim& sim, std::span<int> actions) {
@@ -329,16 +339,24 @@ void FleetController::guardAll(const FleetSim& sim, std::span<int> actions) {
   const SimState& s = sim.state();
   guard_.index(s, sim.activeMask());
   const auto rows = static_cast<std::size_t>(fleet_logits_.rows());
+  guard_overrides_.assign(guard_scratch_.size(), 0);
   forEachChunk(coop_.size(), FleetActor::kChunk, threads_,
                [&](int worker, std::size_t begin, std::size_t end) {
-                 std::vector<std::int32_t>& scratch =
-                     guard_scratch_[static_cast<std::size_t>(worker)];
+                 const auto t = static_cast<std::size_t>(worker);
                  for (std::size_t c = begin; c < end; ++c) {
-                   const auto col = static_cast<Eigen::Index>(c);
-                   actions[coop_[c]] = guard_.act(fleet_.world, s, coop_[c],
-                                                  {fleet_logits_.col(col).data(), rows}, scratch);
+                   const std::span<const float> logits(
+                       fleet_logits_.col(static_cast<Eigen::Index>(c)).data(), rows);
+                   const int a = guard_.act(fleet_.world, s, coop_[c], logits, guard_scratch_[t]);
+                   guard_overrides_[t] += a != argmax(logits) ? 1 : 0;
+                   actions[coop_[c]] = a;
                  }
                });
+}
+
+std::int64_t FleetController::lastGuardOverrides() const {
+  std::int64_t n = 0;
+  for (const std::int64_t k : guard_overrides_) n += k;
+  return n;
 }
 
 void FleetController::decideInterceptors(const SimState& s, std::span<int> actions) {
@@ -379,12 +397,17 @@ FleetRunResult runFleet(const Fleet& fleet, AvoidanceMode mode, const Actor* her
       {},
       fleetPolicyMode(mode) && fleet_policy != nullptr ? std::make_unique<FleetActor>(*fleet_policy)
                                                        : nullptr);
+  const bool guarded = fleetPolicyMode(mode) || mode == AvoidanceMode::kGuard;
   std::vector<int> actions(fleet.size(), static_cast<int>(Action::kForwardLevel));
   std::vector<Vec3> velocities(velocityCommanded(mode) ? fleet.size() : 0, Vec3::Zero());
   FleetRunResult r;
   while (!sim.done()) {
     sim.sense();
     controller.decide(sim, actions, velocities);
+    if (guarded) {
+      r.guarded_decisions += static_cast<std::int64_t>(controller.lastCooperative().size());
+      r.guard_overrides += controller.lastGuardOverrides();
+    }
     if (hook) hook(sim, controller);
     sim.advance(actions, velocities);
     ++r.steps;

@@ -21,8 +21,8 @@
 //     one-step collision guard (policy/collision_guard.h): moves ending next to another drone
 //     (the formation partner included) are masked and the policy's best remaining move flown.
 //   * kHybrid: kFleet with an MVP shield: a drone whose most threatening intruder is in LoS or
-//     will be within FleetShield::time_to_loss_s flies the six-move MVP's action instead (the
-//     other drones fly the guarded policy).
+//     will be within FleetShield::time_to_loss_s flies the six-move MVP's action instead,
+//     through the same guard (the moves ranked by how close they are to MVP's).
 // - Non-cooperative drones follow their route.
 // - Interceptors (Role::kAdversary, chasing their own AgentSpec::target) fly the chosen
 //   InterceptorMode:
@@ -162,6 +162,9 @@ class FleetController {
   const IntruderObservationParams& fleetObservation() const { return fleet_params_; }
   /// The collision guard of kFleet, kHybrid and kGuard (policy/collision_guard.h).
   const CollisionGuard& guard() const { return guard_; }
+  /// kFleet / kHybrid / kGuard: cooperative drones whose guarded move at the last decide() was
+  /// not the argmax of their preference (the policy's, the shield's or the route follower's).
+  std::int64_t lastGuardOverrides() const;
   Actor* hero() { return hero_.get(); }
   const Actor* hero() const { return hero_.get(); }
 
@@ -206,6 +209,7 @@ class FleetController {
   FleetShield shield_;
   CollisionGuard guard_;
   std::vector<std::vector<std::int32_t>> guard_scratch_;  // one per thread
+  std::vector<std::int64_t> guard_overrides_;             // per thread, last decide()
   IntruderObservationParams fleet_params_;
   int threads_ = 1;
   std::vector<IntruderScratch> fleet_scratch_;             // one per thread
@@ -227,6 +231,10 @@ struct FleetRunResult {
   /// The cooperative flights' totals (the flights the avoidance controller flies):
   /// SeparationMetrics::GroupTotals of FlightKind::kCooperative after finish().
   FlightGroupTotals cooperative;
+  /// Guarded modes (kFleet, kHybrid, kGuard): cooperative decisions taken, and those where the
+  /// guard flew another move than the preferred one (FleetController::lastGuardOverrides).
+  std::int64_t guarded_decisions = 0;
+  std::int64_t guard_overrides = 0;
 };
 
 /// Called after every decide() with the sim and the controller (e.g. to sample decisions).

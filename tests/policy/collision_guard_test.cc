@@ -150,6 +150,13 @@ TEST(CollisionGuardTest, GuardedControllersOnADenseCorridor) {
     SCOPED_TRACE(avoidanceModeName(m));
     if (m != AvoidanceMode::kNone) EXPECT_EQ(partner_collisions, 0);
     EXPECT_GT(r.cooperative.flights_ended, 0);
+    if (m == AvoidanceMode::kNone) {
+      EXPECT_EQ(r.guarded_decisions, 0);
+    } else {
+      // The guard intervenes, but in a small share of the decisions.
+      EXPECT_GT(r.guard_overrides, 0);
+      EXPECT_LT(r.guard_overrides, r.guarded_decisions / 5);
+    }
     cooperative_collisions[k++] = r.cooperative.collisions;
   }
   EXPECT_GT(cooperative_collisions[2], 50);

@@ -166,7 +166,8 @@ std::vector<std::pair<std::string, double>> metricList(const policy::FleetRunRes
       {"coop_nmac_per_flight", ratio(double(coop.nmac_events), coop_ended)},
       {"coop_los_per_flight", ratio(double(coop.loss_events), coop_ended)},
       {"coop_los_time_per_flight_s", ratio(coop.los_time_s, coop_ended)},
-      {"coop_goal_rate", ratio(double(coop.goals_reached), coop_ended)}};
+      {"coop_goal_rate", ratio(double(coop.goals_reached), coop_ended)},
+      {"guard_override_share", ratio(double(r.guard_overrides), double(r.guarded_decisions))}};
 }
 
 // Index of the named metric in metricList's order.

@@ -12,7 +12,9 @@
 // controller flies, prefixed "coop_": per ended cooperative flight, the collisions, NMAC and LoS
 // events it was in (a pair of cooperative flights counts for both) and its LoS time, and the
 // cooperative goal rate. Non-cooperative traffic also collides among itself, which no controller
-// can prevent; the coop_ rates leave those events out.
+// can prevent; the coop_ rates leave those events out. Last, for the guarded controllers
+// (fleet, hybrid, guard; NaN for the others), guard_override_share: the share of cooperative
+// decisions in which the collision guard flew another move than the preferred one.
 //
 // XAI scores (Hero only, on a deterministic sample of decisions: every 10th step, up to
 // xai_samples per run, drones in slot order), computed by the xai/ library as `utm explain`

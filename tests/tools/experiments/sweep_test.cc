@@ -317,6 +317,12 @@ TEST(SweepTest, FleetAndHybridFlyTheSetNetworkPolicy) {
                    1.1 * j["parameters"]["fleet"]["collision_radius_m"].get<double>() +
                        j["parameters"]["fleet"]["move_delta_m"].get<double>());
   for (const auto& row : j["rows"]) EXPECT_GT(row["flights_ended"].get<double>(), 0.0);
+  // The guard overrides some of the random policy's moves; none is not guarded.
+  for (int k = 0; k < 2; ++k) {
+    const double g = j["rows"][k]["guard_override_share"].get<double>();
+    EXPECT_TRUE(g >= 0.0 && g <= 1.0) << g;
+  }
+  EXPECT_TRUE(j["rows"][2]["guard_override_share"].is_null());
   // The hybrid differs from the fleet policy only through its shield: both must have flown.
   EXPECT_EQ(j["rows"][0]["controller"], "fleet");
   EXPECT_EQ(j["rows"][1]["controller"], "hybrid");
