@@ -26,8 +26,8 @@ void addBenchCommand(CLI::App& app, int& exit_code);
 /// `utm explain --scenario {1,2} [--episodes N] --out DIR [--json]`: XAI report, Table III
 void addExplainCommand(CLI::App& app, int& exit_code);
 /// `utm serve SCENARIO [--port 8813] [--bind 127.0.0.1] [--num-clients 1] [--fcd-output F]
-/// [--controller hero|mvp|mvp-moves|orca|guard|none] [--interceptor policy|pursuit]` (three-agent or
-/// corridor files), with the server's caps and timeouts as options (--max-commands,
+/// [--controller hero|mvp|mvp-moves|orca|guard|none] [--interceptor policy|pursuit]` (three-agent
+/// or corridor files), with the server's caps and timeouts as options (--max-commands,
 /// --max-subscriptions, --max-string-bytes, --max-list-items, --max-parameter-bytes,
 /// --max-message-bytes, --max-receive-buffer, --max-send-buffer, --max-clients, --idle-timeout,
 /// --message-timeout, --connection-idle-timeout; docs/traci.md "Limits")
