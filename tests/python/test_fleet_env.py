@@ -115,6 +115,21 @@ def test_policy_batches_agree_with_single_decisions(source_dir):
     assert [policy.act(o) for o in obs.values()] == batch.tolist()
 
 
+def test_allowed_moves_restrict_the_policys_actions(source_dir):
+    env = utmsim.FleetEnv(source_dir / CORRIDOR)
+    env.reset()
+    policy = utmsim.Policy(source_dir / "policy/hero_fleet.ckpt")
+    free = policy.act(env.last_observations)
+    allowed = env.allowed_moves()
+    assert allowed.shape == (len(env.agents),) and allowed.dtype == np.uint8
+    # Every move allowed: the plain greedy action; one move allowed: that move.
+    assert policy.act(env.last_observations, allowed=np.full(len(free), 63)).tolist() == free.tolist()
+    only = np.full(len(free), 1 << 2, dtype=np.uint8)
+    assert set(policy.act(env.last_observations, allowed=only).tolist()) == {2}
+    with pytest.raises(ValueError, match="allows no move"):
+        policy.act(env.last_observations, allowed=np.zeros(len(free), dtype=np.uint8))
+
+
 def test_fleet_policy_rollout_reproduces_utm_sweep(source_dir, utm_binary, tmp_path):
     path = source_dir / CORRIDOR
     subprocess.run([utm_binary, "sweep", str(path), "--densities", "30", "--seeds", "1",
@@ -125,9 +140,14 @@ def test_fleet_policy_rollout_reproduces_utm_sweep(source_dir, utm_binary, tmp_p
     env = utmsim.FleetEnv(path)  # seed index 0 at the file's own demand (30 flights)
     policy = utmsim.Policy(source_dir / "policy/hero_fleet.ckpt")
     obs, _ = env.reset()
+    guarded = 0
     while env.agents:
-        # The drones in the air, in slot order: the batch FleetController::decide forms.
-        obs, *_ = env.step(policy.act({a: obs[a] for a in env.agents}))
+        # The drones in the air, in slot order: the batch FleetController::decide forms,
+        # through the controller's collision guard.
+        allowed = dict(zip(obs.keys(), env.allowed_moves().tolist()))
+        guarded += sum(allowed[a] != 63 for a in env.agents)
+        obs, *_ = env.step(policy.act({a: obs[a] for a in env.agents}, allowed=allowed))
+    assert guarded > 0
     m = env.metrics()
     for key in ("steps", "collisions", "nmac_events", "loss_events", "conflicts",
                 "goals_reached", "flights_ended", "geofence_violations"):

@@ -1,5 +1,6 @@
 #include "tools/python/checkpoint_policy.h"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "utm/intruder_observation.h"
@@ -57,6 +58,31 @@ void CheckpointPolicy::actBatch(std::span<const float> obs, int n, std::span<int
                    {mask_.col(c).data(), static_cast<std::size_t>(k)});
   }
   set_->greedyBatch(cols, mask_, actions);
+}
+
+void CheckpointPolicy::actBatchAllowed(std::span<const float> obs, int n,
+                                       std::span<const std::uint8_t> allowed,
+                                       std::span<int> actions) {
+  if (!set_) throw std::invalid_argument("allowed moves apply to set-network (fleet) policies");
+  if (allowed.size() != static_cast<std::size_t>(std::max(n, 0))) {
+    throw std::invalid_argument(std::to_string(allowed.size()) + " allowed-move masks for " +
+                                std::to_string(n) + " rows");
+  }
+  actBatch(obs, n, actions);  // validates the sizes; fills mask_ and the actor's logits
+  if (n == 0) return;
+  const int d = obsDim();
+  const Eigen::Map<const Eigen::MatrixXf> cols(obs.data(), d, n);
+  set_->logitsBatch(cols, mask_, logits_);
+  for (int c = 0; c < n; ++c) {
+    if ((allowed[c] & ((1u << numActions()) - 1)) == 0) {
+      throw std::invalid_argument("row " + std::to_string(c) + " allows no move");
+    }
+    int best = -1;
+    for (int a = 0; a < numActions(); ++a) {
+      if ((allowed[c] >> a & 1u) != 0 && (best < 0 || logits_(a, c) > logits_(best, c))) best = a;
+    }
+    actions[c] = best;
+  }
 }
 
 }  // namespace utm::python

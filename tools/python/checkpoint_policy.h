@@ -5,6 +5,7 @@
 // (utmsim.FleetEnv), their slot mask derived from the features (utm::intruderMaskOf).
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <span>
 #include <string>
@@ -31,12 +32,20 @@ class CheckpointPolicy {
   /// Greedy actions of `n` observations, row-major n x obsDim() (one batched forward pass;
   /// its logits agree with act()'s to float rounding). actions.size() == n.
   void actBatch(std::span<const float> obs, int n, std::span<int> actions);
+  /// As actBatch, each row's action restricted to the moves of its `allowed` bits (n entries,
+  /// CollisionGuard::allowedMoves, FleetEnv::allowedMoves): the highest logit among them (the
+  /// lower index on ties), as the guarded fleet controller. Set-network checkpoints only: throws
+  /// std::invalid_argument for MLP checkpoints, a wrong size or an entry without an allowed
+  /// move.
+  void actBatchAllowed(std::span<const float> obs, int n, std::span<const std::uint8_t> allowed,
+                       std::span<int> actions);
 
  private:
   policy::Checkpoint checkpoint_;
   std::unique_ptr<policy::Actor> mlp_;
   std::unique_ptr<policy::FleetActor> set_;
   Eigen::MatrixXf mask_;
+  Eigen::MatrixXf logits_;
 };
 
 }  // namespace utm::python

@@ -62,6 +62,7 @@ void FleetEnv::reset(std::optional<std::uint64_t> seed) {
                   adversary_ ? policy::InterceptorMode::kPolicy : policy::InterceptorMode::kPursuit,
                   adversary_ ? std::make_unique<policy::Actor>(*adversary_) : nullptr);
   tracker_.emplace(f, options_.rewards);
+  guard_.emplace(f.world, f.conflict);
   slots_.clear();
   cooperative_.assign(static_cast<std::size_t>(f.size()), 0);
   for (int i = 0; i < f.size(); ++i) {
@@ -115,6 +116,26 @@ void FleetEnv::step(std::span<const int> actions, std::span<float> rewards) {
   tracker_->after(*sim_, slot_rewards_);
   for (std::size_t a = 0; a < slots_.size(); ++a) rewards[a] = slot_rewards_[slots_[a]];
   skipIdle();
+}
+
+void FleetEnv::allowedMoves(std::span<const int> agents, std::span<std::uint8_t> out) {
+  if (out.size() != agents.size()) {
+    throw std::invalid_argument("allowedMoves(): output of " + std::to_string(out.size()) +
+                                " entries for " + std::to_string(agents.size()) + " agents");
+  }
+  std::fill(out.begin(), out.end(), policy::CollisionGuard::kAllMoves);
+  if (!sim_ || agents.empty()) return;
+  const SimState& s = sim_->state();
+  guard_->index(s, sim_->activeMask());
+  for (std::size_t r = 0; r < agents.size(); ++r) {
+    const int a = agents[r];
+    if (a < 0 || a >= numAgents()) {
+      throw std::out_of_range("agent index " + std::to_string(a) + " outside [0, " +
+                              std::to_string(numAgents()) + ")");
+    }
+    const int i = slots_[a];
+    if (s.flying(i)) out[r] = guard_->allowedMoves(fleet_->world, s, i, guard_scratch_);
+  }
 }
 
 void FleetEnv::observe(std::span<const int> agents, std::span<float> out) {

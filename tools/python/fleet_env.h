@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "policy/actor.h"
+#include "policy/collision_guard.h"
 #include "policy/fleet_controller.h"
 #include "training/fleet_rewards.h"
 #include "utm/fleet_step.h"
@@ -70,6 +71,12 @@ class FleetEnv {
   /// obsDim(), row-major); rows of agents not flying are zero. Throws std::out_of_range for an
   /// index outside [0, numAgents()), std::invalid_argument for a wrong size of `out`.
   void observe(std::span<const int> agents, std::span<float> out);
+
+  /// The moves the fleet controller's collision guard (policy/collision_guard.h) allows each of
+  /// `agents` in the current state, as CollisionGuard::allowedMoves bits (bit a = action a);
+  /// CollisionGuard::kAllMoves for agents not flying. `utm sweep --controller fleet` flies the
+  /// policy's best allowed move. Throws as observe() (out.size() must be agents.size()).
+  void allowedMoves(std::span<const int> agents, std::span<std::uint8_t> out);
 
   /// Observation size: 25 + 17 x maxIntruders() floats.
   int obsDim() const { return params_.dim(); }
@@ -117,6 +124,8 @@ class FleetEnv {
   std::vector<float> slot_rewards_;
   SpatialGrid grid_;
   IntruderScratch scratch_;
+  std::optional<policy::CollisionGuard> guard_;  // of the current fleet
+  std::vector<std::int32_t> guard_scratch_;
 };
 
 }  // namespace utm::python

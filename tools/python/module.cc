@@ -24,6 +24,7 @@ namespace {
 
 using FloatArray = py::array_t<float, py::array::c_style | py::array::forcecast>;
 using IntArray = py::array_t<int, py::array::c_style | py::array::forcecast>;
+using MaskArray = py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast>;
 
 std::span<float> mutableSpan(FloatArray& a) {
   return {a.mutable_data(), static_cast<std::size_t>(a.size())};
@@ -197,6 +198,15 @@ void bindFleetEnv(py::module_& m) {
             return out;
           },
           py::arg("agents"))
+      .def(
+          "allowed_moves",
+          [](FleetEnv& e, const IntArray& agents) {
+            py::array_t<std::uint8_t> out(agents.size());
+            e.allowedMoves({agents.data(), static_cast<std::size_t>(agents.size())},
+                           {out.mutable_data(), static_cast<std::size_t>(agents.size())});
+            return out;
+          },
+          py::arg("agents"))
       .def("statuses",
            [](const FleetEnv& e) {
              py::array_t<std::uint8_t> out(e.numAgents());
@@ -258,7 +268,19 @@ void bindPolicy(py::module_& m) {
                        {actions.mutable_data(), static_cast<std::size_t>(n)});
             return actions;
           },
-          py::arg("obs"));
+          py::arg("obs"))
+      .def(
+          "act_batch_allowed",
+          [](CheckpointPolicy& p, const FloatArray& obs, const MaskArray& allowed) {
+            if (obs.ndim() != 2) throw py::value_error("act_batch takes an (N, D) array");
+            const auto n = static_cast<int>(obs.shape(0));
+            py::array_t<int> actions(n);
+            p.actBatchAllowed({obs.data(), static_cast<std::size_t>(obs.size())}, n,
+                              {allowed.data(), static_cast<std::size_t>(allowed.size())},
+                              {actions.mutable_data(), static_cast<std::size_t>(n)});
+            return actions;
+          },
+          py::arg("obs"), py::arg("allowed"));
 }
 
 }  // namespace

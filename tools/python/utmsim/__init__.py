@@ -293,6 +293,14 @@ class FleetEnv:
         self.agents = [] if done else [self.possible_agents[a] for a in now]
         return obs, rew, term, trunc, infos
 
+    def allowed_moves(self):
+        """The moves the collision guard of ``utm sweep --controller fleet`` allows each row of
+        ``last_observations`` in the current state: an (n,) uint8 array of bit masks (bit a =
+        action a; 63 = every move, also for agents no longer flying). ``policy.act(obs,
+        allowed=env.allowed_moves())`` then flies the guarded policy, as the fleet controller
+        does (docs/fleet-policy.md)."""
+        return self._core.allowed_moves(self._rows)
+
     def metrics(self):
         """The run's UTM metrics so far (utm::RunMetrics: conflicts, LoS, NMAC, collisions,
         severity, intrusion prevention rate, goal rate, path efficiency, delay); final once the
@@ -353,15 +361,30 @@ class Policy:
     def set_network(self):
         return self._core.set_network
 
-    def act(self, obs):
+    def act(self, obs, allowed=None):
+        """``allowed`` (set-network policies): the allowed-move bit masks of the observations
+        (FleetEnv.allowed_moves(): an array aligned with the rows, or for a dict of
+        observations a dict or an array in the dict's order); each action is then the highest
+        logit among its allowed moves."""
         if isinstance(obs, dict):
             if not obs:
                 return {}
-            actions = self._core.act_batch(np.stack(list(obs.values())))
+            rows = np.stack(list(obs.values()))
+            if allowed is None:
+                actions = self._core.act_batch(rows)
+            else:
+                if isinstance(allowed, dict):
+                    allowed = [allowed[a] for a in obs]
+                actions = self._core.act_batch_allowed(rows, np.asarray(allowed, dtype=np.uint8))
             return dict(zip(obs.keys(), actions.tolist()))
         obs = np.asarray(obs, dtype=np.float32)
         if obs.ndim == 1:
+            if allowed is not None:
+                return int(self._core.act_batch_allowed(
+                    obs[None, :], np.asarray([allowed], dtype=np.uint8))[0])
             return self._core.act_one(obs)
         if obs.ndim == 2:
+            if allowed is not None:
+                return self._core.act_batch_allowed(obs, np.asarray(allowed, dtype=np.uint8))
             return self._core.act_batch(obs)
         raise ValueError(f"act takes a (D,) or (N, D) observation, not shape {obs.shape}")
