@@ -35,9 +35,7 @@ std::uint8_t CollisionGuard::allowedMoves(const World& world, const SimState& st
   for (const std::int32_t j : scratch) {
     if (j == self) continue;
     if (!any) {
-      moves = actionDisplacements(
-          makeActionFrame(referenceDirection(world, state, self), state.heading[self]),
-          world.sim.move_delta);
+      moves = moveDisplacements(world, state, self);
       any = true;
     }
     const Vec3 ahead = state.pos[j] + state.vel[j] * world.sim.dt - state.pos[self];
@@ -55,14 +53,17 @@ std::uint8_t CollisionGuard::allowedMoves(const World& world, const SimState& st
   return safe != 0 ? safe : static_cast<std::uint8_t>(1u << farthest);
 }
 
-int CollisionGuard::act(const World& world, const SimState& state, int self,
-                        std::span<const float> logits, std::vector<std::int32_t>& scratch) const {
-  const std::uint8_t allowed = allowedMoves(world, state, self, scratch);
+int maskedArgmax(std::span<const float> logits, std::uint8_t allowed) {
   int best = -1;
-  for (int a = 0; a < kNumActions; ++a) {
+  for (int a = 0; a < static_cast<int>(logits.size()) && a < 8; ++a) {
     if ((allowed >> a & 1u) != 0 && (best < 0 || logits[a] > logits[best])) best = a;
   }
   return best;
+}
+
+int CollisionGuard::act(const World& world, const SimState& state, int self,
+                        std::span<const float> logits, std::vector<std::int32_t>& scratch) const {
+  return maskedArgmax(logits, allowedMoves(world, state, self, scratch));
 }
 
 }  // namespace utm::policy

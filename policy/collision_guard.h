@@ -27,6 +27,10 @@
 
 namespace utm::policy {
 
+/// Index of the largest logit among the moves whose bit is set in `allowed` (bit a = action a;
+/// ties to the lower index, as policy::argmax); -1 when no bit of logits.size() actions is set.
+int maskedArgmax(std::span<const float> logits, std::uint8_t allowed);
+
 /// The guard of one fleet: its radii, and the spatial index of the flying drones it queries.
 class CollisionGuard {
  public:
@@ -51,8 +55,8 @@ class CollisionGuard {
   std::uint8_t allowedMoves(const World& world, const SimState& state, int self,
                             std::vector<std::int32_t>& scratch) const;
 
-  /// Guarded action of flying drone `self`: argmax of `logits` (kNumActions entries; ties to
-  /// the lower index, as policy::argmax) over allowedMoves.
+  /// Guarded action of flying drone `self`: maskedArgmax of `logits` (kNumActions entries)
+  /// over allowedMoves.
   int act(const World& world, const SimState& state, int self, std::span<const float> logits,
           std::vector<std::int32_t>& scratch) const;
 

@@ -296,8 +296,7 @@ void FleetController::decideFleet(const FleetSim& sim, std::span<int> actions) {
                         fleet_obs_(int{kFleetOwnDim} + kFiTimeToLoss, c) < shield_.time_to_loss_s;
       if (!near) continue;
       const int i = coop_[c];
-      const auto moves = actionDisplacements(
-          makeActionFrame(referenceDirection(w, s, i), s.heading[i]), w.sim.move_delta);
+      const auto moves = moveDisplacements(w, s, i);
       const Vec3& chosen = moves[static_cast<std::size_t>(shield_actions_[i])];
       for (int a = 0; a < kNumActions; ++a) {
         fleet_logits_(a, c) = -static_cast<float>((moves[a] - chosen).norm());
@@ -326,8 +325,7 @@ void FleetController::decideGuarded(const FleetSim& sim, std::span<int> actions)
     const int i = coop_[c];
     const AgentSpec& a = w.agents[i];
     const Vec3 target = a.route.empty() ? a.goal : a.route[s.waypoint[i]];
-    const auto moves = actionDisplacements(
-        makeActionFrame(referenceDirection(w, s, i), s.heading[i]), w.sim.move_delta);
+    const auto moves = moveDisplacements(w, s, i);
     for (int k = 0; k < kNumActions; ++k) {
       fleet_logits_(k, c) = -static_cast<float>((s.pos[i] + moves[k] - target).norm());
     }

@@ -251,6 +251,11 @@ bool segmentHitsObstacle(const World& world, const Vec3& a, const Vec3& b) {
   return false;
 }
 
+std::array<Vec3, kNumActions> moveDisplacements(const World& world, const SimState& state, int i) {
+  return actionDisplacements(makeActionFrame(referenceDirection(world, state, i), state.heading[i]),
+                             world.sim.move_delta);
+}
+
 Vec3 referenceDirection(const World& world, const SimState& state, int i) {
   const AgentSpec& a = world.agents[i];
   if (a.role == Role::kAdversary) {

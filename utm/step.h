@@ -4,8 +4,10 @@
 // Exact semantics: docs/simulation.md.
 #pragma once
 
+#include <array>
 #include <span>
 
+#include "utm/actions.h"
 #include "utm/sim_state.h"
 #include "utm/world.h"
 
@@ -26,6 +28,11 @@ struct StepEvents {
 /// the adversary's next route point when it has a route (fleet interceptors: their encounter
 /// point), else toward rules.target_zone.
 Vec3 referenceDirection(const World& world, const SimState& state, int i);
+
+/// The displacements [m] of drone i's six discrete moves in `state`, indexed by action: the
+/// frame step() moves a discrete drone in (referenceDirection and the drone's heading,
+/// world.sim.move_delta).
+std::array<Vec3, kNumActions> moveDisplacements(const World& world, const SimState& state, int i);
 
 /// True when the move segment [a, b] [m] touches an obstacle: a declared one
 /// (World::obstacles) or, when World::octomap_obstacles, an occupied cell of the clearance map

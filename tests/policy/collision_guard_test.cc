@@ -54,6 +54,14 @@ int act(const Scene& p, const std::array<float, kNumActions>& logits) {
   return g.act(p.fleet.world, p.state, 0, logits, scratch);
 }
 
+TEST(CollisionGuardTest, MaskedArgmaxPicksTheBestAllowedMove) {
+  const std::array<float, kNumActions> l{0.0f, 3.0f, 1.0f, 1.0f, -1.0f, 2.0f};
+  EXPECT_EQ(maskedArgmax(l, CollisionGuard::kAllMoves), 1);
+  EXPECT_EQ(maskedArgmax(l, 0b101101), 5);  // 1 masked: 5 is next
+  EXPECT_EQ(maskedArgmax(l, 0b001100), 2);  // a tie goes to the lower index
+  EXPECT_EQ(maskedArgmax(l, 0), -1);
+}
+
 TEST(CollisionGuardTest, KeepOutIsTheScaledCollisionRadiusPlusOneMove) {
   Fleet f = emptyFleet();
   f.conflict.collision_radius_m = 1.5;

@@ -107,6 +107,18 @@ TEST(StepTest, MoveUpdatesVelocityFlownHeadingAndTime) {
   EXPECT_EQ(s.outcome, EpisodeStatus::kRunning);
 }
 
+// moveDisplacements gives the moves step() makes: every action lands where it says.
+TEST(StepTest, MoveDisplacementsAreTheMovesStepMakes) {
+  const World w = lineWorld();
+  for (int a = 0; a < kNumActions; ++a) {
+    SimState s = resetState(w, 1);
+    cruiseAt(s, 0, Vec3(5, 0, 10.5));
+    const Vec3 expected = s.pos[0] + moveDisplacements(w, s, 0)[a];
+    stepWith(w, s, {a});
+    expectVec(s.pos[0], expected);
+  }
+}
+
 TEST(StepTest, ClimbOnlyKeepsTheHeading) {
   World w = lineWorld();
   SimState s = resetState(w, 1);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "policy/collision_guard.h"
 #include "utm/intruder_observation.h"
 
 namespace utm::python {
@@ -38,26 +39,36 @@ int CheckpointPolicy::act(std::span<const float> obs) {
 }
 
 void CheckpointPolicy::actBatch(std::span<const float> obs, int n, std::span<int> actions) {
+  checkSizes(obs, n, actions);
+  if (n == 0) return;
+  // Row-major n x d is column-major d x n: one column per drone, as the actors take them.
+  const Eigen::Map<const Eigen::MatrixXf> cols(obs.data(), obsDim(), n);
+  if (mlp_) {
+    mlp_->greedyBatch(cols, actions);
+    return;
+  }
+  fillSlotMasks(obs, n);
+  set_->greedyBatch(cols, mask_, actions);
+}
+
+void CheckpointPolicy::checkSizes(std::span<const float> obs, int n,
+                                  std::span<const int> actions) const {
   const int d = obsDim();
   if (n < 0 || obs.size() != static_cast<std::size_t>(n) * d ||
       actions.size() != static_cast<std::size_t>(n)) {
     throw std::invalid_argument("observations of " + std::to_string(obs.size()) + " values for " +
                                 std::to_string(n) + " rows of " + std::to_string(d) + " inputs");
   }
-  if (n == 0) return;
-  // Row-major n x d is column-major d x n: one column per drone, as the actors take them.
-  const Eigen::Map<const Eigen::MatrixXf> cols(obs.data(), d, n);
-  if (mlp_) {
-    mlp_->greedyBatch(cols, actions);
-    return;
-  }
+}
+
+void CheckpointPolicy::fillSlotMasks(std::span<const float> obs, int n) {
+  const int d = obsDim();
   const int k = set_->maxIntruders();
   mask_.resize(k, n);
   for (int c = 0; c < n; ++c) {
     intruderMaskOf(obs.subspan(static_cast<std::size_t>(c) * d, static_cast<std::size_t>(d)),
                    {mask_.col(c).data(), static_cast<std::size_t>(k)});
   }
-  set_->greedyBatch(cols, mask_, actions);
 }
 
 void CheckpointPolicy::actBatchAllowed(std::span<const float> obs, int n,
@@ -68,20 +79,15 @@ void CheckpointPolicy::actBatchAllowed(std::span<const float> obs, int n,
     throw std::invalid_argument(std::to_string(allowed.size()) + " allowed-move masks for " +
                                 std::to_string(n) + " rows");
   }
-  actBatch(obs, n, actions);  // validates the sizes; fills mask_ and the actor's logits
+  checkSizes(obs, n, actions);
   if (n == 0) return;
-  const int d = obsDim();
-  const Eigen::Map<const Eigen::MatrixXf> cols(obs.data(), d, n);
+  fillSlotMasks(obs, n);
+  const Eigen::Map<const Eigen::MatrixXf> cols(obs.data(), obsDim(), n);
   set_->logitsBatch(cols, mask_, logits_);
+  const auto rows = static_cast<std::size_t>(logits_.rows());
   for (int c = 0; c < n; ++c) {
-    if ((allowed[c] & ((1u << numActions()) - 1)) == 0) {
-      throw std::invalid_argument("row " + std::to_string(c) + " allows no move");
-    }
-    int best = -1;
-    for (int a = 0; a < numActions(); ++a) {
-      if ((allowed[c] >> a & 1u) != 0 && (best < 0 || logits_(a, c) > logits_(best, c))) best = a;
-    }
-    actions[c] = best;
+    actions[c] = policy::maskedArgmax({logits_.col(c).data(), rows}, allowed[c]);
+    if (actions[c] < 0) throw std::invalid_argument("row " + std::to_string(c) + " allows no move");
   }
 }
 

@@ -41,6 +41,11 @@ class CheckpointPolicy {
                        std::span<int> actions);
 
  private:
+  /// Throws std::invalid_argument unless obs holds n rows of obsDim() and actions n entries.
+  void checkSizes(std::span<const float> obs, int n, std::span<const int> actions) const;
+  /// mask_ = the slot masks of n set-network observations (intruderMaskOf).
+  void fillSlotMasks(std::span<const float> obs, int n);
+
   policy::Checkpoint checkpoint_;
   std::unique_ptr<policy::Actor> mlp_;
   std::unique_ptr<policy::FleetActor> set_;

@@ -118,6 +118,14 @@ void FleetEnv::step(std::span<const int> actions, std::span<float> rewards) {
   skipIdle();
 }
 
+int FleetEnv::slotOf(int agent) const {
+  if (agent < 0 || agent >= numAgents()) {
+    throw std::out_of_range("agent index " + std::to_string(agent) + " outside [0, " +
+                            std::to_string(numAgents()) + ")");
+  }
+  return slots_[agent];
+}
+
 void FleetEnv::allowedMoves(std::span<const int> agents, std::span<std::uint8_t> out) {
   if (out.size() != agents.size()) {
     throw std::invalid_argument("allowedMoves(): output of " + std::to_string(out.size()) +
@@ -128,12 +136,7 @@ void FleetEnv::allowedMoves(std::span<const int> agents, std::span<std::uint8_t>
   const SimState& s = sim_->state();
   guard_->index(s, sim_->activeMask());
   for (std::size_t r = 0; r < agents.size(); ++r) {
-    const int a = agents[r];
-    if (a < 0 || a >= numAgents()) {
-      throw std::out_of_range("agent index " + std::to_string(a) + " outside [0, " +
-                              std::to_string(numAgents()) + ")");
-    }
-    const int i = slots_[a];
+    const int i = slotOf(agents[r]);
     if (s.flying(i)) out[r] = guard_->allowedMoves(fleet_->world, s, i, guard_scratch_);
   }
 }
@@ -152,12 +155,7 @@ void FleetEnv::observe(std::span<const int> agents, std::span<float> out) {
   grid_.Build(s.pos, sim_->activeMask(), params_.sensing_range_m * (1.0 + 1e-6));
   std::vector<float> mask(static_cast<std::size_t>(k));
   for (std::size_t r = 0; r < agents.size(); ++r) {
-    const int a = agents[r];
-    if (a < 0 || a >= numAgents()) {
-      throw std::out_of_range("agent index " + std::to_string(a) + " outside [0, " +
-                              std::to_string(numAgents()) + ")");
-    }
-    const int i = slots_[a];
+    const int i = slotOf(agents[r]);
     if (!s.flying(i)) continue;
     buildIntruderObservation(fleet_->world, s, grid_, cooperative_, i, fleet_->partner[i], params_,
                              out.subspan(r * d, static_cast<std::size_t>(d)), mask, scratch_);

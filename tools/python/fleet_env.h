@@ -102,6 +102,8 @@ class FleetEnv {
   int episode() const { return episode_; }
 
  private:
+  /// The fleet slot of agent `agent`; throws std::out_of_range outside [0, numAgents()).
+  int slotOf(int agent) const;
   /// Advances with no agent flying until one flies or the run is over; finish() at the end.
   void skipIdle();
   void advanceOthers();
