@@ -133,8 +133,8 @@ void printTable(const experiments::Table1Config& c,
     const experiments::Table1Setting& s = *row.setting;
     const policy::EpisodeStats& r = row.stats;
     if (row.final_hero && &row == &rows[experiments::table1Settings().size()]) {
-      std::cout << "The shipped final Hero (policy/hero_robust.ckpt, docs/robust.md) in the same "
-                   "settings:\n";
+      std::cout << "The shipped final Hero (policy/hero_robust_shielded.ckpt, docs/robust.md) in "
+                   "the same settings:\n";
     }
     std::cout << fmt::format("{:<32} {:>7} {:>7} {:>7} {:>7} {:>7} {:>7}\n", s.label,
                              pct(r.goalRate()), pct(s.paper_goal), pct(r.collisionRate()),

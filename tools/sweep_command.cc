@@ -155,16 +155,18 @@ void addSweepCommand(CLI::App& app, int& exit_code) {
       ->delimiter(',');
   cmd->add_option("--protocol", o->protocol,
                   "standard: densities 50,100,200,400,700,1000, 10 seeds, controllers none, mvp, "
-                  "mvp-moves, orca, hero (explicit --densities, --seeds, --controller override)")
+                  "mvp-moves, orca, fleet, hybrid (explicit --densities, --seeds, --controller "
+                  "override)")
       ->check(CLI::IsMember({"standard"}));
   cmd->add_option("--seeds", o->seeds, "seeds per density (default 1; 95 % intervals need >= 2)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--controller", o->controllers,
-                  "hero, fleet (the dense-traffic set-network policy), hybrid (fleet with an "
-                  "MVP shield), mvp (velocity commands), mvp-moves (MVP on the six moves), orca "
-                  "(ORCA-3D, velocity commands), guard (the route follower through the fleet "
-                  "policy's one-step collision guard), none (repeatable; default hero, mvp, none; "
-                  "'none' is the domino effect reference)");
+                  "fleet (the dense-traffic set-network policy), hybrid (fleet with an MVP "
+                  "shield), hero (the corridor-trained three-agent Hero), mvp (velocity "
+                  "commands), mvp-moves (MVP on the six moves), orca (ORCA-3D, velocity "
+                  "commands), guard (the route follower through the fleet policy's one-step "
+                  "collision guard), none (repeatable; default fleet, mvp, none; 'none' is the "
+                  "domino effect reference)");
   cmd->add_option("--steady-fraction", c.steady_fraction,
                   "steady-state window: from the first to the last step with at least this "
                   "fraction of the peak airborne count, in (0, 1]")

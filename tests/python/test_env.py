@@ -43,10 +43,16 @@ def fcd_tracks(path, ids, hero, episodes):
 
 
 def test_policy_rollout_reproduces_utm_run(source_dir, utm_binary, tmp_path):
-    path = source_dir / SCENARIO
+    # The stock file's Hero is shielded (policy/hero_robust_shielded.ckpt); utmsim.Policy is the
+    # network alone, so the copy flown here names the network's checkpoint.
+    network = source_dir / "policy/hero_robust.ckpt"
+    text = (source_dir / SCENARIO).read_text()
+    path = tmp_path / "scenario1_network.pbtxt"
+    path.write_text(text.replace('"../../policy/hero_robust_shielded.ckpt"', f'"{network}"')
+                    .replace('"../../policy/', f'"{source_dir}/policy/'))
     seed, episodes = 7, 3
     env = utmsim.Env(path)
-    policy = utmsim.Policy(source_dir / "policy/hero_robust.ckpt")
+    policy = utmsim.Policy(network)
     assert env.layout == policy.layout
     tracks = fly_policy(env, policy, seed, episodes)
 
@@ -139,3 +145,6 @@ def test_policy_refuses_a_shielded_checkpoint(source_dir, utm_binary, tmp_path):
                     "--out", str(shielded)], check=True, capture_output=True)
     with pytest.raises(ValueError, match="evasion shield"):
         utmsim.Policy(str(shielded))
+    # The shipped final Hero carries a predictive shield.
+    with pytest.raises(ValueError, match="predictive shield"):
+        utmsim.Policy(str(source_dir / "policy/hero_robust_shielded.ckpt"))

@@ -566,7 +566,7 @@ TEST_F(CliTest, ShieldAttachesAndRemovesAnEvasionShield) {
   EXPECT_NE(r.out.find("unshielded"), std::string::npos) << r.out;
   // The shielded Hero flies Scenario 1 from a copy of the stock file.
   std::string text = readFile(stock("scenario1"));
-  const std::string from = "../../policy/hero_robust.ckpt";
+  const std::string from = "../../policy/hero_robust_shielded.ckpt";
   for (std::size_t at = text.find(from); at != std::string::npos; at = text.find(from)) {
     text.replace(at, from.size(), out.string());
   }

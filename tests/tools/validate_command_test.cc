@@ -156,7 +156,7 @@ TEST_F(BadInputTest, DevicesFailFast) {
   const std::string corridor =
       std::string(UTM_SOURCE_DIR) + "/scenarios/corridors/corridor_low.pbtxt";
   const Result policy = utm("sweep " + quote(corridor) +
-                            " --densities 1 --seeds 1 --policy /dev/zero --out out/sweep");
+                            " --densities 1 --seeds 1 --fleet-policy /dev/zero --out out/sweep");
   EXPECT_NE(policy.exit_code, 0);
   EXPECT_NE(policy.err.find("/dev/zero: cannot read checkpoint: not a regular file"),
             std::string::npos)

@@ -42,11 +42,13 @@
 
 namespace utm::experiments {
 
-/// The robust protocol's defaults with 200 encounters (the `utm explain --protocol robust`
-/// default).
+/// The robust protocol's defaults with 200 encounters and the final Hero's network without its
+/// shield, policy/hero_robust.ckpt (the `utm explain --protocol robust` default: the XAI explains
+/// the network, and a shielded checkpoint would fly its shield's overrides as the decisions).
 inline RobustConfig robustExplainProtocol() {
   RobustConfig p;
   p.episodes = 200;
+  p.hero = "policy/hero_robust.ckpt";
   return p;
 }
 

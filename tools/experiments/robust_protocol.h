@@ -18,7 +18,8 @@ namespace utm::experiments {
 
 struct RobustConfig {
   std::string scenario = "scenarios/stock/robust.pbtxt";  ///< a file with `encounters`
-  std::string hero = "policy/hero_robust.ckpt";           ///< flies Hero and Friend
+  /// Flies Hero and Friend; default: the shipped final Hero (network + predictive shield).
+  std::string hero = "policy/hero_robust_shielded.ckpt";
   std::vector<std::string>
       adversaries;  ///< trained opponents (default: policy/robust/adversary_r*)
   std::vector<double> pursuit_leads = {0.0, 0.5, 1.0};  ///< scripted opponents [s]

@@ -183,14 +183,20 @@ std::string csvValue(double v) { return std::isfinite(v) ? fmt::format("{:.10g}"
 
 }  // namespace
 
+const std::vector<policy::AvoidanceMode>& defaultSweepModes() {
+  static const std::vector<policy::AvoidanceMode> modes = {
+      policy::AvoidanceMode::kFleet, policy::AvoidanceMode::kMvp, policy::AvoidanceMode::kNone};
+  return modes;
+}
+
 SweepConfig standardProtocol(const std::string& corridor) {
   SweepConfig c;
   c.corridor = corridor;
   c.densities = {50, 100, 200, 400, 700, 1000};
   c.seeds = 10;
-  c.modes = {policy::AvoidanceMode::kNone, policy::AvoidanceMode::kMvp,
+  c.modes = {policy::AvoidanceMode::kNone,     policy::AvoidanceMode::kMvp,
              policy::AvoidanceMode::kMvpMoves, policy::AvoidanceMode::kOrca,
-             policy::AvoidanceMode::kHero};
+             policy::AvoidanceMode::kFleet,    policy::AvoidanceMode::kHybrid};
   return c;
 }
 
@@ -225,10 +231,7 @@ SweepResult runSweep(const SweepConfig& config,
   if (!(o.steady_fraction > 0.0 && o.steady_fraction <= 1.0)) {
     throw std::invalid_argument(fmt::format("steady fraction {} not in (0, 1]", o.steady_fraction));
   }
-  if (o.modes.empty()) {
-    o.modes = {policy::AvoidanceMode::kHero, policy::AvoidanceMode::kMvp,
-               policy::AvoidanceMode::kNone};
-  }
+  if (o.modes.empty()) o.modes = defaultSweepModes();
   const double runs =
       static_cast<double>(o.densities.size()) * o.seeds * static_cast<double>(o.modes.size());
   if (runs > kMaxSweepRuns) {

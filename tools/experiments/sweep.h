@@ -46,7 +46,7 @@ struct SweepConfig {
   std::string corridor;        ///< corridor file path (NAME.corridor.pbtxt)
   std::vector<int> densities;  ///< flights per run, each >= 1, at least one
   int seeds = 1;               ///< seeds per density, >= 1 (fleet seed = file seed + s)
-  /// Controllers of the cooperative drones; empty means hero, mvp and none.
+  /// Controllers of the cooperative drones; empty means defaultSweepModes().
   std::vector<policy::AvoidanceMode> modes;
   int threads = 1;  ///< parallel runs, >= 1 (results do not depend on it)
   std::string policy = "policy/hero_corridor.ckpt";  ///< Hero checkpoint path (kHero)
@@ -60,8 +60,13 @@ struct SweepConfig {
   double steady_fraction = 0.9;
 };
 
+/// The controllers of a sweep that names none: the learned fleet policy (kFleet), MVP and no
+/// avoidance (the domino-effect reference).
+const std::vector<policy::AvoidanceMode>& defaultSweepModes();
+
 /// The standard protocol (`utm sweep --protocol standard`): densities 50, 100, 200, 400, 700,
-/// 1000 flights, 10 seeds, controllers none, mvp, mvp-moves, orca, hero; other fields default.
+/// 1000 flights, 10 seeds, controllers none, mvp, mvp-moves, orca, fleet, hybrid; other fields
+/// default.
 SweepConfig standardProtocol(const std::string& corridor);
 
 /// XAI scores of one (density, learned controller) row; NaN when there were too few decisions.

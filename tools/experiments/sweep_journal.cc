@@ -77,11 +77,7 @@ std::string sweepJournalParameters(const SweepConfig& c) {
   s += "corridor=" + checksumOr(c.corridor, "(not a readable file)") + "\n";
   s += "densities=" + fmt::format("{}", fmt::join(c.densities, ",")) + "\n";
   s += fmt::format("seeds={}\n", c.seeds);
-  std::vector<policy::AvoidanceMode> modes = c.modes;
-  if (modes.empty()) {
-    modes = {policy::AvoidanceMode::kHero, policy::AvoidanceMode::kMvp,
-             policy::AvoidanceMode::kNone};
-  }
+  const std::vector<policy::AvoidanceMode>& modes = c.modes.empty() ? defaultSweepModes() : c.modes;
   std::vector<std::string> names;
   names.reserve(modes.size());
   for (const auto m : modes) names.emplace_back(policy::avoidanceModeName(m));

@@ -24,10 +24,10 @@ std::span<const Table1Setting> table1Settings() {
 
 std::span<const Table1Setting> finalHeroSettings() {
   static constexpr Table1Setting kSettings[] = {
-      {"scenario1", "Scenario 1, final Hero", "scenario1", "hero_robust", "adversary_phase2", 0.906,
-       0.094, 0.0},
-      {"scenario2", "Scenario 2, final Hero", "scenario2", "hero_robust", "adversary_phase2", 0.866,
-       0.134, 0.0},
+      {"scenario1", "Scenario 1, final Hero", "scenario1", "hero_robust_shielded",
+       "adversary_phase2", 0.906, 0.094, 0.0},
+      {"scenario2", "Scenario 2, final Hero", "scenario2", "hero_robust_shielded",
+       "adversary_phase2", 0.866, 0.134, 0.0},
   };
   return kSettings;
 }

@@ -2,8 +2,9 @@
 // the paper's four settings (Phase 1, Phase 2, Scenario 1, Scenario 2), each evaluated by
 // training::evaluate on its stock scenario, beside the paper's figures. The four rows fly the
 // policies of the paper's curriculum (policy/paper/ holds its Phase 3 Heroes); two more rows fly
-// the shipped final Hero (policy/hero_robust.ckpt, docs/robust.md) in the Scenario 1 and 2
-// settings against the same Phase 2 Adversary.
+// the shipped final Hero (policy/hero_robust_shielded.ckpt: the robust curriculum's network with
+// its predictive shield, docs/robust.md) in the Scenario 1 and 2 settings against the same Phase 2
+// Adversary.
 #pragma once
 
 #include <cstddef>
@@ -31,7 +32,8 @@ struct Table1Setting {
 /// The four settings in table order.
 std::span<const Table1Setting> table1Settings();
 
-/// The final Hero's rows: Scenario 1 and 2 with Hero and Friend on policy/hero_robust.ckpt.
+/// The final Hero's rows: Scenario 1 and 2 with Hero and Friend on
+/// policy/hero_robust_shielded.ckpt.
 std::span<const Table1Setting> finalHeroSettings();
 
 struct Table1Config {

@@ -10,12 +10,15 @@ namespace utm::python {
 
 CheckpointPolicy::CheckpointPolicy(const std::string& path)
     : checkpoint_(policy::loadCheckpoint(path)) {
-  if (checkpoint_.shield) {
-    // The shield searches the simulator state, which an observation alone does not carry.
-    throw std::invalid_argument(path +
-                                ": the checkpoint carries an evasion shield (utm shield), which "
-                                "needs the simulator state; fly it from a scenario file with "
-                                "utmsim.Env, or remove it with utm shield --remove");
+  if (checkpoint_.shield || checkpoint_.predictive_shield) {
+    // Both shields search the simulator state, which an observation alone does not carry.
+    throw std::invalid_argument(
+        path + ": the checkpoint carries " +
+        (checkpoint_.shield ? "an evasion shield (utm shield)"
+                            : "a predictive shield (utm shield --predictive)") +
+        ", which needs the simulator state; fly it from a scenario file with utmsim.Env, or "
+        "remove it with utm shield --remove (policy/hero_robust.ckpt is the shipped final "
+        "Hero's network without its shield)");
   }
   if (checkpoint_.isSetNetwork()) {
     if (!checkpoint_.set_policy) {

@@ -18,7 +18,8 @@ namespace utm::python {
 
 class CheckpointPolicy {
  public:
-  /// Loads checkpoint `path`; throws as policy::loadCheckpoint.
+  /// Loads checkpoint `path`; throws as policy::loadCheckpoint, and std::invalid_argument for a
+  /// checkpoint with an evasion or predictive shield (both need the simulation state).
   explicit CheckpointPolicy(const std::string& path);
 
   int obsDim() const { return checkpoint_.obsDim(); }
@@ -26,8 +27,8 @@ class CheckpointPolicy {
   const policy::Checkpoint& checkpoint() const { return checkpoint_; }
 
   /// Greedy action of one observation (size obsDim()): for MLP checkpoints policy::Actor::greedy,
-  /// the decision `utm run` takes for a policy-flown drone (without a checkpoint's evasion
-  /// shield, which needs the simulation state). Throws std::invalid_argument on a wrong size.
+  /// the decision `utm run` takes for a policy-flown drone. Throws std::invalid_argument on a
+  /// wrong size.
   int act(std::span<const float> obs);
   /// Greedy actions of `n` observations, row-major n x obsDim() (one batched forward pass;
   /// its logits agree with act()'s to float rounding). actions.size() == n.

@@ -57,15 +57,17 @@ TEST(SweepTest, ResultsAreIdenticalAtOneAndTwoThreads) {
   EXPECT_EQ(sweepJson(one)["format_version"], kSweepFormatVersion);
 }
 
-TEST(SweepTest, DefaultControllersAreHeroMvpAndNone) {
+TEST(SweepTest, DefaultControllersAreTheFleetPolicyMvpAndNone) {
   SweepConfig c = smallSweep(1);
   c.densities = {2};
   c.seeds = 1;
   c.modes.clear();
-  c.policy = kSrc + "/policy/hero_corridor.ckpt";
+  c.fleet_policy = kSrc + "/policy/hero_fleet.ckpt";
   const SweepResult r = runSweep(c);
   ASSERT_EQ(r.rows.size(), 3u);
-  EXPECT_EQ(r.rows[0].mode, policy::AvoidanceMode::kHero);
+  EXPECT_EQ(r.rows[0].mode, policy::AvoidanceMode::kFleet);
+  EXPECT_EQ(r.rows[1].mode, policy::AvoidanceMode::kMvp);
+  EXPECT_EQ(r.rows[2].mode, policy::AvoidanceMode::kNone);
   EXPECT_GT(r.rows[0].xai.decisions, 0);
   EXPECT_GE(r.rows[0].xai.transparency, 0.0);
   EXPECT_LE(r.rows[0].xai.transparency, 1.0);
@@ -270,8 +272,10 @@ TEST(SweepTest, StandardProtocolPassesAThousandFlights) {
   EXPECT_GE(p.densities.size(), 6u);
   EXPECT_GE(p.densities.back(), 1000);
   EXPECT_GE(p.seeds, 10);
-  EXPECT_EQ(p.modes.size(), 5u);
+  EXPECT_EQ(p.modes.size(), 6u);
   EXPECT_EQ(p.modes.front(), policy::AvoidanceMode::kNone);
+  EXPECT_NE(std::find(p.modes.begin(), p.modes.end(), policy::AvoidanceMode::kFleet),
+            p.modes.end());
 }
 
 }  // namespace

@@ -25,7 +25,7 @@ TEST(Table1Test, SettingsAreThePapersFourRowsInOrder) {
   ASSERT_EQ(f.size(), 2u);
   EXPECT_STREQ(f[0].scenario, "scenario1");
   EXPECT_STREQ(f[1].scenario, "scenario2");
-  EXPECT_STREQ(f[1].hero, "hero_robust");
+  EXPECT_STREQ(f[1].hero, "hero_robust_shielded");
   EXPECT_STREQ(f[1].adversary, s[3].adversary);
 }
 
