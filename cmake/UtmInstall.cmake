@@ -5,7 +5,7 @@
 #                                   "scenarios/loader.h", "tools/experiments/sweep.h", ...
 #   lib/libutm_*.a                  static libraries (the build's default)
 #   lib/cmake/utm/                  utmConfig.cmake, utmConfigVersion.cmake, utmTargets*.cmake
-#   share/utm/                      policy/, scenarios/{stock,corridors,regression,cosim}/,
+#   share/utm/                      policy/, scenarios/{stock,variations,corridors,regression,cosim}/,
 #                                   tools/plot_*.py: the source tree's layout, which the program
 #                                   finds relative to itself (tools/data_paths.h)
 #   share/doc/utm/                  LICENSE, CHANGELOG.md, README.md
@@ -63,7 +63,7 @@ install(FILES ${PROJECT_BINARY_DIR}/cmake/utmConfig.cmake
 set(utm_share ${CMAKE_INSTALL_DATADIR}/utm)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/policy/ DESTINATION ${utm_share}/policy
         FILES_MATCHING PATTERN "*.ckpt" PATTERN "*.csv")
-foreach(dir stock corridors regression cosim)
+foreach(dir stock variations corridors regression cosim)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/scenarios/${dir} DESTINATION ${utm_share}/scenarios)
 endforeach()
 install(PROGRAMS ${PROJECT_SOURCE_DIR}/tools/plot_sweep.py ${PROJECT_SOURCE_DIR}/tools/plot_xai.py

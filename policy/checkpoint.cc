@@ -385,6 +385,7 @@ std::string serializeCheckpoint(const Checkpoint& ckpt) {
     shield->set_macro_steps(ckpt.predictive_shield->macro_steps);
     shield->set_min_fit(ckpt.predictive_shield->min_fit);
     shield->set_fit_window(ckpt.predictive_shield->fit_window);
+    shield->set_belief_sharpness(ckpt.predictive_shield->belief_sharpness);
     for (const std::string& bytes : ckpt.predictive_shield->opponent_checkpoints) {
       shield->add_opponent_checkpoint(bytes);
     }
@@ -524,6 +525,7 @@ Checkpoint parseCheckpoint(const std::string& bytes, const std::string& origin) 
     params.macro_steps = shield.macro_steps();
     params.min_fit = shield.min_fit();
     if (shield.has_fit_window()) params.fit_window = shield.fit_window();
+    params.belief_sharpness = shield.belief_sharpness();
     params.opponent_checkpoints.assign(shield.opponent_checkpoint().begin(),
                                        shield.opponent_checkpoint().end());
     ckpt.predictive_shield = params;

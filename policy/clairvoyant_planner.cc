@@ -1,6 +1,7 @@
 #include "policy/clairvoyant_planner.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -36,10 +37,25 @@ ClairvoyantPlanner::ClairvoyantPlanner(std::vector<Controller*> controllers,
     : ClairvoyantPlanner(std::vector<std::vector<Controller*>>{std::move(controllers)}, params) {}
 
 ClairvoyantPlanner::ClairvoyantPlanner(std::vector<std::vector<Controller*>> models,
-                                       const ClairvoyantParams& params)
-    : models_(std::move(models)), params_(params) {
+                                       const ClairvoyantParams& params, std::vector<double> weights)
+    : models_(std::move(models)), weights_(std::move(weights)), params_(params) {
   checkClairvoyantParams(params_);
   if (models_.empty()) throw std::invalid_argument("clairvoyant planner: no model to plan against");
+  if (weights_.empty()) return;  // equal weights: the plain mean
+  if (weights_.size() != models_.size()) {
+    throw std::invalid_argument("clairvoyant planner: " + std::to_string(weights_.size()) +
+                                " weights for " + std::to_string(models_.size()) + " models");
+  }
+  double sum = 0.0;
+  for (const double w : weights_) {
+    if (!(std::isfinite(w) && w >= 0.0)) {
+      throw std::invalid_argument("clairvoyant planner: model weight " + std::to_string(w) +
+                                  " is not finite and >= 0");
+    }
+    sum += w;
+  }
+  if (!(sum > 0.0)) throw std::invalid_argument("clairvoyant planner: every model weight is 0");
+  for (double& w : weights_) w /= sum;
 }
 
 Controller& ClairvoyantPlanner::base(int self) {
@@ -84,13 +100,13 @@ double ClairvoyantPlanner::meanRollout(const World& world, const SimState& state
                                        bool* all_goals) {
   double total = 0.0;
   bool wins = true;
-  for (const std::vector<Controller*>& model : models_) {
-    const double v = rollout(model, world, state, self, rng, plan);
+  for (std::size_t m = 0; m < models_.size(); ++m) {
+    const double v = rollout(models_[m], world, state, self, rng, plan);
     wins = wins && outcomeOf(v) == 2;
-    total += v;
+    total += weights_.empty() ? v : weights_[m] * v;
   }
   if (all_goals != nullptr) *all_goals = wins;
-  return total / static_cast<double>(models_.size());
+  return weights_.empty() ? total / static_cast<double>(models_.size()) : total;
 }
 
 int ClairvoyantPlanner::outcomeOf(double value) {

@@ -52,10 +52,12 @@ class ClairvoyantPlanner final : public Controller {
                               const ClairvoyantParams& params = {});
   /// Plans against several models of the other drones at once: `models[m][i]` drives drone i
   /// in model m's futures (the planner's own drone's entry of model 0 is the base policy); a
-  /// plan's value is its mean over the models, so a plan that wins against more models ranks
-  /// higher. At least one model.
+  /// plan's value is its mean over the models weighted by `weights` (one finite weight >= 0 per
+  /// model, not all 0; empty: equal weights), so a plan that wins against more (or heavier)
+  /// models ranks higher. At least one model.
   explicit ClairvoyantPlanner(std::vector<std::vector<Controller*>> models,
-                              const ClairvoyantParams& params = {});
+                              const ClairvoyantParams& params = {},
+                              std::vector<double> weights = {});
   int act(const World& world, const SimState& state, int self, Rng& rng) override;
 
   /// The search of one decision.
@@ -80,13 +82,14 @@ class ClairvoyantPlanner final : public Controller {
   /// then the base policy); returns the plan's value.
   double rollout(const std::vector<Controller*>& controllers, const World& world, SimState state,
                  int self, Rng rng, const std::vector<int>& plan);
-  /// The mean rollout value of `plan` over the models; `all_goals` (when non-null) is set to
-  /// whether it reaches the goal in every model's future.
+  /// The weighted mean rollout value of `plan` over the models; `all_goals` (when non-null) is
+  /// set to whether it reaches the goal in every model's future.
   double meanRollout(const World& world, const SimState& state, int self, const Rng& rng,
                      const std::vector<int>& plan, bool* all_goals);
   Controller& base(int self);
 
   std::vector<std::vector<Controller*>> models_;
+  std::vector<double> weights_;  // one per model, summing to 1; empty: the plain mean
   ClairvoyantParams params_;
   RouteFollower follower_;
   std::vector<int> actions_;  // scratch: one action per drone

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -43,6 +44,10 @@ void checkPredictiveShieldParams(const PredictiveShieldParams& params) {
     throw std::invalid_argument(
         fmt::format("predictive shield: fit_window {} is outside [1, 1000]", params.fit_window));
   }
+  if (!(params.belief_sharpness >= 0.0 && params.belief_sharpness <= 20.0)) {
+    throw std::invalid_argument(fmt::format(
+        "predictive shield: belief_sharpness {} is outside [0, 20]", params.belief_sharpness));
+  }
 }
 
 PredictiveShield::PredictiveShield(const PredictiveShieldParams& params, Controller& policy)
@@ -80,26 +85,35 @@ void PredictiveShield::observe(const World& world, const SimState& state) {
 
 int PredictiveShield::act(const World& world, const SimState& state, int self, int own, Rng& rng) {
   if (self != world.hero) return own;
-  if (params_.min_fit > 0.0) observe(world, state);
+  if (params_.min_fit > 0.0 || params_.belief_sharpness > 0.0) observe(world, state);
   bool threatened = false;
   for (int i = 0; i < world.size(); ++i) {
     threatened = threatened || (world.agents[i].role == Role::kAdversary && state.flying(i));
   }
   if (!threatened) return own;
   std::vector<std::vector<Controller*>> models;
+  std::vector<int> hits;  // per planned model
   for (std::size_t m = 0; m < models_.size(); ++m) {
     Controller* opponent = models_[m];
-    int hits = 0;
-    for (const std::uint8_t h : hits_[m]) hits += h;
-    if (hits < params_.min_fit * static_cast<double>(hits_[m].size())) continue;
+    int h = 0;
+    for (const std::uint8_t hit : hits_[m]) h += hit;
+    if (h < params_.min_fit * static_cast<double>(hits_[m].size())) continue;
     std::vector<Controller*> model;
     for (const AgentSpec& a : world.agents) {
       model.push_back(a.role == Role::kAdversary ? opponent : &policy_);
     }
     models.push_back(std::move(model));
+    hits.push_back(h);
   }
   if (models.empty()) return own;
-  ClairvoyantPlanner planner(std::move(models), {.depth = 1, .macro_steps = params_.macro_steps});
+  std::vector<double> weights;  // empty: the plain mean
+  if (params_.belief_sharpness > 0.0) {
+    // Relative to the best-fitting model, so the largest weight is 1 and none overflows.
+    const int best = *std::max_element(hits.begin(), hits.end());
+    for (const int h : hits) weights.push_back(std::exp(params_.belief_sharpness * (h - best)));
+  }
+  ClairvoyantPlanner planner(std::move(models), {.depth = 1, .macro_steps = params_.macro_steps},
+                             std::move(weights));
   const ClairvoyantPlanner::Search search = planner.firstActionValues(world, state, self, rng);
   if (!search.searched) return own;
   int best = search.base_action;

@@ -12,7 +12,8 @@
 // each of the six actions held for `macro_steps` steps followed by the network, and flies the
 // first action of the plan with the best mean value over the models (goal sooner > timeout >
 // collision later; policy/clairvoyant_planner.h). An optional model fit gate (min_fit) plans only
-// against the models that predicted most of the Adversaries' observed moves.
+// against the models that predicted most of the Adversaries' observed moves; an optional belief
+// (belief_sharpness) weights the mean by how many of those moves each model predicted.
 //
 // What it assumes: the drone sees the true state of the encounter (cooperative surveillance, as
 // network Remote ID gives a UTM client), and its simulated futures draw the engine's own
@@ -50,6 +51,11 @@ struct PredictiveShieldParams {
   /// always; before the first observed move every model passes).
   double min_fit = 0.0;
   int fit_window = 20;  ///< observed moves the fit is counted over, [1, 1000]
+  /// Belief over the models, [0, 20]: a plan's value is its mean over the models weighted by
+  /// exp(belief_sharpness * h_m), h_m the moves of the last `fit_window` that model m predicted
+  /// (a likelihood with a per-move odds ratio of exp(belief_sharpness) for predicted moves);
+  /// 0: equal weights (the plain mean).
+  double belief_sharpness = 0.0;
 
   static constexpr int kMaxModels = 8;
 };
@@ -73,7 +79,8 @@ class PredictiveShield {
 
  private:
   /// Records, per model, whether it predicted the Adversaries' moves from the previous decision's
-  /// state to `state` (cleared when `state` does not follow it: a new episode).
+  /// state to `state` (cleared when `state` does not follow it: a new episode). Called at every
+  /// decision when the fit gate or the belief is on.
   void observe(const World& world, const SimState& state);
 
   PredictiveShieldParams params_;

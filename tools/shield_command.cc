@@ -54,7 +54,11 @@ int runShield(const Options& o) {
     std::cout << o.out << ": predictive shield, " << ckpt.predictive_shield->pursuit_leads_s.size()
               << " pursuit models, " << ckpt.predictive_shield->opponent_checkpoints.size()
               << " learned models, escapes held " << ckpt.predictive_shield->macro_steps
-              << " steps\n";
+              << " steps";
+    if (ckpt.predictive_shield->belief_sharpness > 0.0) {
+      std::cout << ", belief sharpness " << ckpt.predictive_shield->belief_sharpness;
+    }
+    std::cout << "\n";
   } else {
     std::cout << o.out << ": unshielded\n";
   }
@@ -102,6 +106,10 @@ void addShieldCommand(CLI::App& app, int& exit_code) {
       ->capture_default_str();
   cmd->add_option("--fit-window", o->predictive_shield.fit_window,
                   "predictive: moves the model fit is counted over, [1, 1000]")
+      ->capture_default_str();
+  cmd->add_option("--belief-sharpness", o->predictive_shield.belief_sharpness,
+                  "predictive: weight each model by exp(this x the Adversary's last --fit-window "
+                  "moves it predicted), [0, 20] (0: equal weights)")
       ->capture_default_str();
   cmd->add_flag("--remove", o->remove, "write the checkpoint without a shield")
       ->excludes("--predictive");

@@ -115,8 +115,12 @@ TEST_F(CheckpointTest, RoundTripsAHeroShieldAndRejectsOneOnAnAdversary) {
 
 TEST_F(CheckpointTest, RoundTripsAPredictiveShieldAloneOnAHero) {
   Checkpoint c = sample();
-  c.predictive_shield = PredictiveShieldParams{
-      .pursuit_leads_s = {0.25, 2.0}, .macro_steps = 7, .min_fit = 0.75, .fit_window = 12};
+  c.predictive_shield = PredictiveShieldParams{.pursuit_leads_s = {0.25, 2.0},
+                                               .opponent_checkpoints = {},
+                                               .macro_steps = 7,
+                                               .min_fit = 0.75,
+                                               .fit_window = 12,
+                                               .belief_sharpness = 1.5};
   EXPECT_THROW(serializeCheckpoint(c), std::invalid_argument);  // an Adversary
   c.role = PolicyRole::kHero;
   saveCheckpoint(path("ps.ckpt"), c);
@@ -126,6 +130,7 @@ TEST_F(CheckpointTest, RoundTripsAPredictiveShieldAloneOnAHero) {
   EXPECT_EQ(d.predictive_shield->macro_steps, 7);
   EXPECT_EQ(d.predictive_shield->min_fit, 0.75);
   EXPECT_EQ(d.predictive_shield->fit_window, 12);
+  EXPECT_EQ(d.predictive_shield->belief_sharpness, 1.5);
   EXPECT_TRUE(d.predictive_shield->opponent_checkpoints.empty());
   EXPECT_FALSE(d.shield.has_value());
   // A learned opponent model (an Adversary checkpoint's bytes) rides along, byte for byte.

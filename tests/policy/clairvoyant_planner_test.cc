@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -10,6 +11,7 @@
 #include "policy/scripted_controllers.h"
 #include "scenarios/loader.h"
 #include "scenarios/world_builder.h"
+#include "utm/sim_state.h"
 
 namespace utm::policy {
 namespace {
@@ -86,6 +88,39 @@ TEST(ClairvoyantPlannerTest, NeverEndsWorseThanItsBasePolicyAndBeatsThePursuit) 
     goals += p.outcome == EpisodeStatus::kGoalReached;
   }
   EXPECT_GE(goals, episodes - 1);
+}
+
+// A plan's value is the weighted mean over the models: weight 1 on one model and 0 on the other
+// gives exactly that model's values; bad weights are refused.
+TEST(ClairvoyantPlannerTest, WeightsSelectTheModelsAPlanIsValuedAgainst) {
+  const World w = stockWorld("scenario1");
+  ASSERT_GE(w.adversary, 0);
+  RouteFollower follower;
+  PursuitInterceptor near(0.0), far(5.0);
+  const std::vector<Controller*> a = roles(w, &follower, follower, near);
+  const std::vector<Controller*> b = roles(w, &follower, follower, far);
+  const SimState s = resetState(w, 100);
+  Rng rng(7);
+  const auto values = [&](std::vector<std::vector<Controller*>> models,
+                          std::vector<double> weights) {
+    ClairvoyantPlanner p(std::move(models), {}, std::move(weights));
+    Rng copy = rng;
+    return p.firstActionValues(w, s, w.hero, copy);
+  };
+  const auto only_a = values({a}, {});
+  const auto only_b = values({b}, {});
+  ASSERT_TRUE(only_a.searched);
+  EXPECT_EQ(values({a, b}, {1.0, 0.0}).values, only_a.values);
+  EXPECT_EQ(values({a, b}, {0.0, 3.0}).values, only_b.values);
+  const auto both = values({a, b}, {}).values;
+  for (int k = 0; k < kNumActions; ++k) {
+    EXPECT_DOUBLE_EQ(both[k], 0.5 * (only_a.values[k] + only_b.values[k])) << k;
+  }
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (const std::vector<double>& bad :
+       {std::vector<double>{1.0}, {1.0, -1.0}, {0.0, 0.0}, {nan, 1.0}}) {
+    EXPECT_THROW(ClairvoyantPlanner({a, b}, {}, bad), std::invalid_argument);
+  }
 }
 
 }  // namespace

@@ -64,6 +64,10 @@ TEST(PredictiveShieldTest, RejectsParametersOutOfRange) {
   EXPECT_THROW(PredictiveShield({.min_fit = 1.5}, f), std::invalid_argument);
   EXPECT_THROW(PredictiveShield({.fit_window = 0}, f), std::invalid_argument);
   EXPECT_THROW(PredictiveShield({.fit_window = 1001}, f), std::invalid_argument);
+  EXPECT_THROW(PredictiveShield({.belief_sharpness = -0.5}, f), std::invalid_argument);
+  EXPECT_THROW(PredictiveShield({.belief_sharpness = 20.5}, f), std::invalid_argument);
+  EXPECT_THROW(PredictiveShield({.belief_sharpness = std::numeric_limits<double>::quiet_NaN()}, f),
+               std::invalid_argument);
   EXPECT_NO_THROW(leads(std::vector<double>(8, 5.0)));
   // Learned models count towards the 8 and must be unshielded Adversary policies.
   const std::string adversary = shippedBytes("adversary_phase2.ckpt");
@@ -128,7 +132,11 @@ TEST(PredictiveShieldTest, EscapesPursuersItModelsAndOneItDoesNot) {
   const World w = stockWorld("scenario1");
   ASSERT_GE(w.adversary, 0);
   RouteFollower follower;
-  for (const auto& [lead, gated] : {std::pair{0.5, false}, {0.75, false}, {0.5, true}}) {
+  // (lead of the real pursuit, the shield's settings): ungated, ungated with a belief over the
+  // models, gated.
+  const PredictiveShieldParams ungated, belief{.belief_sharpness = 2.0}, gated{.min_fit = 0.8};
+  for (const auto& [lead, params] :
+       {std::pair{0.5, ungated}, {0.75, ungated}, {0.75, belief}, {0.5, gated}}) {
     PursuitInterceptor pursuit(lead);
     int base_goals = 0;
     int shielded_goals = 0;
@@ -137,7 +145,7 @@ TEST(PredictiveShieldTest, EscapesPursuersItModelsAndOneItDoesNot) {
       std::vector<Controller*> c(w.size(), &follower);
       c[w.adversary] = &pursuit;
       base_goals += runEpisode(w, c, 40 + k).outcome == EpisodeStatus::kGoalReached ? 1 : 0;
-      Shielded hero({.min_fit = gated ? 0.8 : 0.0}, follower);
+      Shielded hero(params, follower);
       Shielded friend_flyer({}, follower);
       c[w.hero] = &hero;
       c[w.friend_] = &friend_flyer;

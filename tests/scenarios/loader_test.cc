@@ -355,19 +355,21 @@ TEST(GoodScenario, ThreeAgentsKeepsEveryExplicitValue) {
   EXPECT_FALSE(obstacles[1].contains(utm::Vec3(16.6, 5, 17)));
 }
 
-TEST(GoodScenario, EveryStockScenarioLoads) {
-  int count = 0;
-  for (const auto& entry :
-       fs::directory_iterator(fs::path(UTM_SOURCE_DIR) / "scenarios" / "stock")) {
-    if (entry.path().extension() != ".pbtxt") continue;
-    ++count;
-    try {
-      loadScenario(entry.path());
-    } catch (const ScenarioError& e) {
-      ADD_FAILURE() << e.what();
+TEST(GoodScenario, EveryStockScenarioAndVariationLoads) {
+  for (const char* folder : {"stock", "variations"}) {
+    int count = 0;
+    for (const auto& entry :
+         fs::directory_iterator(fs::path(UTM_SOURCE_DIR) / "scenarios" / folder)) {
+      if (entry.path().extension() != ".pbtxt") continue;
+      ++count;
+      try {
+        loadScenario(entry.path());
+      } catch (const ScenarioError& e) {
+        ADD_FAILURE() << e.what();
+      }
     }
+    EXPECT_GE(count, 1) << folder;
   }
-  EXPECT_GE(count, 1);
 }
 
 TEST(GoodScenario, RelativePathsResolveAgainstTheScenarioFolder) {

@@ -596,11 +596,16 @@ TEST_F(CliTest, ShieldAttachesAPredictiveShield) {
   EXPECT_FALSE(fs::exists(out));
   const fs::path evasion = path("evasion.ckpt");
   ASSERT_EQ(utm("shield --hero " + quote(hero) + " --out " + quote(evasion.string())).exit_code, 0);
+  r = utm(args + " --predictive --belief-sharpness 21");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("belief_sharpness 21"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
   r = utm("shield --hero " + quote(evasion.string()) + " --out " + quote(out.string()) +
-          " --predictive --leads 0,0.5 --macro-steps 8 --min-fit 0.8 --fit-window 5");
+          " --predictive --leads 0,0.5 --macro-steps 8 --min-fit 0.8 --fit-window 5 "
+          "--belief-sharpness 0.5");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("predictive shield, 2 pursuit models, 0 learned models, escapes held 8 "
-                       "steps"),
+                       "steps, belief sharpness 0.5"),
             std::string::npos)
       << r.out;
   const utm::policy::Checkpoint c = utm::policy::loadCheckpoint(out.string());
@@ -609,6 +614,7 @@ TEST_F(CliTest, ShieldAttachesAPredictiveShield) {
   EXPECT_EQ(c.predictive_shield->pursuit_leads_s, (std::vector<double>{0.0, 0.5}));
   EXPECT_EQ(c.predictive_shield->min_fit, 0.8);
   EXPECT_EQ(c.predictive_shield->fit_window, 5);
+  EXPECT_EQ(c.predictive_shield->belief_sharpness, 0.5);
   // The paper's Adversary embedded as a learned opponent model; a Hero is refused as one.
   const std::string adversary = std::string(UTM_SOURCE_DIR) + "/policy/adversary_phase2.ckpt";
   r = utm(args + " --predictive --opponent-model " + quote(adversary));
