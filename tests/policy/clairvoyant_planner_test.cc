@@ -96,9 +96,9 @@ TEST(ClairvoyantPlannerTest, WeightsSelectTheModelsAPlanIsValuedAgainst) {
   const World w = stockWorld("scenario1");
   ASSERT_GE(w.adversary, 0);
   RouteFollower follower;
-  PursuitInterceptor near(0.0), far(5.0);
+  PursuitInterceptor near(0.0), lead(0.5);  // both catch the route follower here
   const std::vector<Controller*> a = roles(w, &follower, follower, near);
-  const std::vector<Controller*> b = roles(w, &follower, follower, far);
+  const std::vector<Controller*> b = roles(w, &follower, follower, lead);
   const SimState s = resetState(w, 100);
   Rng rng(7);
   const auto values = [&](std::vector<std::vector<Controller*>> models,
@@ -110,6 +110,8 @@ TEST(ClairvoyantPlannerTest, WeightsSelectTheModelsAPlanIsValuedAgainst) {
   const auto only_a = values({a}, {});
   const auto only_b = values({b}, {});
   ASSERT_TRUE(only_a.searched);
+  ASSERT_TRUE(only_b.searched);
+  ASSERT_NE(only_a.values, only_b.values);  // else the weights could not show
   EXPECT_EQ(values({a, b}, {1.0, 0.0}).values, only_a.values);
   EXPECT_EQ(values({a, b}, {0.0, 3.0}).values, only_b.values);
   const auto both = values({a, b}, {}).values;
